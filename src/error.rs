@@ -1,0 +1,110 @@
+//! The crate-wide error: one enum over every failure class, each with a
+//! human message ([`std::fmt::Display`]) and a stable machine-readable
+//! [`Error::code`]. Stage errors convert into it with `From`.
+
+use crate::io::ParseError;
+use crate::mesh::MeshError;
+use crate::sparse::SparseError;
+use std::fmt;
+
+/// Everything that can go wrong between a file and a quad mesh.
+#[derive(Clone, Debug)]
+#[non_exhaustive]
+pub enum Error {
+    /// The input bytes are not a mesh file of the expected format.
+    Parse(ParseError),
+    /// The mesh is not a valid manifold triangle mesh.
+    Mesh(MeshError),
+    /// An option has a wrong name, type or value.
+    InvalidOption { name: String, message: String },
+    /// A linear solve failed (for example a non-positive pivot where SPD was expected).
+    Linear(SparseError),
+    /// A stage's iteration did not reach its tolerance.
+    NotConverged { stage: &'static str, iterations: usize, residual: f64 },
+    /// A stage's result broke an invariant it guarantees; a bug, please file an issue.
+    Internal { stage: &'static str, message: String },
+}
+
+/// Class of an error, which fixes the command line's exit code.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ErrorClass {
+    /// Bad input or options: exit code 2.
+    Input,
+    /// A numerical method did not converge: exit code 3.
+    Numerical,
+    /// A bug: exit code 4.
+    Internal,
+}
+
+impl Error {
+    /// A stable machine-readable code, e.g. `"non_manifold_edge"`.
+    pub fn code(&self) -> &'static str {
+        match self {
+            Error::Parse(_) => "parse_error",
+            Error::Mesh(e) => e.code(),
+            Error::InvalidOption { .. } => "invalid_option",
+            Error::Linear(e) => e.code(),
+            Error::NotConverged { .. } => "not_converged",
+            Error::Internal { .. } => "internal",
+        }
+    }
+
+    /// Which class this error belongs to.
+    pub fn class(&self) -> ErrorClass {
+        match self {
+            Error::Parse(_) | Error::Mesh(_) | Error::InvalidOption { .. } => ErrorClass::Input,
+            Error::Linear(_) | Error::NotConverged { .. } => ErrorClass::Numerical,
+            Error::Internal { .. } => ErrorClass::Internal,
+        }
+    }
+
+    /// The command line's exit code for this error.
+    pub fn exit_code(&self) -> i32 {
+        match self.class() {
+            ErrorClass::Input => 2,
+            ErrorClass::Numerical => 3,
+            ErrorClass::Internal => 4,
+        }
+    }
+
+    /// Shorthand for [`Error::InvalidOption`].
+    pub fn invalid_option(name: impl Into<String>, message: impl Into<String>) -> Self {
+        Error::InvalidOption { name: name.into(), message: message.into() }
+    }
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Error::Parse(e) => write!(f, "{e}"),
+            Error::Mesh(e) => write!(f, "{e}"),
+            Error::InvalidOption { name, message } => write!(f, "option {name}: {message}"),
+            Error::Linear(e) => write!(f, "linear solve failed: {e}"),
+            Error::NotConverged { stage, iterations, residual } => write!(
+                f,
+                "{stage} did not converge: residual {residual:.3e} after {iterations} iterations"
+            ),
+            Error::Internal { stage, message } => {
+                write!(f, "internal error in {stage}: {message} (this is a bug; please file an issue)")
+            }
+        }
+    }
+}
+
+impl std::error::Error for Error {}
+
+impl From<ParseError> for Error {
+    fn from(e: ParseError) -> Self {
+        Error::Parse(e)
+    }
+}
+impl From<MeshError> for Error {
+    fn from(e: MeshError) -> Self {
+        Error::Mesh(e)
+    }
+}
+impl From<SparseError> for Error {
+    fn from(e: SparseError) -> Self {
+        Error::Linear(e)
+    }
+}

@@ -1,0 +1,114 @@
+//! The triangle mesh every stage works on.
+//!
+//! - [`IndexedMesh`]: positions and triangles as read from a file, unchecked.
+//! - [`HalfedgeMesh`]: validated manifold connectivity with typed handles
+//!   ([`VertexId`], [`HalfedgeId`], [`EdgeId`], [`FaceId`]) and per-element
+//!   containers ([`VertexData`], …).
+//! - [`SurfaceMesh`]: connectivity plus vertex positions, the input of the pipeline.
+//!
+//! ```
+//! use ricciquad::mesh::{IndexedMesh, SurfaceMesh, topology};
+//! // A tetrahedron: closed, genus 0, χ = 2.
+//! let tet = IndexedMesh {
+//!     positions: vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+//!     triangles: vec![[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]],
+//! };
+//! let mesh = SurfaceMesh::new(&tet).unwrap();
+//! let t = topology(mesh.connectivity());
+//! assert_eq!((t.euler_characteristic, t.genus, t.boundary_loops), (2, 0, 0));
+//! ```
+
+mod error;
+mod geometry;
+mod halfedge;
+mod ids;
+mod indexed;
+mod topology;
+
+pub use error::MeshError;
+pub use geometry::*;
+pub use halfedge::{HalfedgeMesh, Outgoing};
+pub use ids::{ids, EdgeData, EdgeId, ElementData, ElementId, FaceData, FaceId, HalfedgeData, HalfedgeId, VertexData, VertexId};
+pub use indexed::IndexedMesh;
+pub use topology::{face_components, topology, Topology};
+
+/// A validated manifold, consistently oriented triangle mesh with vertex positions.
+#[derive(Clone, Debug)]
+pub struct SurfaceMesh {
+    connectivity: HalfedgeMesh,
+    positions: VertexData<Vec3>,
+}
+
+impl SurfaceMesh {
+    /// Validates `input` and builds its halfedge connectivity.
+    ///
+    /// # Errors
+    /// Everything [`HalfedgeMesh::from_triangles`] rejects, plus
+    /// [`MeshError::NonFiniteCoordinate`] and [`MeshError::DegenerateFace`]
+    /// for a face whose corners are collinear (zero area relative to its
+    /// longest edge, to rounding).
+    pub fn new(input: &IndexedMesh) -> Result<Self, MeshError> {
+        for (v, p) in input.positions.iter().enumerate() {
+            if !p.iter().all(|c| c.is_finite()) {
+                return Err(MeshError::NonFiniteCoordinate { vertex: v });
+            }
+        }
+        let connectivity = HalfedgeMesh::from_triangles(input.positions.len(), &input.triangles)?;
+        let positions = VertexData::from_vec(input.positions.iter().map(|p| Vec3::new(p[0], p[1], p[2])).collect());
+        for (f, tri) in input.triangles.iter().enumerate() {
+            let [a, b, c] = tri.map(|i| positions.as_slice()[i as usize]);
+            let longest = (b - a).norm_squared().max((c - b).norm_squared()).max((a - c).norm_squared());
+            let doubled_area = (b - a).cross(&(c - a)).norm();
+            // Collinear to rounding: |cross| is then a few ulps of the longest edge squared.
+            if doubled_area <= 1e-14 * longest {
+                return Err(MeshError::DegenerateFace { face: f });
+            }
+        }
+        Ok(SurfaceMesh { connectivity, positions })
+    }
+
+    /// Builds from already validated parts.
+    ///
+    /// # Panics
+    /// If the number of positions differs from the number of vertices.
+    pub fn from_parts(connectivity: HalfedgeMesh, positions: VertexData<Vec3>) -> Self {
+        assert_eq!(connectivity.vertex_count(), positions.len(), "one position per vertex");
+        SurfaceMesh { connectivity, positions }
+    }
+
+    /// The halfedge connectivity.
+    pub fn connectivity(&self) -> &HalfedgeMesh {
+        &self.connectivity
+    }
+    /// The vertex positions.
+    pub fn positions(&self) -> &VertexData<Vec3> {
+        &self.positions
+    }
+    /// Edge lengths of the embedding.
+    pub fn edge_lengths(&self) -> EdgeData<f64> {
+        edge_lengths(&self.connectivity, &self.positions)
+    }
+    /// Unit face normals.
+    pub fn face_normals(&self) -> FaceData<Vec3> {
+        face_normals(&self.connectivity, &self.positions)
+    }
+    /// Length of the bounding box diagonal.
+    pub fn bbox_diagonal(&self) -> f64 {
+        let (lo, hi) = bounding_box(self.positions.as_slice());
+        (hi - lo).norm()
+    }
+    /// Back to indexed form.
+    pub fn to_indexed(&self) -> IndexedMesh {
+        IndexedMesh {
+            positions: self.positions.as_slice().iter().map(|p| [p.x, p.y, p.z]).collect(),
+            triangles: self.connectivity.triangles(),
+        }
+    }
+}
+
+impl std::ops::Deref for SurfaceMesh {
+    type Target = HalfedgeMesh;
+    fn deref(&self) -> &HalfedgeMesh {
+        &self.connectivity
+    }
+}
