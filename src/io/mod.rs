@@ -35,6 +35,12 @@ impl Format {
     }
 }
 
+impl Format {
+    pub fn from_path(_path: &str) -> Option<Format> {
+        None
+    }
+}
+
 pub fn sniff_format(_bytes: &[u8]) -> Option<Format> {
     None
 }

@@ -1,0 +1,47 @@
+//! Options every subcommand shares: the mesh file, its format and the feature options.
+
+use crate::args::Args;
+use ricciquad::features::{detect_features, parse_feature_edges, FeatureOptions, Features};
+use ricciquad::io::Format;
+use ricciquad::mesh::SurfaceMesh;
+use ricciquad::Error;
+
+/// Option names handled by [`load`].
+pub const INPUT_OPTIONS: &[&str] = &["format", "feature-angle", "features", "replace-features", "min-curve-edges"];
+/// Switches (options without a value) among [`INPUT_OPTIONS`].
+pub const INPUT_SWITCHES: &[&str] = &["replace-features"];
+
+/// The loaded mesh and its features.
+pub struct Input {
+    pub mesh: SurfaceMesh,
+    pub features: Features,
+}
+
+/// Reads the file named by the first positional argument and detects its features.
+pub fn load(args: &Args) -> Result<Input, Error> {
+    let path = args.positional(0, "MESH")?;
+    let bytes = std::fs::read(path).map_err(|e| Error::invalid_option("MESH", format!("cannot read {path}: {e}")))?;
+    let format = match args.text("format") {
+        Some(name) => Some(Format::from_name(name).ok_or_else(|| Error::invalid_option("--format", format!("unknown format {name:?}")))?),
+        None => Format::from_path(path),
+    };
+    let mesh = ricciquad::input::load_mesh(&bytes, format)?;
+    let features = detect_features(&mesh, &feature_options(args)?)?;
+    Ok(Input { mesh, features })
+}
+
+fn feature_options(args: &Args) -> Result<FeatureOptions, Error> {
+    let mut options = FeatureOptions::default();
+    if let Some(angle) = args.value::<f64>("feature-angle")? {
+        options = options.with_angle_degrees(angle);
+    }
+    if let Some(k) = args.value::<usize>("min-curve-edges")? {
+        options = options.with_min_curve_edges(k);
+    }
+    if let Some(file) = args.text("features") {
+        let text = std::fs::read_to_string(file)
+            .map_err(|e| Error::invalid_option("--features", format!("cannot read {file}: {e}")))?;
+        options = options.with_user_edges(parse_feature_edges(&text)?, args.flag("replace-features"));
+    }
+    Ok(options)
+}

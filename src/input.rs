@@ -1,0 +1,19 @@
+//! From file bytes to a validated [`SurfaceMesh`]: the entry point of every
+//! pipeline run (CLI, JavaScript, benchmarks).
+
+use crate::error::Error;
+use crate::io::{read_mesh, Format};
+use crate::mesh::SurfaceMesh;
+
+/// Parses `bytes` (in `format`, or sniffed from the content when `None`),
+/// drops vertices no face uses, and validates the result as a manifold,
+/// consistently oriented triangle mesh.
+///
+/// # Errors
+/// [`Error::Parse`] when the bytes are not a mesh file; [`Error::Mesh`] when
+/// the mesh is not a valid manifold surface (the message names the element).
+pub fn load_mesh(bytes: &[u8], format: Option<Format>) -> Result<SurfaceMesh, Error> {
+    let mut indexed = read_mesh(bytes, format)?;
+    indexed.remove_unreferenced_vertices();
+    Ok(SurfaceMesh::new(&indexed)?)
+}
