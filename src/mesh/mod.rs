@@ -23,6 +23,7 @@ mod geometry;
 mod halfedge;
 mod ids;
 mod indexed;
+pub mod shapes;
 mod topology;
 
 pub use error::MeshError;

@@ -1,0 +1,85 @@
+//! The `ricciquad` command line, run as a user would: JSON on stdout,
+//! one-line errors on stderr, exit codes by error class.
+#![cfg(not(target_arch = "wasm32"))]
+
+mod common;
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn ricciquad(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_ricciquad")).args(args).output().expect("the binary runs")
+}
+
+fn info_json(path: &Path) -> serde_json::Value {
+    let out = ricciquad(&["info", path.to_str().unwrap()]);
+    assert!(out.status.success(), "{}: {}", path.display(), String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).expect("one JSON object")
+}
+
+#[test]
+fn info_reports_documented_counts_for_every_shared_mesh() {
+    let Some(dir) = common::shared_meshes() else { return };
+    for &(name, v, f, genus, loops) in common::SHARED_MESHES {
+        let json = info_json(&dir.join(name));
+        assert_eq!(json["vertices"], v, "{name}");
+        assert_eq!(json["faces"], f, "{name}");
+        assert_eq!(json["genus"], genus, "{name}");
+        assert_eq!(json["boundary_loops"], loops, "{name}");
+        assert_eq!(json["components"], 1, "{name}");
+        for key in ["edges", "feature_edges", "feature_curves", "feature_corners", "bbox_diagonal"] {
+            assert!(json[key].is_number(), "{name}: {key}");
+        }
+        assert!(json["bbox_diagonal"].as_f64().unwrap() > 0.0);
+    }
+}
+
+/// Bad input exits with code 2 and one line on stderr, never a panic.
+fn assert_clean_failure(args: &[&str]) -> String {
+    let out = ricciquad(args);
+    let stderr = String::from_utf8_lossy(&out.stderr).to_string();
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+    assert_eq!(stderr.trim_end().lines().count(), 1, "{args:?}: {stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(out.stdout.is_empty());
+    stderr
+}
+
+#[test]
+fn bad_inputs_exit_2_with_a_one_line_message() {
+    let dir = tempdir("cli-bad");
+    let nonmanifold = dir.join("fan.obj");
+    std::fs::write(&nonmanifold, "v 0 0 0\nv 1 0 0\nv 0.5 1 0\nv 0.5 -1 0\nv 0.5 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n").unwrap();
+    let message = assert_clean_failure(&["info", nonmanifold.to_str().unwrap()]);
+    assert!(message.contains("non-manifold edge"), "{message}");
+
+    let truncated = dir.join("cut.stl");
+    let mut stl = vec![0u8; 80];
+    stl.extend_from_slice(&10u32.to_le_bytes());
+    stl.extend_from_slice(&[0u8; 50 * 3 + 17]);
+    std::fs::write(&truncated, stl).unwrap();
+    assert_clean_failure(&["info", truncated.to_str().unwrap()]);
+
+    let garbage = dir.join("noise.bin");
+    let mut state = 0x2545F4914F6CDD1Du64;
+    let bytes: Vec<u8> = (0..4096)
+        .map(|_| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state as u8
+        })
+        .collect();
+    std::fs::write(&garbage, bytes).unwrap();
+    assert_clean_failure(&["info", garbage.to_str().unwrap()]);
+
+    assert_clean_failure(&["info", dir.join("missing.obj").to_str().unwrap()]);
+    assert_clean_failure(&["info", nonmanifold.to_str().unwrap(), "--no-such-option", "1"]);
+    assert_clean_failure(&["frobnicate"]);
+}
+
+fn tempdir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("ricciquad-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}

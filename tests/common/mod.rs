@@ -1,0 +1,49 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+
+/// The shared test meshes folder (`../shared/meshes` next to the repository),
+/// or `None` (with a note on stderr) when it is not there.
+pub fn shared_meshes() -> Option<PathBuf> {
+    let dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/meshes"));
+    if dir.is_dir() {
+        Some(dir)
+    } else {
+        eprintln!("note: {} is missing; skipping the tests on shared meshes", dir.display());
+        None
+    }
+}
+
+/// Loads a shared mesh by file name, or `None` when the folder is missing.
+pub fn load_shared(name: &str) -> Option<ricciquad::mesh::SurfaceMesh> {
+    let path = shared_meshes()?.join(name);
+    let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    let format = ricciquad::io::Format::from_path(name);
+    Some(ricciquad::input::load_mesh(&bytes, format).unwrap_or_else(|e| panic!("{name}: {e}")))
+}
+
+/// A small file from `tests/data`.
+pub fn test_data(name: &str) -> Vec<u8> {
+    let path = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data")).join(name);
+    std::fs::read(&path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()))
+}
+
+/// Every shared mesh with the counts documented in its SOURCES.md:
+/// (file, V, F, genus, boundary loops).
+pub const SHARED_MESHES: &[(&str, usize, usize, i64, usize)] = &[
+    ("fandisk.off", 7229, 14454, 0, 0),
+    ("rockerarm.obj", 10044, 20088, 1, 0),
+    ("block.obj", 2132, 4272, 3, 0),
+    ("joint.off", 4381, 8766, 2, 0),
+    ("smooth_feature.off", 6177, 12350, 0, 0),
+    ("bunny.off", 3485, 6966, 0, 0),
+    ("spot.obj", 2930, 5856, 0, 0),
+    ("camelhead.off", 11381, 22704, 0, 1),
+    ("beetle.off", 19887, 38656, 0, 11),
+    ("fertility.off", 4494, 9000, 4, 0),
+    ("eight.off", 5544, 11092, 2, 0),
+    ("kitten.off", 2500, 5000, 1, 0),
+    ("sphere.obj", 382, 760, 0, 0),
+    ("torus.off", 1200, 2400, 1, 0),
+];
