@@ -80,6 +80,10 @@ pub(crate) struct Evaluation {
     pub(crate) gradient: VertexData<f64>,
     /// max_v |K̄_v − K_v(u)| (infinite when anything is not finite).
     pub(crate) residual: f64,
+    /// Faces whose lengths violate a triangle inequality (zero area). Interior
+    /// edges are Delaunay after flipping, which rules these out, but a face on
+    /// the boundary can still degenerate since boundary edges never flip.
+    pub(crate) degenerate_faces: usize,
 }
 
 impl IntrinsicTriangulation {
@@ -215,6 +219,7 @@ impl IntrinsicTriangulation {
             VertexData::from_vec(m.vertices().map(|v| if m.is_boundary_vertex(v) { PI } else { 2.0 * PI }).collect());
         let mut energy = 0.0;
         let mut magnitude = 0.0;
+        let mut degenerate_faces = 0;
         for v in m.vertices() {
             let term = (gradient[v] - targets[v]) * u[v];
             energy += term;
@@ -224,7 +229,10 @@ impl IntrinsicTriangulation {
         for f in m.faces() {
             let hs = m.face_halfedges(f);
             let l = self.face_lengths(u, hs);
-            let (alpha, _) = triangle_angles(l);
+            let (alpha, cot2) = triangle_angles(l);
+            if cot2 == [0.0; 3] {
+                degenerate_faces += 1;
+            }
             for k in 0..3 {
                 let term = 2.0 * ((alpha[k] - FRAC_PI_2) * l[k].ln() + lobachevsky(alpha[k]));
                 energy += term;
@@ -235,7 +243,7 @@ impl IntrinsicTriangulation {
         }
         let residual = gradient.as_slice().iter().fold(0.0_f64, |r, g| if g.is_finite() { r.max(g.abs()) } else { f64::INFINITY });
         let residual = if energy.is_finite() { residual } else { f64::INFINITY };
-        Evaluation { energy, magnitude, gradient, residual }
+        Evaluation { energy, magnitude, gradient, residual, degenerate_faces }
     }
 
     /// Triplets of the Hessian of E (paper Eq. 7): the cotangent Laplacian

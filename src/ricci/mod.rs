@@ -253,7 +253,10 @@ pub fn ricci_flow(mesh: &SurfaceMesh, targets: &CurvatureTargets, options: &Ricc
                 let rounding = 1e-14 * current.magnitude.max(eval.magnitude);
                 let sufficient = decrease <= ARMIJO * step * slope;
                 let flat_but_better = decrease <= rounding && eval.residual < current.residual;
-                if eval.residual.is_finite() && (sufficient || flat_but_better) {
+                // Stay among metrics whose triangles all exist (the Hessian
+                // is singular on degenerate ones): a damped Newton method.
+                let valid = eval.degenerate_faces <= current.degenerate_faces;
+                if valid && eval.residual.is_finite() && (sufficient || flat_but_better) {
                     break Some((trial, trial_u, eval, flips));
                 }
             }

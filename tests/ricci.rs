@@ -1,0 +1,214 @@
+//! Stage 3, dynamic discrete Ricci flow: convergence, exact cases (flat torus,
+//! cube and square already flat with their corner cones), invariances, and
+//! the shared meshes.
+
+mod common;
+
+use ricciquad::mesh::{shapes, IndexedMesh, SurfaceMesh, VertexData, VertexId};
+use ricciquad::ricci::{farthest_quarter_cones, ricci_flow, ConformalMetric, CurvatureTargets, Gauge, RicciOptions};
+use ricciquad::Error;
+use std::f64::consts::PI;
+
+fn build(input: &IndexedMesh) -> SurfaceMesh {
+    SurfaceMesh::new(input).unwrap()
+}
+
+fn quarter_cones(mesh: &SurfaceMesh) -> CurvatureTargets {
+    CurvatureTargets::from_quarter_indices(mesh, &farthest_quarter_cones(mesh, &mesh.edge_lengths()))
+}
+
+/// Runs the flow and checks the stage's guarantees on the result.
+fn converge(mesh: &SurfaceMesh, targets: &CurvatureTargets, options: &RicciOptions) -> ConformalMetric {
+    let metric = ricci_flow(mesh, targets, options).unwrap_or_else(|e| panic!("{e}"));
+    metric.validate(options.tolerance).unwrap();
+    assert!(metric.u.as_slice().iter().all(|u| u.is_finite()));
+    assert_eq!(metric.diagnostics.residuals.len(), metric.diagnostics.iterations + 1);
+    assert!(*metric.diagnostics.residuals.last().unwrap() < options.tolerance);
+    metric
+}
+
+fn spread(values: &VertexData<f64>) -> f64 {
+    let s = values.as_slice();
+    s.iter().copied().fold(f64::NEG_INFINITY, f64::max) - s.iter().copied().fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn torus_without_cones_becomes_flat() {
+    let mesh = build(&shapes::torus(30, 12, 2.0, 0.8));
+    let metric = converge(&mesh, &CurvatureTargets::flat(&mesh), &RicciOptions::DEFAULT);
+    assert!(metric.curvature().as_slice().iter().all(|k| k.abs() < 1e-9));
+    // The inner side of a torus of revolution is shrunk less than the outer one is: u must vary.
+    assert!(spread(&metric.u) > 0.1, "u spread {}", spread(&metric.u));
+    assert!(metric.diagnostics.iterations > 0);
+}
+
+#[test]
+fn cube_with_its_eight_corner_cones_keeps_its_metric() {
+    let input = shapes::cube(5);
+    let mesh = build(&input);
+    let corner = |p: &[f64; 3]| p.iter().all(|&c| c == 0.0 || c == 1.0);
+    let quarters = VertexData::from_vec(input.positions.iter().map(|p| i32::from(corner(p))).collect());
+    assert_eq!(quarters.as_slice().iter().sum::<i32>(), 8);
+    let targets = CurvatureTargets::from_quarter_indices(&mesh, &quarters);
+    let metric = converge(&mesh, &targets, &RicciOptions::DEFAULT);
+    assert!(spread(&metric.u) < 1e-9, "u is not constant: spread {}", spread(&metric.u));
+    assert!(metric.u.as_slice().iter().all(|u| u.abs() < 1e-9), "zero-mean gauge");
+}
+
+#[test]
+fn square_with_four_corners_is_already_flat_and_a_disk_maps_to_a_circle() {
+    let input = shapes::square_grid(8);
+    let mesh = build(&input);
+    let corner = |p: &[f64; 3]| (p[0] == 0.0 || p[0] == 1.0) && (p[1] == 0.0 || p[1] == 1.0);
+    let quarters = VertexData::from_vec(input.positions.iter().map(|p| i32::from(corner(p))).collect());
+    let metric = converge(&mesh, &CurvatureTargets::from_quarter_indices(&mesh, &quarters), &RicciOptions::DEFAULT);
+    assert!(spread(&metric.u) < 1e-9);
+
+    // "No cones": the boundary curvature 2π is spread by length, so the
+    // corners must open up (large u change) while the interior stays flat.
+    let targets = CurvatureTargets::no_cones(&mesh, &mesh.edge_lengths());
+    assert!(targets.gauss_bonnet_error(&mesh) < 1e-12);
+    let round = converge(&mesh, &targets, &RicciOptions::DEFAULT);
+    let k = round.curvature();
+    for v in mesh.vertices().filter(|&v| !mesh.is_boundary_vertex(v)) {
+        assert!(k[v].abs() < 1e-9);
+    }
+    assert!(spread(&round.u) > 0.5);
+}
+
+#[test]
+fn scaling_the_input_shifts_u_by_exactly_the_gauge_constant() {
+    let input = shapes::sphere(2);
+    let scaled = IndexedMesh { positions: input.positions.iter().map(|p| p.map(|c| 10.0 * c)).collect(), ..input.clone() };
+    let (mesh, big) = (build(&input), build(&scaled));
+    let targets = quarter_cones(&mesh);
+    assert_eq!(targets, quarter_cones(&big), "cone placement is scale-free");
+    for gauge in [Gauge::ZeroMean, Gauge::UnitArea] {
+        let options = RicciOptions::DEFAULT.with_gauge(gauge);
+        let (a, b) = (converge(&mesh, &targets, &options), converge(&big, &targets, &options));
+        // u_i ↦ u_i + c scales lengths by e^c: Σu = 0 keeps u and scales the
+        // result by 10; unit area keeps the result and shifts u by −log 10.
+        let (shift, scale) = if gauge == Gauge::ZeroMean { (0.0, 10.0) } else { (-(10.0_f64).ln(), 1.0) };
+        for v in mesh.vertices() {
+            assert!((b.u[v] - a.u[v] - shift).abs() < 1e-8, "{gauge:?} vertex {v}: {} vs {}", b.u[v], a.u[v]);
+        }
+        assert_eq!(a.triangulation.triangles(), b.triangulation.triangles(), "same flips");
+        for e in a.triangulation.edges() {
+            assert!((b.lengths[e] - scale * a.lengths[e]).abs() < 1e-8 * b.lengths[e]);
+        }
+    }
+}
+
+#[test]
+fn pinned_gauge_fixes_the_vertex() {
+    let mesh = build(&shapes::sphere(1));
+    let options = RicciOptions::DEFAULT.with_gauge(Gauge::Pin(VertexId(5)));
+    let metric = converge(&mesh, &quarter_cones(&mesh), &options);
+    assert_eq!(metric.u[VertexId(5)], 0.0);
+    let out_of_range = RicciOptions::DEFAULT.with_gauge(Gauge::Pin(VertexId(10_000)));
+    assert!(matches!(ricci_flow(&mesh, &quarter_cones(&mesh), &out_of_range), Err(Error::InvalidOption { .. })));
+}
+
+#[test]
+fn targets_violating_gauss_bonnet_are_rejected_before_solving() {
+    let mesh = build(&shapes::torus(12, 6, 2.0, 0.8));
+    let targets = CurvatureTargets::flat(&mesh).with_overrides(&[(VertexId(3), 1e-9)]).unwrap();
+    assert!((targets.gauss_bonnet_error(&mesh) - 1e-9).abs() < 1e-15);
+    match ricci_flow(&mesh, &targets, &RicciOptions::DEFAULT) {
+        Err(Error::InvalidOption { name, message }) => {
+            assert_eq!(name, "targets");
+            assert!(message.contains("Gauss"), "{message}");
+        }
+        other => panic!("expected a Gauss–Bonnet error, got {other:?}"),
+    }
+    // A cone angle of zero (K̄ = 2π) has no solution either.
+    let sphere = build(&shapes::sphere(1));
+    let mut quarters = VertexData::filled(sphere.vertex_count(), 0);
+    quarters.as_mut_slice()[0] = 4;
+    quarters.as_mut_slice()[1] = 4;
+    let degenerate = CurvatureTargets::from_quarter_indices(&sphere, &quarters);
+    assert!(degenerate.gauss_bonnet_error(&sphere) < 1e-12);
+    assert!(matches!(ricci_flow(&sphere, &degenerate, &RicciOptions::DEFAULT), Err(Error::InvalidOption { .. })));
+}
+
+#[test]
+fn cones_from_the_stand_in_placement_satisfy_gauss_bonnet_exactly() {
+    for input in [shapes::sphere(2), shapes::torus(12, 6, 2.0, 0.8), shapes::square_grid(6), shapes::cube(3)] {
+        let mesh = build(&input);
+        let quarters = farthest_quarter_cones(&mesh, &mesh.edge_lengths());
+        let chi = ricciquad::mesh::topology(&mesh).euler_characteristic;
+        assert_eq!(quarters.as_slice().iter().map(|&q| q as i64).sum::<i64>(), 4 * chi);
+        assert!(CurvatureTargets::from_quarter_indices(&mesh, &quarters).gauss_bonnet_error(&mesh) < 1e-12);
+        assert!(CurvatureTargets::no_cones(&mesh, &mesh.edge_lengths()).gauss_bonnet_error(&mesh) < 1e-12);
+    }
+}
+
+#[test]
+fn fewer_cones_mean_more_area_distortion() {
+    // Paper Fig. 1: 8 cones of π/2 spread like a cube's corners distort area
+    // far less than the 3 cones of 4π/3 of the no-cones run.
+    let mesh = build(&shapes::sphere(3));
+    let cones = converge(&mesh, &quarter_cones(&mesh), &RicciOptions::DEFAULT);
+    let few = converge(&mesh, &CurvatureTargets::no_cones(&mesh, &mesh.edge_lengths()), &RicciOptions::DEFAULT);
+    assert!(
+        few.diagnostics.area_scale_ratio > 2.0 * cones.diagnostics.area_scale_ratio,
+        "{} vs {}",
+        few.diagnostics.area_scale_ratio,
+        cones.diagnostics.area_scale_ratio
+    );
+}
+
+#[test]
+fn newton_converges_quadratically_on_a_smooth_problem() {
+    let mesh = build(&shapes::sphere(3));
+    let metric = converge(&mesh, &quarter_cones(&mesh), &RicciOptions::DEFAULT);
+    let r = &metric.diagnostics.residuals;
+    assert!(metric.diagnostics.iterations <= 15, "{r:?}");
+    assert!(r.windows(2).all(|w| w[1] < w[0]), "residual must decrease: {r:?}");
+    assert_eq!(metric.diagnostics.times_ms.len(), r.len());
+}
+
+/// Every shared mesh, with stand-in cones shaped like a cross field's
+/// (Σ q = 4χ, each ±1, farthest apart).
+#[test]
+fn converges_on_every_shared_mesh() {
+    let Some(_) = common::shared_meshes() else { return };
+    for &(name, ..) in common::SHARED_MESHES {
+        let mesh = common::load_shared(name).unwrap();
+        let targets = quarter_cones(&mesh);
+        assert!(targets.gauss_bonnet_error(&mesh) < 1e-12, "{name}");
+        let metric = converge(&mesh, &targets, &RicciOptions::DEFAULT);
+        let d = &metric.diagnostics;
+        eprintln!(
+            "{name}: {} iterations, residual {:.1e}, {} flips, u in [{:.2}, {:.2}], {:.0} ms",
+            d.iterations,
+            d.residuals.last().unwrap(),
+            d.flips,
+            d.u_min,
+            d.u_max,
+            d.ms
+        );
+    }
+}
+
+#[test]
+fn block_needs_the_flips() {
+    let Some(mesh) = common::load_shared("block.obj") else { return };
+    let targets = quarter_cones(&mesh);
+    let metric = converge(&mesh, &targets, &RicciOptions::DEFAULT);
+    assert!(metric.diagnostics.flips > 0);
+    let fixed = RicciOptions::DEFAULT.with_flips(false).with_max_iterations(60);
+    match ricci_flow(&mesh, &targets, &fixed) {
+        Err(Error::NotConverged { .. }) | Err(Error::Linear(_)) => {}
+        Err(other) => panic!("unexpected error {other}"),
+        Ok(m) => panic!("converged without flips in {} iterations", m.diagnostics.iterations),
+    }
+}
+
+#[test]
+fn curvature_targets_count_cone_angles_like_the_paper() {
+    // K̄ = q·π/2: valence 3 ↔ +π/2, valence 5 ↔ −π/2.
+    let mesh = build(&shapes::tetrahedron());
+    let targets = CurvatureTargets::from_quarter_indices(&mesh, &VertexData::from_vec(vec![1, -1, 2, 6]));
+    assert_eq!(targets.target.as_slice(), &[PI / 2.0, -PI / 2.0, PI, 3.0 * PI]);
+}
