@@ -288,7 +288,9 @@ fn same_geometry(a: &IndexedMesh, b: &IndexedMesh) -> bool {
 #[test]
 fn stl_binary_and_ascii_weld_to_the_cube() {
     let c = cube();
-    for bytes in [binary_stl(&c, b"binary cube"), binary_stl(&c, b"solid cube (but binary)"), ascii_stl(&c).into_bytes()] {
+    for bytes in
+        [binary_stl(&c, b"binary cube"), binary_stl(&c, b"solid cube (but binary)"), ascii_stl(&c).into_bytes()]
+    {
         assert_eq!(sniff_format(&bytes), Some(Format::Stl));
         let m = read_mesh(&bytes, None).unwrap();
         assert_eq!((m.positions.len(), m.triangles.len()), (8, 12));
@@ -414,7 +416,13 @@ fn ply_errors() {
         .map(|(i, l)| if i + 1 == first_face { l.replacen(" 0 ", " 8 ", 1) } else { l.to_string() })
         .collect();
     assert_line(read_mesh(lines.join("\n").as_bytes(), None), first_face);
-    assert_line(read_mesh(b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty flot z\n", None), 6);
+    assert_line(
+        read_mesh(
+            b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty flot z\n",
+            None,
+        ),
+        6,
+    );
 }
 
 // ---------------------------------------------------------------- writer
@@ -431,8 +439,10 @@ fn write_obj_round_trips_triangles_and_quads() {
     assert_eq!(read_mesh(text.as_bytes(), None).unwrap(), c);
     let odd = [[0.1 + 0.2, -1e-300, 6.02214076e23], [f64::MIN_POSITIVE, -0.0, 1.0 / 7.0], [1e16, 123.456, -9.99e-6]];
     let back = read_mesh(write_obj(&odd, &[[0u32, 1, 2]]).as_bytes(), Some(Format::Obj)).unwrap();
-    assert_eq!(back.positions.iter().flatten().map(|x| x.to_bits()).collect::<Vec<_>>(),
-               odd.iter().flatten().map(|x| x.to_bits()).collect::<Vec<_>>());
+    assert_eq!(
+        back.positions.iter().flatten().map(|x| x.to_bits()).collect::<Vec<_>>(),
+        odd.iter().flatten().map(|x| x.to_bits()).collect::<Vec<_>>()
+    );
 }
 
 // ---------------------------------------------------------------- robustness

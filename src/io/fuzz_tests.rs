@@ -22,9 +22,32 @@ impl XorShift {
 
 /// Tokens that stress number parsing, index checks and counts.
 const NASTY: &[&[u8]] = &[
-    b"-1", b"0", b"4294967295", b"4294967296", b"18446744073709551616", b"99999999999999999999999", b"nan", b"-inf",
-    b"1e999", b"/", b"//", b"\\\n", b"#", b"\r\n", b"\n", b" ", b"\xff", b"\xc3", b"\0", b"endsolid", b"facet",
-    b"element", b"list", b"end_header\n", b"3", b"255",
+    b"-1",
+    b"0",
+    b"4294967295",
+    b"4294967296",
+    b"18446744073709551616",
+    b"99999999999999999999999",
+    b"nan",
+    b"-inf",
+    b"1e999",
+    b"/",
+    b"//",
+    b"\\\n",
+    b"#",
+    b"\r\n",
+    b"\n",
+    b" ",
+    b"\xff",
+    b"\xc3",
+    b"\0",
+    b"endsolid",
+    b"facet",
+    b"element",
+    b"list",
+    b"end_header\n",
+    b"3",
+    b"255",
 ];
 
 pub(crate) fn seeds() -> Vec<Vec<u8>> {

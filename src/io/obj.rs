@@ -11,9 +11,43 @@ const F: Format = Format::Obj;
 
 /// Statements that are valid OBJ but carry nothing a triangle mesh needs.
 const IGNORED: &[&str] = &[
-    "vt", "vn", "vp", "l", "p", "o", "g", "s", "mg", "usemtl", "mtllib", "maplib", "usemap", "lod", "shadow_obj",
-    "trace_obj", "bevel", "c_interp", "d_interp", "ctech", "stech", "cstype", "deg", "bmat", "step", "curv", "curv2",
-    "surf", "parm", "trim", "hole", "scrp", "sp", "end", "con", "call", "csh",
+    "vt",
+    "vn",
+    "vp",
+    "l",
+    "p",
+    "o",
+    "g",
+    "s",
+    "mg",
+    "usemtl",
+    "mtllib",
+    "maplib",
+    "usemap",
+    "lod",
+    "shadow_obj",
+    "trace_obj",
+    "bevel",
+    "c_interp",
+    "d_interp",
+    "ctech",
+    "stech",
+    "cstype",
+    "deg",
+    "bmat",
+    "step",
+    "curv",
+    "curv2",
+    "surf",
+    "parm",
+    "trim",
+    "hole",
+    "scrp",
+    "sp",
+    "end",
+    "con",
+    "call",
+    "csh",
 ];
 
 /// Whether `tok` starts an OBJ statement common enough to identify the format.
@@ -72,7 +106,11 @@ pub fn read_obj(bytes: &[u8]) -> Result<IndexedMesh, ParseError> {
                     corners.push(index);
                 }
                 if corners.len() < 3 {
-                    return Err(ParseError::at_line(F, line_no, format!("face has {} corners, expected at least 3", corners.len())));
+                    return Err(ParseError::at_line(
+                        F,
+                        line_no,
+                        format!("face has {} corners, expected at least 3", corners.len()),
+                    ));
                 }
                 fan_triangulate(&corners, &mut triangles);
             }
@@ -105,9 +143,8 @@ pub(crate) fn fan_triangulate(corners: &[u32], out: &mut Vec<[u32; 3]>) {
 /// read so far (negative indices are relative to it).
 fn resolve_index(tok: &str, count: usize, line: usize) -> Result<u32, ParseError> {
     let field = tok.split('/').next().unwrap_or(tok);
-    let value: i64 = field
-        .parse()
-        .map_err(|_| ParseError::at_line(F, line, format!("bad vertex index {:?}", clip(tok))))?;
+    let value: i64 =
+        field.parse().map_err(|_| ParseError::at_line(F, line, format!("bad vertex index {:?}", clip(tok))))?;
     let index = match value {
         0 => return Err(ParseError::at_line(F, line, "vertex index 0 (OBJ indices start at 1)")),
         v if v > 0 => v - 1,
@@ -192,8 +229,10 @@ mod tests {
 
     #[test]
     fn corner_forms_and_negative_indices() {
-        let m = read("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1 1.0\nvt 0 0\nvn 0 0 1\n\
-                      f 1 2 3\nf 1/1 2/1 4/1\nf 1//1 3//1 4//1\nf -3/1/1 -2/1/1 -1/1/1\n")
+        let m = read(
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1 1.0\nvt 0 0\nvn 0 0 1\n\
+                      f 1 2 3\nf 1/1 2/1 4/1\nf 1//1 3//1 4//1\nf -3/1/1 -2/1/1 -1/1/1\n",
+        )
         .unwrap();
         assert_eq!(m.positions.len(), 4);
         assert_eq!(m.triangles, vec![[0, 1, 2], [0, 1, 3], [0, 2, 3], [1, 2, 3]]);

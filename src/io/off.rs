@@ -83,13 +83,17 @@ pub fn read_off(bytes: &[u8]) -> Result<IndexedMesh, ParseError> {
             }
         }
         None if first.bytes().all(|b| b.is_ascii_digit()) => pending_count = Some(first),
-        None => return Err(ParseError::at_line(F, first_line, format!("expected the OFF header, found {:?}", clip(first)))),
+        None => {
+            return Err(ParseError::at_line(F, first_line, format!("expected the OFF header, found {:?}", clip(first))))
+        }
     }
     let header_line = first_line;
 
     // Counts: V F [E]; the edge count and anything else on the line is unused.
     let (nv, nv_line) = match pending_count {
-        Some(tok) => (tok.parse::<u64>().map_err(|_| ParseError::at_line(F, first_line, "bad vertex count"))?, first_line),
+        Some(tok) => {
+            (tok.parse::<u64>().map_err(|_| ParseError::at_line(F, first_line, "bad vertex count"))?, first_line)
+        }
         None => {
             let (tok, line) = toks.expect(F, "the vertex count")?;
             if line == header_line && tok.eq_ignore_ascii_case("BINARY") {
@@ -133,7 +137,11 @@ pub fn read_off(bytes: &[u8]) -> Result<IndexedMesh, ParseError> {
         for _ in 0..n {
             let (i, line) = toks.expect_u64(F, "a vertex index")?;
             if i >= nv {
-                return Err(ParseError::at_line(F, line, format!("vertex index {i} out of range (the file has {nv} vertices)")));
+                return Err(ParseError::at_line(
+                    F,
+                    line,
+                    format!("vertex index {i} out of range (the file has {nv} vertices)"),
+                ));
             }
             // i < nv ≤ u32::MAX, checked above.
             corners.push(i as u32);

@@ -156,12 +156,17 @@ fn parse_header(bytes: &[u8]) -> Result<Header, ParseError> {
                     Some("ascii") => Encoding::Ascii,
                     Some("binary_little_endian") => Encoding::Little,
                     Some("binary_big_endian") => Encoding::Big,
-                    other => return Err(header_error(line_no, format!("unknown format {:?}", clip(other.unwrap_or(""))))),
+                    other => {
+                        return Err(header_error(line_no, format!("unknown format {:?}", clip(other.unwrap_or("")))))
+                    }
                 };
                 match words.next() {
                     Some("1.0" | "1") => {}
                     other => {
-                        return Err(header_error(line_no, format!("unsupported version {:?} (expected 1.0)", clip(other.unwrap_or("")))))
+                        return Err(header_error(
+                            line_no,
+                            format!("unsupported version {:?} (expected 1.0)", clip(other.unwrap_or(""))),
+                        ))
                     }
                 }
                 encoding = Some(enc);
@@ -180,8 +185,9 @@ fn parse_header(bytes: &[u8]) -> Result<Header, ParseError> {
                     return Err(header_error(line_no, "property before any element"));
                 };
                 let scalar = |name: Option<&str>| {
-                    name.and_then(Scalar::from_name)
-                        .ok_or_else(|| header_error(line_no, format!("unknown property type {:?}", clip(name.unwrap_or("")))))
+                    name.and_then(Scalar::from_name).ok_or_else(|| {
+                        header_error(line_no, format!("unknown property type {:?}", clip(name.unwrap_or(""))))
+                    })
                 };
                 let first = words.next();
                 let kind = if first == Some("list") {
@@ -270,9 +276,7 @@ impl<'a> Body<'a> {
             return Err(ParseError::at_offset(F, 0, "internal: binary read on ascii body"));
         };
         let at = *pos;
-        let b = data
-            .get(at..at + ty.size())
-            .ok_or_else(|| ParseError::at_offset(F, at, "unexpected end of file"))?;
+        let b = data.get(at..at + ty.size()).ok_or_else(|| ParseError::at_offset(F, at, "unexpected end of file"))?;
         *pos += ty.size();
         let big = *big;
         let mut a8 = [0u8; 8];
@@ -281,7 +285,11 @@ impl<'a> Body<'a> {
             ($t:ty, $n:expr) => {{
                 let mut a = [0u8; $n];
                 a.copy_from_slice(&a8[..$n]);
-                if big { <$t>::from_be_bytes(a) } else { <$t>::from_le_bytes(a) }
+                if big {
+                    <$t>::from_be_bytes(a)
+                } else {
+                    <$t>::from_le_bytes(a)
+                }
             }};
         }
         let raw = match ty {
@@ -369,7 +377,9 @@ pub fn read_ply(bytes: &[u8]) -> Result<IndexedMesh, ParseError> {
             })?;
             Body::Ascii(Tokens::starting_at(text, header.body, header.body_line))
         }
-        Encoding::Little | Encoding::Big => Body::Binary { data: bytes, pos: header.body, big: header.encoding == Encoding::Big },
+        Encoding::Little | Encoding::Big => {
+            Body::Binary { data: bytes, pos: header.body, big: header.encoding == Encoding::Big }
+        }
     };
 
     let vertex_count = header.elements.iter().filter(|e| e.name == "vertex").map(|e| e.count).sum::<u64>();
@@ -416,7 +426,12 @@ fn read_vertices(element: &Element, body: &mut Body<'_>, out: &mut Vec<[f64; 3]>
     Ok(())
 }
 
-fn read_faces(element: &Element, body: &mut Body<'_>, vertex_count: u64, out: &mut Vec<[u32; 3]>) -> Result<(), ParseError> {
+fn read_faces(
+    element: &Element,
+    body: &mut Body<'_>,
+    vertex_count: u64,
+    out: &mut Vec<[u32; 3]>,
+) -> Result<(), ParseError> {
     let list = element.find("vertex_indices").or_else(|| element.find("vertex_index"));
     let Some(list) = list else {
         return Err(header_error(element.line, "face element has no vertex_indices list"));
@@ -439,7 +454,9 @@ fn read_faces(element: &Element, body: &mut Body<'_>, vertex_count: u64, out: &m
                     for _ in 0..n {
                         let (v, at) = body.int(item)?;
                         if v < 0 || v as u64 >= vertex_count {
-                            return Err(at.error(format!("vertex index {v} out of range (the file has {vertex_count} vertices)")));
+                            return Err(at.error(format!(
+                                "vertex index {v} out of range (the file has {vertex_count} vertices)"
+                            )));
                         }
                         // 0 ≤ v < vertex_count ≤ u32::MAX, checked above.
                         corners.push(v as u32);
@@ -473,9 +490,10 @@ fn skip_element(element: &Element, body: &mut Body<'_>) -> Result<(), ParseError
         return Ok(()); // zero bytes per instance, whatever the count
     }
     if let (Body::Binary { .. }, Some(size)) = (&*body, element.fixed_size()) {
-        return body
-            .skip_bytes(size, element.count)
-            .map_err(|e| ParseError { message: format!("unexpected end of file in element {:?}", clip(&element.name)), ..e });
+        return body.skip_bytes(size, element.count).map_err(|e| ParseError {
+            message: format!("unexpected end of file in element {:?}", clip(&element.name)),
+            ..e
+        });
     }
     for _ in 0..element.count {
         for prop in &element.props {
@@ -504,7 +522,8 @@ pub(crate) mod tests {
              end_header\n"
         )
         .into_bytes();
-        let verts: [[f64; 3]; 5] = [[0.0, 0.0, 0.0], [1.5, 0.0, 0.0], [1.5, 2.0, 0.0], [0.0, 2.0, -3.0], [0.25, 0.5, 7.0]];
+        let verts: [[f64; 3]; 5] =
+            [[0.0, 0.0, 0.0], [1.5, 0.0, 0.0], [1.5, 2.0, 0.0], [0.0, 2.0, -3.0], [0.25, 0.5, 7.0]];
         let faces: [&[u32]; 2] = [&[0, 1, 2, 3], &[0, 1, 4]];
         let big = encoding == "binary_big_endian";
         macro_rules! put {
@@ -625,7 +644,10 @@ pub(crate) mod tests {
     fn huge_counts_fail_gracefully() {
         let e = read_ply(b"ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\nproperty float x\nproperty float y\nproperty float z\nend_header\n\0\0\0\0").unwrap_err();
         assert!(e.byte_offset.is_some());
-        let e = read_ply(b"ply\nformat binary_little_endian 1.0\nelement junk 18446744073709551615\nproperty double a\nend_header\n").unwrap_err();
+        let e = read_ply(
+            b"ply\nformat binary_little_endian 1.0\nelement junk 18446744073709551615\nproperty double a\nend_header\n",
+        )
+        .unwrap_err();
         assert!(e.byte_offset.is_some());
         // An element with no properties takes no bytes, whatever its count.
         let m = read_ply(b"ply\nformat ascii 1.0\nelement nothing 18446744073709551615\nend_header\n").unwrap();

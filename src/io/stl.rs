@@ -83,14 +83,18 @@ pub fn read_stl(bytes: &[u8]) -> Result<IndexedMesh, ParseError> {
 /// Binary STL: 80-byte header, u32 facet count, then per facet a normal and
 /// three corners as little-endian f32 and a u16 attribute.
 fn read_binary(bytes: &[u8]) -> Result<IndexedMesh, ParseError> {
-    let count = binary_count(bytes).ok_or_else(|| ParseError::at_offset(F, bytes.len(), "file ends inside the 84-byte header"))?;
+    let count = binary_count(bytes)
+        .ok_or_else(|| ParseError::at_offset(F, bytes.len(), "file ends inside the 84-byte header"))?;
     let data = bytes.get(HEADER + 4..).unwrap_or(&[]);
     let complete = data.len() / FACET;
     if (complete as u64) < u64::from(count) {
         return Err(ParseError::at_offset(
             F,
             HEADER + 4 + complete * FACET,
-            format!("truncated: the header counts {count} facets but the file ends at byte {} after {complete}", bytes.len()),
+            format!(
+                "truncated: the header counts {count} facets but the file ends at byte {} after {complete}",
+                bytes.len()
+            ),
         ));
     }
     let count = count as usize; // ≤ complete, so it fits
@@ -106,7 +110,9 @@ fn read_binary(bytes: &[u8]) -> Result<IndexedMesh, ParseError> {
                 let b = &facet[at..at + 4];
                 *x = f64::from(f32::from_le_bytes([b[0], b[1], b[2], b[3]]));
             }
-            *slot = welder.index(p).ok_or_else(|| ParseError::at_offset(F, HEADER + 4 + k * FACET, "more than 2³² vertices"))?;
+            *slot = welder
+                .index(p)
+                .ok_or_else(|| ParseError::at_offset(F, HEADER + 4 + k * FACET, "more than 2³² vertices"))?;
         }
         triangles.push(tri);
     }
@@ -176,7 +182,11 @@ fn read_ascii(bytes: &[u8]) -> Result<IndexedMesh, ParseError> {
             corners.push(i);
         }
         if corners.len() < 3 {
-            return Err(ParseError::at_line(F, loop_line, format!("loop has {} vertices, expected at least 3", corners.len())));
+            return Err(ParseError::at_line(
+                F,
+                loop_line,
+                format!("loop has {} vertices, expected at least 3", corners.len()),
+            ));
         }
         keyword(&mut toks, "endfacet")?;
         fan_triangulate(&corners, &mut triangles);
@@ -309,13 +319,19 @@ pub(crate) mod tests {
 
     #[test]
     fn ascii_errors_have_lines() {
-        let e = read_stl(b"solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\nendfacet\nendsolid\n").unwrap_err();
+        let e = read_stl(
+            b"solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\nendfacet\nendsolid\n",
+        )
+        .unwrap_err();
         assert_eq!(e.line, Some(3));
         let e = read_stl(b"solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 q 0\n").unwrap_err();
         assert_eq!(e.line, Some(5));
         let e = read_stl(b"solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n").unwrap_err();
         assert_eq!(e.line, Some(4));
-        let e = read_stl(b"solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n").unwrap_err();
+        let e = read_stl(
+            b"solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n",
+        )
+        .unwrap_err();
         assert!(e.message.contains("endsolid"));
         let e = read_stl(b"solid a\nbanana\n").unwrap_err();
         assert_eq!(e.line, Some(2));

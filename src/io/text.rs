@@ -133,21 +133,27 @@ impl<'a> Tokens<'a> {
     /// The next token, or an error naming `what` was expected at the line
     /// where the input ended.
     pub(crate) fn expect(&mut self, format: Format, what: &str) -> Result<(&'a str, usize), ParseError> {
-        self.next_token().ok_or_else(|| ParseError::at_line(format, self.line, format!("unexpected end of file, expected {what}")))
+        self.next_token()
+            .ok_or_else(|| ParseError::at_line(format, self.line, format!("unexpected end of file, expected {what}")))
     }
 
     /// The next token parsed as a number (NaN and infinities included).
     pub(crate) fn expect_f64(&mut self, format: Format, what: &str) -> Result<f64, ParseError> {
         let (tok, line) = self.expect(format, what)?;
-        parse_f64(tok).ok_or_else(|| ParseError::at_line(format, line, format!("expected {what}, found {:?}", clip(tok))))
+        parse_f64(tok)
+            .ok_or_else(|| ParseError::at_line(format, line, format!("expected {what}, found {:?}", clip(tok))))
     }
 
     /// The next token parsed as an unsigned integer.
     pub(crate) fn expect_u64(&mut self, format: Format, what: &str) -> Result<(u64, usize), ParseError> {
         let (tok, line) = self.expect(format, what)?;
-        tok.parse::<u64>()
-            .map(|v| (v, line))
-            .map_err(|_| ParseError::at_line(format, line, format!("expected {what} (a non-negative integer), found {:?}", clip(tok))))
+        tok.parse::<u64>().map(|v| (v, line)).map_err(|_| {
+            ParseError::at_line(
+                format,
+                line,
+                format!("expected {what} (a non-negative integer), found {:?}", clip(tok)),
+            )
+        })
     }
 
     /// Bytes left after the tokenizer's position.

@@ -52,7 +52,8 @@ pub fn write_obj_with_header(header: &str, positions: &[[f64; 3]], faces: &[impl
 fn push_f64(out: &mut String, x: f64) {
     let a = x.abs();
     // Writing to a String cannot fail.
-    let _ = if !x.is_finite() || a == 0.0 || (1e-5..1e16).contains(&a) { write!(out, "{x}") } else { write!(out, "{x:e}") };
+    let _ =
+        if !x.is_finite() || a == 0.0 || (1e-5..1e16).contains(&a) { write!(out, "{x}") } else { write!(out, "{x:e}") };
 }
 
 #[cfg(test)]
@@ -75,7 +76,20 @@ mod tests {
     fn floats_round_trip_bit_for_bit() {
         let mut state = 0x2545_F491_4F6C_DD1Du64;
         let mut pos = Vec::new();
-        let specials = [0.0, -0.0, 1e-300, -4.9e-324, 1e300, f64::MAX, f64::MIN_POSITIVE, 0.1, 1.0 / 3.0, 123456789.125, 1e-5, 1e16];
+        let specials = [
+            0.0,
+            -0.0,
+            1e-300,
+            -4.9e-324,
+            1e300,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            0.1,
+            1.0 / 3.0,
+            123456789.125,
+            1e-5,
+            1e16,
+        ];
         for (k, &s) in specials.iter().enumerate() {
             pos.push([s, -s, k as f64]);
         }
