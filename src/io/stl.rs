@@ -67,6 +67,9 @@ pub(crate) fn looks_binary(bytes: &[u8]) -> bool {
 /// unexpected keyword, an unparsable number, a loop of fewer than 3 vertices
 /// or a missing `endsolid`, with its line. Either: more than 2³² vertices.
 pub fn read_stl(bytes: &[u8]) -> Result<IndexedMesh, ParseError> {
+    if let Some(text) = bytes.strip_prefix(b"\xEF\xBB\xBF").filter(|t| looks_ascii(t)) {
+        return read_ascii(text); // a UTF-8 byte order mark before "solid"
+    }
     if is_exact_binary(bytes) || (!looks_ascii(bytes) && bytes.len() >= HEADER + 4) {
         read_binary(bytes)
     } else if looks_ascii(bytes) {
@@ -314,6 +317,8 @@ pub(crate) mod tests {
                  solid second\nendsolid\n";
         let m = read_stl(s.as_bytes()).unwrap();
         assert_eq!(m.positions.len(), 5);
+        let with_bom = [&b"\xEF\xBB\xBF"[..], s.as_bytes()].concat();
+        assert_eq!(read_stl(&with_bom).unwrap(), m);
         assert_eq!(m.triangles, vec![[0, 1, 2], [0, 2, 3], [0, 3, 4]]);
     }
 
