@@ -1,89 +1,45 @@
-//! The Newton system H δu = −g with H the (gauge-reduced) cotangent Laplacian.
-//!
-//! TEMPORARY: a Jacobi-preconditioned conjugate gradient stands in until the
-//! crate's sparse LDLᵀ lands; it will be replaced by `sparse::Ldlt` with the
-//! symbolic analysis reused while no flip changed the pattern.
+//! The Newton system H δu = −g with H the gauge-reduced cotangent Laplacian,
+//! solved by the crate's sparse LDLᵀ. The symbolic analysis (AMD ordering,
+//! elimination tree, structure of L) depends only on the triangulation's
+//! connectivity, so it is kept while no flip changes the pattern and only the
+//! numeric factorization is redone.
 
 use crate::error::Error;
-use crate::sparse::CsMat;
+use crate::sparse::{CsMat, Ldlt, PivotCheck};
 
-/// Solves the SPD systems of one Newton run.
-#[derive(Debug, Default)]
-pub(crate) struct NewtonSolver {}
+/// Solves the SPD systems of one Newton run, reusing the symbolic analysis.
+#[derive(Default)]
+pub(crate) struct NewtonSolver {
+    factorization: Option<Ldlt>,
+    /// How many symbolic analyses were made (1 when the pattern never changed).
+    pub(crate) analyses: usize,
+}
 
 impl NewtonSolver {
     pub(crate) fn new() -> Self {
-        NewtonSolver {}
+        NewtonSolver::default()
     }
 
     /// Solves `matrix · x = rhs`. `pattern_changed` says whether flips changed
-    /// the sparsity pattern since the previous call (then the symbolic
-    /// factorization must be redone).
+    /// the connectivity since the previous call; when it did not, only the
+    /// numeric factorization is redone.
     ///
     /// # Errors
-    /// [`Error::NotConverged`] when the solve fails.
-    pub(crate) fn solve(&mut self, matrix: &CsMat<f64>, rhs: &[f64], _pattern_changed: bool) -> Result<Vec<f64>, Error> {
-        conjugate_gradient(matrix, rhs)
-    }
-}
-
-/// TEMPORARY Jacobi-preconditioned CG to relative residual 1e-13.
-fn conjugate_gradient(matrix: &CsMat<f64>, rhs: &[f64]) -> Result<Vec<f64>, Error> {
-    let n = rhs.len();
-    let multiply = |x: &[f64], y: &mut [f64]| {
-        y.iter_mut().for_each(|v| *v = 0.0);
-        for (j, column) in matrix.outer_iterator().enumerate() {
-            for (i, &a) in column.iter() {
-                y[i] += a * x[j];
+    /// [`Error::Linear`] when the matrix is not numerically positive definite
+    /// (degenerate metric) or not finite.
+    pub(crate) fn solve(&mut self, matrix: &CsMat<f64>, rhs: &[f64], pattern_changed: bool) -> Result<Vec<f64>, Error> {
+        let reused = match self.factorization.as_mut() {
+            Some(ldlt) if !pattern_changed && ldlt.symbolic().matches_pattern(matrix) => {
+                ldlt.refactor(matrix)?;
+                true
             }
+            _ => false,
+        };
+        if !reused {
+            self.factorization = Some(Ldlt::factor(matrix, PivotCheck::PositiveDefinite)?);
+            self.analyses += 1;
         }
-    };
-    let mut diagonal = vec![1.0; n];
-    for (j, column) in matrix.outer_iterator().enumerate() {
-        for (i, &a) in column.iter() {
-            if i == j && a > 0.0 {
-                diagonal[i] = a;
-            }
-        }
+        let ldlt = self.factorization.as_ref().expect("factored above");
+        Ok(ldlt.try_solve(rhs)?)
     }
-    let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
-    let b_norm = norm(rhs);
-    let mut x = vec![0.0; n];
-    if b_norm == 0.0 {
-        return Ok(x);
-    }
-    let mut r = rhs.to_vec();
-    let mut z: Vec<f64> = r.iter().zip(&diagonal).map(|(r, d)| r / d).collect();
-    let mut p = z.clone();
-    let mut q = vec![0.0; n];
-    let mut rz: f64 = r.iter().zip(&z).map(|(a, b)| a * b).sum();
-    for _ in 0..20 * n + 100 {
-        multiply(&p, &mut q);
-        let pq: f64 = p.iter().zip(&q).map(|(a, b)| a * b).sum();
-        if !(pq > 0.0) {
-            break;
-        }
-        let alpha = rz / pq;
-        for i in 0..n {
-            x[i] += alpha * p[i];
-            r[i] -= alpha * q[i];
-        }
-        if norm(&r) <= 1e-13 * b_norm {
-            return Ok(x);
-        }
-        for i in 0..n {
-            z[i] = r[i] / diagonal[i];
-        }
-        let rz_next: f64 = r.iter().zip(&z).map(|(a, b)| a * b).sum();
-        let beta = rz_next / rz;
-        rz = rz_next;
-        for i in 0..n {
-            p[i] = z[i] + beta * p[i];
-        }
-    }
-    let residual = norm(&r) / b_norm;
-    if residual < 1e-8 {
-        return Ok(x);
-    }
-    Err(Error::NotConverged { stage: "ricci flow (linear solve)", iterations: 0, residual })
 }

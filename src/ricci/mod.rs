@@ -82,6 +82,9 @@ pub struct RicciDiagnostics {
     pub flow_flips: usize,
     /// `initial_flips + flow_flips`.
     pub flips: usize,
+    /// Symbolic analyses of the Newton matrix (a new one only after flips
+    /// changed the connectivity; otherwise the analysis is reused).
+    pub symbolic_analyses: usize,
     /// Backtracking halvings over all iterations.
     pub line_search_halvings: usize,
     /// min_v u_v (after the gauge).
@@ -183,7 +186,9 @@ fn reduced_index(pinned: VertexId) -> impl Fn(VertexId) -> Option<usize> {
 ///   out of range);
 /// - [`Error::NotConverged`] when `max_iterations` pass, the line search
 ///   stalls, or the metric stops being finite (e.g. with flips disabled on a
-///   mesh with slivers).
+///   mesh with slivers);
+/// - [`Error::Linear`] when the Newton matrix is not numerically positive
+///   definite (a degenerate metric).
 pub fn ricci_flow(mesh: &SurfaceMesh, targets: &CurvatureTargets, options: &RicciOptions) -> Result<ConformalMetric, Error> {
     let clock = Stopwatch::start();
     let connectivity = mesh.connectivity();
@@ -289,6 +294,7 @@ pub fn ricci_flow(mesh: &SurfaceMesh, targets: &CurvatureTargets, options: &Ricc
         initial_flips,
         flow_flips,
         flips: initial_flips + flow_flips,
+        symbolic_analyses: solver.analyses,
         line_search_halvings: halvings,
         u_min,
         u_max,
