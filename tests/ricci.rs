@@ -212,3 +212,34 @@ fn curvature_targets_count_cone_angles_like_the_paper() {
     let targets = CurvatureTargets::from_quarter_indices(&mesh, &VertexData::from_vec(vec![1, -1, 2, 6]));
     assert_eq!(targets.target.as_slice(), &[PI / 2.0, -PI / 2.0, PI, 3.0 * PI]);
 }
+
+fn ricciquad_cli(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_ricciquad")).args(args).output().expect("the binary runs")
+}
+
+#[test]
+fn cli_prints_the_documented_json_and_exits_3_without_convergence() {
+    let Some(dir) = common::shared_meshes() else { return };
+    let sphere = dir.join("sphere.obj");
+    let out = ricciquad_cli(&["ricci", sphere.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(json["converged"], true);
+    assert!(json["max_curvature_error"].as_f64().unwrap() < 1e-9);
+    assert!(json["gauss_bonnet_error"].as_f64().unwrap() < 1e-12);
+    let residuals = json["residuals"].as_array().unwrap();
+    assert_eq!(residuals.len(), json["iterations"].as_u64().unwrap() as usize + 1);
+    assert!(json["u_min"].as_f64().unwrap() <= json["u_max"].as_f64().unwrap());
+    for key in ["flips", "ms"] {
+        assert!(json[key].is_number(), "{key}");
+    }
+
+    let block = dir.join("block.obj");
+    let out = ricciquad_cli(&["ricci", block.to_str().unwrap(), "--no-flips", "--max-iterations", "20"]);
+    assert_eq!(out.status.code(), Some(3));
+    let message = String::from_utf8_lossy(&out.stderr);
+    assert!(message.contains("not_converged") && message.lines().count() == 1, "{message}");
+
+    let out = ricciquad_cli(&["ricci", sphere.to_str().unwrap(), "--no-cones", "--cones", "farthest"]);
+    assert_eq!(out.status.code(), Some(2));
+}

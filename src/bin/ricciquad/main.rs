@@ -6,6 +6,7 @@
 
 mod args;
 mod input;
+mod ricci;
 
 use args::Args;
 use ricciquad::Error;
@@ -15,6 +16,9 @@ const USAGE: &str = "usage: ricciquad <command> MESH [options]
 commands:
   info MESH [--feature-angle DEG] [--features FILE [--replace-features]] [--min-curve-edges K] [--format F]
       counts, topology and features of a mesh, as JSON
+  ricci MESH [input options] [--cones farthest | --no-cones] [--no-flips] [--tolerance T]
+           [--max-iterations N] [--gauge zero-mean|unit-area|pin:V]
+      flat metric with cones by dynamic Ricci flow (exit code 3 if it does not converge), as JSON
 
 formats: obj, off, stl, ply (by --format, else the file extension, else the content)";
 
@@ -34,6 +38,7 @@ fn main() {
     let rest = &argv[1..];
     let result = match command.as_str() {
         "info" => info(rest),
+        "ricci" => ricci::run(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
             return;
