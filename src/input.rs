@@ -17,3 +17,19 @@ pub fn load_mesh(bytes: &[u8], format: Option<Format>) -> Result<SurfaceMesh, Er
     indexed.remove_unreferenced_vertices();
     Ok(SurfaceMesh::new(&indexed)?)
 }
+
+/// Like [`load_mesh`], but repairs what [`crate::repair::repair`] can fix
+/// first, and reports what it changed.
+///
+/// # Errors
+/// [`Error::Parse`] for a bad file; [`Error::Mesh`] for what repair cannot
+/// fix (a non-orientable surface, or nothing left).
+pub fn load_mesh_repaired(
+    bytes: &[u8],
+    format: Option<Format>,
+    options: &crate::repair::RepairOptions,
+) -> Result<(SurfaceMesh, crate::repair::RepairReport), Error> {
+    let indexed = read_mesh(bytes, format)?;
+    let (repaired, report) = crate::repair::repair(&indexed, options)?;
+    Ok((SurfaceMesh::new(&repaired)?, report))
+}

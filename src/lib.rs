@@ -21,6 +21,7 @@ pub mod features;
 pub mod input;
 pub mod io;
 pub mod mesh;
+pub mod repair;
 pub mod sparse;
 pub mod summary;
 

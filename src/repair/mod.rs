@@ -1,0 +1,327 @@
+//! Explicit, reported input repair (`--repair` in the CLI, `repair: true` in
+//! JavaScript). Without it, every problem fixed here is a typed error from
+//! [`SurfaceMesh::new`](crate::mesh::SurfaceMesh::new).
+//!
+//! The steps, in order, each counted in the [`RepairReport`]:
+//! 1. drop faces touching a vertex with a NaN or infinite coordinate;
+//! 2. weld vertices closer than [`RepairOptions::weld_tolerance`] (relative to
+//!    the bounding-box diagonal; 0 welds exactly coincident positions only);
+//! 3. drop degenerate faces (a repeated vertex, or collinear corners);
+//! 4. drop duplicate faces (the same three vertices), keeping the first;
+//! 5. drop the faces beyond the second on every non-manifold edge;
+//! 6. orient every component consistently (breadth-first from its first
+//!    face); a non-orientable component (a Möbius strip) stays an error;
+//! 7. split non-manifold vertices: each extra fan of faces gets its own copy;
+//! 8. remove vertices no face uses.
+//!
+//! ```
+//! use ricciquad::mesh::{shapes, IndexedMesh, SurfaceMesh};
+//! use ricciquad::repair::{repair, RepairOptions};
+//! let mut tet = shapes::tetrahedron();
+//! tet.triangles[2] = [1, 3, 2]; // one face flipped
+//! tet.triangles.push([0, 1, 1]); // and a degenerate one
+//! assert!(SurfaceMesh::new(&tet).is_err());
+//! let (fixed, report) = repair(&tet, &RepairOptions::default()).unwrap();
+//! assert!(SurfaceMesh::new(&fixed).is_ok());
+//! assert_eq!((report.reoriented_faces, report.dropped_degenerate_faces), (1, 1));
+//! ```
+
+use crate::mesh::{IndexedMesh, MeshError};
+use serde::Serialize;
+use std::collections::HashMap;
+
+/// How aggressively to repair.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct RepairOptions {
+    /// Vertices closer than this fraction of the bounding-box diagonal are
+    /// welded into one. Default 1e-9; 0 welds exact duplicates only.
+    pub weld_tolerance: f64,
+}
+
+impl RepairOptions {
+    /// The defaults.
+    pub const DEFAULT: RepairOptions = RepairOptions { weld_tolerance: 1e-9 };
+    /// Sets [`Self::weld_tolerance`].
+    pub fn with_weld_tolerance(mut self, tolerance: f64) -> Self {
+        self.weld_tolerance = tolerance;
+        self
+    }
+}
+
+impl Default for RepairOptions {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+/// What [`repair`] changed. All zero means the input was already valid.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct RepairReport {
+    pub dropped_non_finite_faces: usize,
+    pub welded_vertices: usize,
+    pub dropped_degenerate_faces: usize,
+    pub dropped_duplicate_faces: usize,
+    pub dropped_non_manifold_faces: usize,
+    pub reoriented_faces: usize,
+    pub split_vertices: usize,
+    pub removed_unreferenced_vertices: usize,
+}
+
+impl RepairReport {
+    /// True when nothing had to change.
+    pub fn is_clean(&self) -> bool {
+        *self == RepairReport::default()
+    }
+}
+
+/// Repairs `input` as described in the [module docs](self).
+///
+/// # Errors
+/// [`MeshError::InconsistentOrientation`] for a non-orientable component,
+/// [`MeshError::IndexOutOfRange`] for an index past the vertex list (a
+/// reader never produces one), and [`MeshError::Empty`] when no face survives.
+pub fn repair(input: &IndexedMesh, options: &RepairOptions) -> Result<(IndexedMesh, RepairReport), MeshError> {
+    let mut report = RepairReport::default();
+    let vertex_count = input.positions.len();
+    for (f, t) in input.triangles.iter().enumerate() {
+        if let Some(&i) = t.iter().find(|&&i| i as usize >= vertex_count) {
+            return Err(MeshError::IndexOutOfRange { face: f, index: i as u64, vertex_count });
+        }
+    }
+    let finite = |i: u32| input.positions[i as usize].iter().all(|c| c.is_finite());
+    let mut triangles: Vec<[u32; 3]> = input.triangles.iter().copied().filter(|t| t.iter().all(|&i| finite(i))).collect();
+    report.dropped_non_finite_faces = input.triangles.len() - triangles.len();
+
+    let representative = weld(&input.positions, options.weld_tolerance);
+    report.welded_vertices = representative.iter().enumerate().filter(|&(i, &r)| i != r as usize).count();
+    for t in &mut triangles {
+        *t = t.map(|i| representative[i as usize]);
+    }
+
+    let before = triangles.len();
+    triangles.retain(|t| !is_degenerate(&input.positions, t));
+    report.dropped_degenerate_faces = before - triangles.len();
+
+    let before = triangles.len();
+    let mut seen = std::collections::HashSet::with_capacity(triangles.len());
+    triangles.retain(|t| {
+        let mut key = *t;
+        key.sort_unstable();
+        seen.insert(key)
+    });
+    report.dropped_duplicate_faces = before - triangles.len();
+
+    report.dropped_non_manifold_faces = drop_non_manifold_edge_faces(&mut triangles);
+    report.reoriented_faces = orient(&mut triangles)?;
+
+    let mut positions = input.positions.clone();
+    report.split_vertices = split_non_manifold_vertices(&mut positions, &mut triangles);
+
+    let mut mesh = IndexedMesh { positions, triangles };
+    report.removed_unreferenced_vertices = mesh.remove_unreferenced_vertices();
+    if mesh.triangles.is_empty() {
+        return Err(MeshError::Empty);
+    }
+    Ok((mesh, report))
+}
+
+/// For every vertex, the vertex it is welded into (itself if none): the
+/// smallest index within `tolerance × diagonal` through a chain of close pairs.
+fn weld(positions: &[[f64; 3]], tolerance: f64) -> Vec<u32> {
+    let n = positions.len();
+    let mut parent: Vec<u32> = (0..n as u32).collect();
+    fn find(parent: &mut [u32], mut i: u32) -> u32 {
+        while parent[i as usize] != i {
+            parent[i as usize] = parent[parent[i as usize] as usize];
+            i = parent[i as usize];
+        }
+        i
+    }
+    let finite: Vec<usize> = (0..n).filter(|&i| positions[i].iter().all(|c| c.is_finite())).collect();
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    for &i in &finite {
+        for k in 0..3 {
+            lo[k] = lo[k].min(positions[i][k]);
+            hi[k] = hi[k].max(positions[i][k]);
+        }
+    }
+    let diagonal = (0..3).map(|k| (hi[k] - lo[k]).powi(2)).sum::<f64>().sqrt();
+    let radius = tolerance * diagonal;
+    // Hash grid with cells of the weld radius; close pairs lie in adjacent cells.
+    let cell_size = if radius > 0.0 { radius } else { 1.0 };
+    let cell = |p: &[f64; 3]| -> [i64; 3] {
+        if radius > 0.0 {
+            p.map(|c| (c / cell_size).floor() as i64)
+        } else {
+            p.map(|c| (if c == 0.0 { 0.0 } else { c }).to_bits() as i64)
+        }
+    };
+    let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::with_capacity(finite.len());
+    for &i in &finite {
+        grid.entry(cell(&positions[i])).or_default().push(i as u32);
+    }
+    let offsets: &[i64] = if radius > 0.0 { &[-1, 0, 1] } else { &[0] };
+    for &i in &finite {
+        let c = cell(&positions[i]);
+        for dx in offsets {
+            for dy in offsets {
+                for dz in offsets {
+                    let Some(bucket) = grid.get(&[c[0] + dx, c[1] + dy, c[2] + dz]) else { continue };
+                    for &j in bucket {
+                        let d2: f64 = (0..3).map(|k| (positions[i][k] - positions[j as usize][k]).powi(2)).sum();
+                        if j as usize != i && d2 <= radius * radius {
+                            let (a, b) = (find(&mut parent, i as u32), find(&mut parent, j));
+                            parent[a.max(b) as usize] = a.min(b);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    (0..n as u32).map(|i| find(&mut parent, i)).collect()
+}
+
+/// A repeated vertex, or corners collinear to rounding (the test of
+/// [`SurfaceMesh::new`](crate::mesh::SurfaceMesh::new)).
+fn is_degenerate(positions: &[[f64; 3]], t: &[u32; 3]) -> bool {
+    if t[0] == t[1] || t[1] == t[2] || t[2] == t[0] {
+        return true;
+    }
+    let [a, b, c] = t.map(|i| nalgebra::Vector3::from(positions[i as usize]));
+    let longest = (b - a).norm_squared().max((c - b).norm_squared()).max((a - c).norm_squared());
+    (b - a).cross(&(c - a)).norm() <= 1e-14 * longest
+}
+
+fn edge_key(a: u32, b: u32) -> (u32, u32) {
+    (a.min(b), a.max(b))
+}
+
+/// Keeps the first two faces of every edge; returns how many were dropped.
+fn drop_non_manifold_edge_faces(triangles: &mut Vec<[u32; 3]>) -> usize {
+    let mut uses: HashMap<(u32, u32), u32> = HashMap::with_capacity(triangles.len() * 2);
+    let before = triangles.len();
+    triangles.retain(|t| {
+        let keys = [0, 1, 2].map(|i| edge_key(t[i], t[(i + 1) % 3]));
+        if keys.iter().any(|k| uses.get(k).copied().unwrap_or(0) >= 2) {
+            return false;
+        }
+        for k in keys {
+            *uses.entry(k).or_default() += 1;
+        }
+        true
+    });
+    before - triangles.len()
+}
+
+/// Flips faces so that neighbours traverse shared edges in opposite
+/// directions; returns the number flipped.
+fn orient(triangles: &mut [[u32; 3]]) -> Result<usize, MeshError> {
+    let mut faces_of_edge: HashMap<(u32, u32), Vec<usize>> = HashMap::with_capacity(triangles.len() * 2);
+    for (f, t) in triangles.iter().enumerate() {
+        for i in 0..3 {
+            faces_of_edge.entry(edge_key(t[i], t[(i + 1) % 3])).or_default().push(f);
+        }
+    }
+    let traverses = |t: &[u32; 3], a: u32, b: u32| (0..3).any(|i| t[i] == a && t[(i + 1) % 3] == b);
+    let mut visited = vec![false; triangles.len()];
+    let mut flipped = 0;
+    let mut queue = std::collections::VecDeque::new();
+    for seed in 0..triangles.len() {
+        if visited[seed] {
+            continue;
+        }
+        visited[seed] = true;
+        queue.push_back(seed);
+        while let Some(f) = queue.pop_front() {
+            let t = triangles[f];
+            for i in 0..3 {
+                let (a, b) = (t[i], t[(i + 1) % 3]);
+                for &g in &faces_of_edge[&edge_key(a, b)] {
+                    if g == f {
+                        continue;
+                    }
+                    // Consistent when g runs the edge b → a.
+                    let consistent = !traverses(&triangles[g], a, b);
+                    if visited[g] {
+                        if !consistent {
+                            return Err(MeshError::InconsistentOrientation { a, b });
+                        }
+                    } else {
+                        if !consistent {
+                            triangles[g].swap(1, 2);
+                            flipped += 1;
+                        }
+                        visited[g] = true;
+                        queue.push_back(g);
+                    }
+                }
+            }
+        }
+    }
+    Ok(flipped)
+}
+
+/// Gives every fan of faces around a vertex after the first its own copy of
+/// the vertex; returns the number of copies made.
+fn split_non_manifold_vertices(positions: &mut Vec<[f64; 3]>, triangles: &mut [[u32; 3]]) -> usize {
+    // Corners grouped by vertex: (vertex, face, corner).
+    let mut corners: Vec<(u32, u32, u8)> = Vec::with_capacity(3 * triangles.len());
+    for (f, t) in triangles.iter().enumerate() {
+        for (c, &v) in t.iter().enumerate() {
+            corners.push((v, f as u32, c as u8));
+        }
+    }
+    corners.sort_unstable();
+    let mut copies = 0;
+    let mut start = 0;
+    while start < corners.len() {
+        let v = corners[start].0;
+        let mut end = start;
+        while end < corners.len() && corners[end].0 == v {
+            end += 1;
+        }
+        let group = &corners[start..end];
+        // Two faces at v are in one fan when they share an edge v–w.
+        let mut parent: Vec<usize> = (0..group.len()).collect();
+        fn root(parent: &mut [usize], mut i: usize) -> usize {
+            while parent[i] != i {
+                parent[i] = parent[parent[i]];
+                i = parent[i];
+            }
+            i
+        }
+        let mut by_neighbor: HashMap<u32, usize> = HashMap::new();
+        for (k, &(_, f, c)) in group.iter().enumerate() {
+            let t = triangles[f as usize];
+            for w in [t[(c as usize + 1) % 3], t[(c as usize + 2) % 3]] {
+                match by_neighbor.get(&w) {
+                    Some(&other) => {
+                        let (a, b) = (root(&mut parent, k), root(&mut parent, other));
+                        parent[a] = b;
+                    }
+                    None => {
+                        by_neighbor.insert(w, k);
+                    }
+                }
+            }
+        }
+        let mut new_vertex_of_root: HashMap<usize, u32> = HashMap::new();
+        let first_root = root(&mut parent, 0);
+        for k in 0..group.len() {
+            let r = root(&mut parent, k);
+            if r == first_root {
+                continue;
+            }
+            let copy = *new_vertex_of_root.entry(r).or_insert_with(|| {
+                positions.push(positions[v as usize]);
+                copies += 1;
+                (positions.len() - 1) as u32
+            });
+            let (_, f, c) = group[k];
+            triangles[f as usize][c as usize] = copy;
+        }
+        start = end;
+    }
+    copies
+}
