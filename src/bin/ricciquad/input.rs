@@ -4,17 +4,20 @@ use crate::args::Args;
 use ricciquad::features::{detect_features, parse_feature_edges, FeatureOptions, Features};
 use ricciquad::io::Format;
 use ricciquad::mesh::SurfaceMesh;
+use ricciquad::repair::{RepairOptions, RepairReport};
 use ricciquad::Error;
 
 /// Option names handled by [`load`].
-pub const INPUT_OPTIONS: &[&str] = &["format", "feature-angle", "features", "replace-features", "min-curve-edges"];
+pub const INPUT_OPTIONS: &[&str] = &["format", "feature-angle", "features", "replace-features", "min-curve-edges", "repair"];
 /// Switches (options without a value) among [`INPUT_OPTIONS`].
-pub const INPUT_SWITCHES: &[&str] = &["replace-features"];
+pub const INPUT_SWITCHES: &[&str] = &["replace-features", "repair"];
 
 /// The loaded mesh and its features.
 pub struct Input {
     pub mesh: SurfaceMesh,
     pub features: Features,
+    /// What `--repair` changed (`None` without it).
+    pub repair: Option<RepairReport>,
 }
 
 /// Reads the file named by the first positional argument and detects its features.
@@ -25,9 +28,14 @@ pub fn load(args: &Args) -> Result<Input, Error> {
         Some(name) => Some(Format::from_name(name).ok_or_else(|| Error::invalid_option("--format", format!("unknown format {name:?}")))?),
         None => Format::from_path(path),
     };
-    let mesh = ricciquad::input::load_mesh(&bytes, format)?;
+    let (mesh, repair) = if args.flag("repair") {
+        let (mesh, report) = ricciquad::input::load_mesh_repaired(&bytes, format, &RepairOptions::default())?;
+        (mesh, Some(report))
+    } else {
+        (ricciquad::input::load_mesh(&bytes, format)?, None)
+    };
     let features = detect_features(&mesh, &feature_options(args)?)?;
-    Ok(Input { mesh, features })
+    Ok(Input { mesh, features, repair })
 }
 
 fn feature_options(args: &Args) -> Result<FeatureOptions, Error> {

@@ -13,7 +13,7 @@ use ricciquad::Error;
 const USAGE: &str = "usage: ricciquad <command> MESH [options]
 
 commands:
-  info MESH [--feature-angle DEG] [--features FILE [--replace-features]] [--min-curve-edges K] [--format F]
+  info MESH [--feature-angle DEG] [--features FILE [--replace-features]] [--min-curve-edges K] [--format F] [--repair]
       counts, topology and features of a mesh, as JSON
 
 formats: obj, off, stl, ply (by --format, else the file extension, else the content)";
@@ -22,7 +22,11 @@ fn info(raw: &[String]) -> Result<serde_json::Value, Error> {
     let args = Args::parse(raw, input::INPUT_SWITCHES)?;
     args.reject_unknown(input::INPUT_OPTIONS)?;
     let input = input::load(&args)?;
-    Ok(serde_json::to_value(ricciquad::summary::mesh_info(&input.mesh, &input.features)).expect("plain record"))
+    let mut json = serde_json::to_value(ricciquad::summary::mesh_info(&input.mesh, &input.features)).expect("plain record");
+    if let Some(report) = input.repair {
+        json["repair"] = serde_json::to_value(report).expect("plain record");
+    }
+    Ok(json)
 }
 
 fn main() {
