@@ -83,3 +83,20 @@ fn tempdir(name: &str) -> std::path::PathBuf {
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
+
+/// Every file in tests/data/bad gets the error code listed in its EXPECTED file.
+#[test]
+fn bad_corpus_gets_its_expected_error_codes() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/bad");
+    let expected = std::fs::read_to_string(dir.join("EXPECTED")).unwrap();
+    let mut checked = 0;
+    for line in expected.lines().filter(|l| !l.starts_with('#') && !l.trim().is_empty()) {
+        let mut fields = line.split_whitespace();
+        let (file, code) = (fields.next().unwrap(), fields.next().unwrap());
+        let stderr = assert_clean_failure(&["info", dir.join(file).to_str().unwrap()]);
+        assert!(stderr.starts_with(&format!("error [{code}]")), "{file}: expected {code}, got {stderr}");
+        checked += 1;
+    }
+    let files = std::fs::read_dir(&dir).unwrap().count() - 1;
+    assert_eq!(checked, files, "every bad file has an expected code");
+}
