@@ -179,6 +179,11 @@ fn converges_on_every_shared_mesh() {
         assert!(targets.gauss_bonnet_error(&mesh) < 1e-12, "{name}");
         let metric = converge(&mesh, &targets, &RicciOptions::DEFAULT);
         let d = &metric.diagnostics;
+        // The symbolic analysis is redone only after steps that flipped.
+        assert!(d.symbolic_analyses >= 1 && d.symbolic_analyses <= d.iterations.max(1), "{name}");
+        if d.flow_flips == 0 {
+            assert_eq!(d.symbolic_analyses, 1, "{name}: pattern never changed");
+        }
         eprintln!(
             "{name}: {} iterations, residual {:.1e}, {} flips, u in [{:.2}, {:.2}], {:.0} ms",
             d.iterations,

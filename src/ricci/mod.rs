@@ -141,7 +141,9 @@ impl ConformalMetric {
     }
 
     /// Checks the guarantees of the [module docs](self): finite positive
-    /// lengths satisfying every triangle inequality, and curvature within `tolerance`.
+    /// lengths satisfying every triangle inequality, every interior edge
+    /// intrinsically Delaunay (cos α + cos β ≥ 0 up to 1e-9), and curvature
+    /// within `tolerance`.
     ///
     /// # Errors
     /// [`Error::Internal`] naming the broken invariant.
@@ -158,6 +160,20 @@ impl ConformalMetric {
             }
             if a > b + c || b > a + c || c > a + b {
                 return Err(internal(format!("face {f} violates the triangle inequality")));
+            }
+        }
+        for e in m.edges() {
+            let h = m.edge_halfedge(e);
+            let t = m.twin(h);
+            if m.is_boundary_halfedge(h) || m.is_boundary_halfedge(t) || m.face(h) == m.face(t) {
+                continue;
+            }
+            let cosine = |g| {
+                let (a, b, c) = (self.lengths[m.edge(m.next(g))], self.lengths[m.edge(m.prev(g))], self.lengths[e]);
+                (a * a + b * b - c * c) / (2.0 * a * b)
+            };
+            if cosine(h) + cosine(t) < -1e-9 {
+                return Err(internal(format!("edge {e} is not Delaunay")));
             }
         }
         let error = self.max_curvature_error();
