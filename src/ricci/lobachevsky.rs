@@ -80,8 +80,8 @@ mod tests {
     fn known_values() {
         // Л(θ) = ½ Cl₂(2θ): Л(π/4) = G/2 (Catalan's constant), Л(π/6) = ½ Cl₂(π/3)
         // (half of Gieseking's constant).
-        let catalan = 0.915_965_594_177_219_015_054_603_514_932_f64;
-        let gieseking = 1.014_941_606_409_653_625_021_202_554_274_5_f64;
+        let catalan = 0.915_965_594_177_219_f64;
+        let gieseking = 1.014_941_606_409_653_6_f64;
         assert!((lobachevsky(PI / 4.0) - catalan / 2.0).abs() < 1e-15);
         assert!((lobachevsky(PI / 6.0) - gieseking / 2.0).abs() < 1e-15);
         assert_eq!(lobachevsky(0.0), 0.0);

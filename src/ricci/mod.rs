@@ -41,6 +41,10 @@
 //! assert!(l.iter().all(|x| (x - l[0]).abs() < 1e-8 * l[0])); // all edges equal
 //! ```
 
+// `!(x < tol)` is deliberate throughout: it is true for NaN, which must
+// count as "not converged" / "invalid", unlike `x >= tol`.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 mod clock;
 mod intrinsic;
 mod linear;
