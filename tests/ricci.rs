@@ -24,6 +24,12 @@ fn converge(mesh: &SurfaceMesh, targets: &CurvatureTargets, options: &RicciOptio
     assert!(metric.u.as_slice().iter().all(|u| u.is_finite()));
     assert_eq!(metric.diagnostics.residuals.len(), metric.diagnostics.iterations + 1);
     assert!(*metric.diagnostics.residuals.last().unwrap() < options.tolerance);
+    // The convention l_ij = e^{(u_i+u_j)/2}·l̄_ij on the output triangulation.
+    for e in metric.triangulation.edges() {
+        let [a, b] = metric.triangulation.edge_vertices(e);
+        let expected = (0.5 * (metric.u[a] + metric.u[b])).exp() * metric.base_lengths[e];
+        assert!((metric.lengths[e] - expected).abs() <= 1e-12 * expected);
+    }
     metric
 }
 

@@ -238,3 +238,49 @@ pub fn farthest_vertices(
     }
     chosen
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::{shapes, SurfaceMesh};
+
+    #[test]
+    fn farthest_vertices_spread_over_the_square() {
+        let mesh = SurfaceMesh::new(&shapes::square_grid(6)).unwrap();
+        let lengths = mesh.edge_lengths();
+        let chosen = farthest_vertices(&mesh, &lengths, 4, |_| true);
+        assert_eq!(chosen.len(), 4);
+        // The four picks are the four corners of the square (mutually farthest).
+        let mut corners: Vec<[i32; 2]> = chosen
+            .iter()
+            .map(|&v| {
+                let p = mesh.positions()[v];
+                [p.x.round() as i32, p.y.round() as i32]
+            })
+            .collect();
+        corners.sort();
+        assert_eq!(corners, vec![[0, 0], [0, 1], [1, 0], [1, 1]]);
+        for &v in &chosen {
+            let p = mesh.positions()[v];
+            assert!((p.x - p.x.round()).abs() < 1e-12 && (p.y - p.y.round()).abs() < 1e-12);
+        }
+        assert_eq!(chosen, farthest_vertices(&mesh, &lengths, 4, |_| true), "deterministic");
+        // Fewer eligible vertices than asked: all of them, once each.
+        assert_eq!(farthest_vertices(&mesh, &lengths, 10, |v| v.0 < 3).len(), 3);
+    }
+
+    #[test]
+    fn no_cones_on_a_disk_puts_two_pi_on_the_boundary_by_length() {
+        let mesh = SurfaceMesh::new(&shapes::square_grid(4)).unwrap();
+        let targets = CurvatureTargets::no_cones(&mesh, &mesh.edge_lengths());
+        assert!(targets.gauss_bonnet_error(&mesh) < 1e-13);
+        let boundary: Vec<f64> =
+            mesh.vertices().filter(|&v| mesh.is_boundary_vertex(v)).map(|v| targets.target[v]).collect();
+        assert_eq!(boundary.len(), 16);
+        // Uniform boundary spacing: every boundary vertex gets 2π/16.
+        for k in boundary {
+            assert!((k - 2.0 * PI / 16.0).abs() < 1e-12);
+        }
+        assert!(mesh.vertices().filter(|&v| !mesh.is_boundary_vertex(v)).all(|v| targets.target[v] == 0.0));
+    }
+}
