@@ -23,7 +23,8 @@ pub mod mesh;
 pub mod sparse;
 pub mod summary;
 
-#[cfg(target_arch = "wasm32")]
+// Browser glue only: wasm32-wasip1 (the benchmark under Node's WASI) has no JS host.
+#[cfg(all(target_arch = "wasm32", target_os = "unknown"))]
 pub mod wasm;
 
 pub use error::Error;

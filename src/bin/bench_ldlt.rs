@@ -3,7 +3,7 @@
 //!
 //! Problems: the 5-point grid Laplacian + 1e-2·I at 100×100 and 316×316
 //! unknowns, and the cotan Laplacian of `beetle.off` + 1e-6·I. For each,
-//! the median over several runs of: analysis (ordering + symbolic), numeric
+//! the median over several runs (after one warm-up run) of: analysis (ordering + symbolic), numeric
 //! factorization, solve, and their sum; then a refactor (numeric only, same
 //! pattern) as a Newton loop does it. Prints a table and one JSON line.
 //!
@@ -96,8 +96,12 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-/// Runs `once` (returning analyze, factor, solve, refactor times) `runs` times.
+/// Runs `once` (returning analyze, factor, solve, refactor times) `runs`
+/// times after one untimed warm-up run: under V8 a wasm function starts in
+/// the baseline compiler and is swapped for optimized code only at a later
+/// call, so the first run of each long loop is not representative.
 fn medians(runs: usize, mut once: impl FnMut() -> [f64; 4]) -> [f64; 5] {
+    once();
     let samples: Vec<[f64; 4]> = (0..runs).map(|_| once()).collect();
     let col = |i: usize| median(samples.iter().map(|s| s[i]).collect());
     let total = median(samples.iter().map(|s| s[0] + s[1] + s[2]).collect());

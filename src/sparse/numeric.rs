@@ -138,17 +138,16 @@ impl Ldlt {
             let akk = y[k];
             y[k] = 0.0;
             let mut dk = akk;
-            // Ascending column order is a topological order of the row
-            // subtree: column i only updates rows > i.
+            // The row pattern is in topological order: column i updates
+            // only rows that are its etree ancestors, which come later.
             for &i in &s.r_col[s.r_ptr[k]..s.r_ptr[k + 1]] {
                 let i = i as usize;
                 let yi = y[i];
                 y[i] = 0.0;
                 let (start, end) = (s.l_colptr[i], next[i]);
                 // Rows of column i filled so far are exactly its rows < k.
-                for (&r, &l) in s.l_rowind[start..end].iter().zip(&lx[start..end]) {
-                    y[r as usize] -= l * yi;
-                }
+                // SAFETY: rows of L are < n = y.len() (symbolic invariant).
+                unsafe { scatter_sub(y, &s.l_rowind[start..end], &lx[start..end], yi) };
                 let lki = yi / d[i];
                 dk -= lki * yi;
                 lx[end] = lki;
@@ -219,9 +218,8 @@ impl Ldlt {
             let wj = w[j];
             if wj != 0.0 {
                 let range = s.l_colptr[j]..s.l_colptr[j + 1];
-                for (&r, &l) in s.l_rowind[range.clone()].iter().zip(&self.lx[range]) {
-                    w[r as usize] -= l * wj;
-                }
+                // SAFETY: rows of L are < n = w.len() (symbolic invariant).
+                unsafe { scatter_sub(&mut w, &s.l_rowind[range.clone()], &self.lx[range], wj) };
             }
         }
         for (wj, &dj) in w.iter_mut().zip(&self.d) {
@@ -229,11 +227,8 @@ impl Ldlt {
         }
         for j in (0..s.n).rev() {
             let range = s.l_colptr[j]..s.l_colptr[j + 1];
-            let mut t = w[j];
-            for (&r, &l) in s.l_rowind[range.clone()].iter().zip(&self.lx[range]) {
-                t -= l * w[r as usize];
-            }
-            w[j] = t;
+            // SAFETY: rows of L are < n = w.len() (symbolic invariant).
+            w[j] -= unsafe { gather_dot(&w, &s.l_rowind[range.clone()], &self.lx[range]) };
         }
         for (&p, &wk) in s.perm.iter().zip(&w) {
             x[p as usize] = wk;
@@ -274,6 +269,37 @@ impl Ldlt {
     pub fn pivot_check(&self) -> PivotCheck {
         self.check
     }
+}
+
+/// `y[rows[t]] -= vals[t] · alpha` for all `t`: the kernel of both the
+/// factorization and the forward solve, without per-element bounds checks
+/// (they cost ~20% of the factorization).
+///
+/// # Safety
+/// Every `rows[t] < y.len()`. Callers pass row indices of `L`, which
+/// `LdltSymbolic::analyze` builds from `0..n`, and a length-`n` `y`.
+#[inline(always)]
+unsafe fn scatter_sub(y: &mut [f64], rows: &[u32], vals: &[f64], alpha: f64) {
+    debug_assert!(rows.iter().all(|&r| (r as usize) < y.len()));
+    for (&r, &l) in rows.iter().zip(vals) {
+        // SAFETY: r < y.len() by the function's contract.
+        unsafe { *y.get_unchecked_mut(r as usize) -= l * alpha };
+    }
+}
+
+/// `Σ_t vals[t] · w[rows[t]]`: the kernel of the backward solve.
+///
+/// # Safety
+/// Every `rows[t] < w.len()`, as for [`scatter_sub`].
+#[inline(always)]
+unsafe fn gather_dot(w: &[f64], rows: &[u32], vals: &[f64]) -> f64 {
+    debug_assert!(rows.iter().all(|&r| (r as usize) < w.len()));
+    let mut t = 0.0;
+    for (&r, &l) in rows.iter().zip(vals) {
+        // SAFETY: r < w.len() by the function's contract.
+        t += l * unsafe { *w.get_unchecked(r as usize) };
+    }
+    t
 }
 
 /// Largest `|a_ij|` over the stored entries.

@@ -36,7 +36,8 @@ pub struct LdltSymbolic {
     pub(crate) l_rowind: Vec<u32>,
     /// Row pointers of strict-lower `L` (length `n + 1`).
     pub(crate) r_ptr: Vec<usize>,
-    /// Column indices of strict-lower `L` by row, ascending within each row.
+    /// Column indices of strict-lower `L` by row, each row in a topological
+    /// order of its row subtree (a column before its etree ancestors).
     pub(crate) r_col: Vec<u32>,
     /// Column pointers of the upper triangle (with diagonal) of `PAPᵀ`.
     pub(crate) c_ptr: Vec<usize>,
@@ -109,8 +110,7 @@ impl LdltSymbolic {
         }
 
         let parent = elimination_tree(n, &c_ptr, &c_row);
-        let (l_colptr, l_rowind) = lower_structure(n, &c_ptr, &c_row, &parent);
-        let (r_ptr, r_col) = transpose_structure(n, &l_colptr, &l_rowind);
+        let (l_colptr, l_rowind, r_ptr, r_col) = lower_structure(n, &c_ptr, &c_row, &parent);
 
         Ok(LdltSymbolic {
             n,
@@ -234,39 +234,28 @@ fn elimination_tree(n: usize, c_ptr: &[usize], c_row: &[u32]) -> Vec<u32> {
     parent
 }
 
-/// Exact column structure of the strictly lower triangle of `L`.
+/// The structure of the strictly lower triangle of `L`, by columns and by rows.
 ///
 /// Row `k` of `L` is the set of nodes on the etree paths from each `r < k`
 /// with `c[r, k] != 0` up to `k` (the "row subtree"), so walking those
-/// paths with a per-row mark visits every entry once: `O(nnz(L))`. One pass
-/// counts, the second fills; rows come out ascending within each column
-/// because `k` increases.
-fn lower_structure(n: usize, c_ptr: &[usize], c_row: &[u32], parent: &[u32]) -> (Vec<usize>, Vec<u32>) {
-    let mut mark = vec![NONE; n];
-    let mut colptr = vec![0usize; n + 1];
-    for_each_row_entry(n, c_ptr, c_row, parent, &mut mark, |_, i| colptr[i + 1] += 1);
-    for k in 0..n {
-        colptr[k + 1] += colptr[k];
-    }
-    let mut next = colptr[..n].to_vec();
-    let mut rowind = vec![0u32; colptr[n]];
-    mark.fill(NONE);
-    for_each_row_entry(n, c_ptr, c_row, parent, &mut mark, |k, i| {
-        rowind[next[i]] = k as u32;
-        next[i] += 1;
-    });
-    (colptr, rowind)
-}
-
-/// Calls `f(k, i)` once for every entry `L[k, i]`, `i < k`, in increasing `k`.
-fn for_each_row_entry(
+/// paths with a per-row mark visits every entry once: `O(nnz(L))`. A first
+/// walk counts the entries of each column and row, the second fills both
+/// structures: columns get their rows in ascending order (as `k` increases),
+/// and each row gets its columns in a *topological* order of the row subtree
+/// (every column before its etree ancestors), by placing each newly found
+/// path, itself ascending, in front of the paths found before it (Davis,
+/// LDL's symbolic pass). The numeric phase needs exactly that order.
+///
+/// Returns `(l_colptr, l_rowind, r_ptr, r_col)`.
+fn lower_structure(
     n: usize,
     c_ptr: &[usize],
     c_row: &[u32],
     parent: &[u32],
-    mark: &mut [u32],
-    mut f: impl FnMut(usize, usize),
-) {
+) -> (Vec<usize>, Vec<u32>, Vec<usize>, Vec<u32>) {
+    let mut mark = vec![NONE; n];
+    let mut colptr = vec![0usize; n + 1];
+    let mut r_ptr = vec![0usize; n + 1];
     for k in 0..n {
         mark[k] = k as u32;
         for &r in &c_row[c_ptr[k]..c_ptr[k + 1]] {
@@ -274,31 +263,40 @@ fn for_each_row_entry(
             // Every r < k has k as an etree ancestor, so the climb stops at
             // k (marked) at the latest.
             while mark[i] != k as u32 {
-                f(k, i);
+                colptr[i + 1] += 1;
+                r_ptr[k + 1] += 1;
                 mark[i] = k as u32;
                 i = parent[i] as usize;
             }
         }
     }
-}
-
-/// Row-wise copy of a column-compressed structure (a counting-sort
-/// transpose), columns ascending within each row.
-fn transpose_structure(n: usize, colptr: &[usize], rowind: &[u32]) -> (Vec<usize>, Vec<u32>) {
-    let mut r_ptr = vec![0usize; n + 1];
-    for &r in rowind {
-        r_ptr[r as usize + 1] += 1;
-    }
     for k in 0..n {
+        colptr[k + 1] += colptr[k];
         r_ptr[k + 1] += r_ptr[k];
     }
-    let mut next = r_ptr[..n].to_vec();
-    let mut r_col = vec![0u32; rowind.len()];
-    for i in 0..n {
-        for &r in &rowind[colptr[i]..colptr[i + 1]] {
-            r_col[next[r as usize]] = i as u32;
-            next[r as usize] += 1;
+    let mut next = colptr[..n].to_vec();
+    let mut l_rowind = vec![0u32; colptr[n]];
+    let mut r_col = vec![0u32; r_ptr[n]];
+    let mut path = Vec::with_capacity(n);
+    mark.fill(NONE);
+    for k in 0..n {
+        mark[k] = k as u32;
+        let mut top = r_ptr[k + 1];
+        for &r in &c_row[c_ptr[k]..c_ptr[k + 1]] {
+            let mut i = r as usize;
+            while mark[i] != k as u32 {
+                path.push(i as u32);
+                l_rowind[next[i]] = k as u32;
+                next[i] += 1;
+                mark[i] = k as u32;
+                i = parent[i] as usize;
+            }
+            let len = path.len();
+            r_col[top - len..top].copy_from_slice(&path);
+            top -= len;
+            path.clear();
         }
+        debug_assert_eq!(top, r_ptr[k]);
     }
-    (r_ptr, r_col)
+    (colptr, l_rowind, r_ptr, r_col)
 }
