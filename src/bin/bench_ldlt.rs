@@ -51,8 +51,7 @@ fn main() {
     for (name, a) in &problems {
         let n = a.rows();
         let b: Vec<f64> = (0..n).map(|i| ((i * 7919) % 1000) as f64 / 1000.0 - 0.5).collect();
-        let ours = bench_ours(a, &b, runs);
-        let theirs = bench_sprs_ldl(a, &b, runs);
+        let [ours, theirs] = bench_pair(a, &b, runs);
         for r in [&ours, &theirs] {
             println!(
                 "{:<14} {:>7} {:>9} {:<9} {:>8.2} {:>8.2} {:>8.2} {:>8.2} {:>9.2} {:>9.1e}",
@@ -87,6 +86,10 @@ struct Timing {
     residual: f64,
 }
 
+/// One run of one solver: analyze, factor, solve, refactor times, the
+/// solution and nnz(L).
+type Run = ([f64; 4], Vec<f64>, usize);
+
 fn ms(t: Instant) -> f64 {
     t.elapsed().as_secs_f64() * 1e3
 }
@@ -96,67 +99,75 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-/// Runs `once` (returning analyze, factor, solve, refactor times) `runs`
-/// times after one untimed warm-up run: under V8 a wasm function starts in
-/// the baseline compiler and is swapped for optimized code only at a later
-/// call, so the first run of each long loop is not representative.
-fn medians(runs: usize, mut once: impl FnMut() -> [f64; 4]) -> [f64; 5] {
-    once();
-    let samples: Vec<[f64; 4]> = (0..runs).map(|_| once()).collect();
-    let col = |i: usize| median(samples.iter().map(|s| s[i]).collect());
-    let total = median(samples.iter().map(|s| s[0] + s[1] + s[2]).collect());
-    [col(0), col(1), col(2), total, col(3)]
+/// Runs both solvers `runs` times, alternating, after one untimed warm-up
+/// run each. Alternating keeps a change in machine load from favouring one
+/// solver; the warm-up matters under V8, where a wasm function starts in the
+/// baseline compiler and is swapped for optimized code only at a later call.
+fn bench_pair(a: &CsMat<f64>, b: &[f64], runs: usize) -> [Timing; 2] {
+    let solvers: [(&'static str, fn(&CsMat<f64>, &[f64]) -> Run); 2] =
+        [("ours", run_ours), ("sprs-ldl", run_sprs_ldl)];
+    for (_, run) in &solvers {
+        run(a, b);
+    }
+    let mut samples: [Vec<Run>; 2] = [Vec::new(), Vec::new()];
+    for _ in 0..runs {
+        for (s, (_, run)) in samples.iter_mut().zip(&solvers) {
+            s.push(run(a, b));
+        }
+    }
+    let summarize = |name: &'static str, s: &[Run]| {
+        let col = |i: usize| median(s.iter().map(|r| r.0[i]).collect());
+        let (_, x, nnz_l) = &s[s.len() - 1];
+        Timing {
+            solver: name,
+            nnz_l: *nnz_l,
+            analyze: col(0),
+            factor: col(1),
+            solve: col(2),
+            total: median(s.iter().map(|r| r.0[0] + r.0[1] + r.0[2]).collect()),
+            refactor: col(3),
+            residual: relative_residual(a, x, b),
+        }
+    };
+    [summarize(solvers[0].0, &samples[0]), summarize(solvers[1].0, &samples[1])]
 }
 
-fn bench_ours(a: &CsMat<f64>, b: &[f64], runs: usize) -> Timing {
-    let mut x = Vec::new();
-    let mut nnz_l = 0;
-    let [analyze, factor, solve, total, refactor] = medians(runs, || {
-        let t = Instant::now();
-        let sym = LdltSymbolic::analyze(a).expect("analyze");
-        let t_analyze = ms(t);
-        let t = Instant::now();
-        let mut ldlt = Ldlt::from_symbolic(sym, a, PivotCheck::PositiveDefinite).expect("factor");
-        let t_factor = ms(t);
-        let t = Instant::now();
-        x = ldlt.solve(b);
-        let t_solve = ms(t);
-        let t = Instant::now();
-        ldlt.refactor(a).expect("refactor");
-        let t_refactor = ms(t);
-        nnz_l = ldlt.nnz_l();
-        [t_analyze, t_factor, t_solve, t_refactor]
-    });
-    Timing { solver: "ours", nnz_l, analyze, factor, solve, total, refactor, residual: relative_residual(a, &x, b) }
+fn run_ours(a: &CsMat<f64>, b: &[f64]) -> Run {
+    let t = Instant::now();
+    let sym = LdltSymbolic::analyze(a).expect("analyze");
+    let t_analyze = ms(t);
+    let t = Instant::now();
+    let mut ldlt = Ldlt::from_symbolic(sym, a, PivotCheck::PositiveDefinite).expect("factor");
+    let t_factor = ms(t);
+    let t = Instant::now();
+    let x = ldlt.solve(b);
+    let t_solve = ms(t);
+    let t = Instant::now();
+    ldlt.refactor(a).expect("refactor");
+    let t_refactor = ms(t);
+    ([t_analyze, t_factor, t_solve, t_refactor], x, ldlt.nnz_l())
 }
 
-fn bench_sprs_ldl(a: &CsMat<f64>, b: &[f64], runs: usize) -> Timing {
+fn run_sprs_ldl(a: &CsMat<f64>, b: &[f64]) -> Run {
     use sprs::{PermOwned, SymmetryCheck};
     use sprs_ldl::LdlSymbolic;
-    let n = a.rows();
-    let mut x = Vec::new();
-    let mut nnz_l = 0;
-    let [analyze, factor, solve, total, refactor] = medians(runs, || {
-        // The same AMD ordering as ours, from the same crate (sprs-ldl's own
-        // AMD option needs SuiteSparse's C library).
-        let t = Instant::now();
-        let indptr = a.proper_indptr();
-        let (perm, _, _) = amd::order::<usize>(n, &indptr, a.indices(), &amd::Control::default()).expect("amd");
-        let sym = LdlSymbolic::new_perm(a.view(), PermOwned::new(perm), SymmetryCheck::DontCheckSymmetry);
-        let t_analyze = ms(t);
-        let t = Instant::now();
-        let mut ldl = sym.factor(a.view()).expect("sprs-ldl factor");
-        let t_factor = ms(t);
-        let t = Instant::now();
-        x = ldl.solve(b);
-        let t_solve = ms(t);
-        let t = Instant::now();
-        ldl.update(a.view()).expect("sprs-ldl update");
-        let t_refactor = ms(t);
-        nnz_l = ldl.nnz();
-        [t_analyze, t_factor, t_solve, t_refactor]
-    });
-    Timing { solver: "sprs-ldl", nnz_l, analyze, factor, solve, total, refactor, residual: relative_residual(a, &x, b) }
+    // The same AMD ordering as ours, from the same crate (sprs-ldl's own
+    // AMD option needs SuiteSparse's C library).
+    let t = Instant::now();
+    let indptr = a.proper_indptr();
+    let (perm, _, _) = amd::order::<usize>(a.rows(), &indptr, a.indices(), &amd::Control::default()).expect("amd");
+    let sym = LdlSymbolic::new_perm(a.view(), PermOwned::new(perm), SymmetryCheck::DontCheckSymmetry);
+    let t_analyze = ms(t);
+    let t = Instant::now();
+    let mut ldl = sym.factor(a.view()).expect("sprs-ldl factor");
+    let t_factor = ms(t);
+    let t = Instant::now();
+    let x = ldl.solve(b);
+    let t_solve = ms(t);
+    let t = Instant::now();
+    ldl.update(a.view()).expect("sprs-ldl update");
+    let t_refactor = ms(t);
+    ([t_analyze, t_factor, t_solve, t_refactor], x, ldl.nnz())
 }
 
 fn relative_residual(a: &CsMat<f64>, x: &[f64], b: &[f64]) -> f64 {

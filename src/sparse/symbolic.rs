@@ -60,7 +60,7 @@ impl LdltSymbolic {
     /// not checked** (of values or of pattern). Values are not read.
     ///
     /// Cost: AMD ordering (about `O(nnz(A))` in practice), elimination tree
-    /// `O(nnz(A) α(n))`, structure of `L` `O(nnz(L))`.
+    /// and structure of `L` `O(nnz(L))`.
     ///
     /// # Errors
     /// - [`SparseError::NotSquare`] if `a` is not square.
@@ -109,8 +109,7 @@ impl LdltSymbolic {
             }
         }
 
-        let parent = elimination_tree(n, &c_ptr, &c_row);
-        let (l_colptr, l_rowind, r_ptr, r_col) = lower_structure(n, &c_ptr, &c_row, &parent);
+        let (parent, l_colptr, l_rowind, r_ptr, r_col) = lower_structure(n, &c_ptr, &c_row);
 
         Ok(LdltSymbolic {
             n,
@@ -210,49 +209,29 @@ fn pattern_with_diagonal(n: usize, indptr: &[usize], indices: &[usize]) -> (Vec<
     (ptr, ind)
 }
 
-/// Elimination tree of the symmetric matrix whose upper triangle is given
-/// by columns (`c_ptr`, `c_row`), by Liu's algorithm with path compression
-/// through `ancestor` (Davis, *Direct Methods for Sparse Linear Systems*, §4.1).
-fn elimination_tree(n: usize, c_ptr: &[usize], c_row: &[u32]) -> Vec<u32> {
-    let mut parent = vec![NONE; n];
-    let mut ancestor = vec![NONE; n];
-    for k in 0..n {
-        for &r in &c_row[c_ptr[k]..c_ptr[k + 1]] {
-            // Climb from r towards the root of its current subtree, pointing
-            // every visited node's ancestor at k; the root's parent becomes k.
-            let mut i = r;
-            while i != NONE && (i as usize) < k {
-                let next = ancestor[i as usize];
-                ancestor[i as usize] = k as u32;
-                if next == NONE {
-                    parent[i as usize] = k as u32;
-                }
-                i = next;
-            }
-        }
-    }
-    parent
-}
-
-/// The structure of the strictly lower triangle of `L`, by columns and by rows.
+/// The elimination tree and the structure of the strictly lower triangle
+/// of `L`, by columns and by rows.
 ///
 /// Row `k` of `L` is the set of nodes on the etree paths from each `r < k`
 /// with `c[r, k] != 0` up to `k` (the "row subtree"), so walking those
-/// paths with a per-row mark visits every entry once: `O(nnz(L))`. A first
-/// walk counts the entries of each column and row, the second fills both
-/// structures: columns get their rows in ascending order (as `k` increases),
-/// and each row gets its columns in a *topological* order of the row subtree
-/// (every column before its etree ancestors), by placing each newly found
-/// path, itself ascending, in front of the paths found before it (Davis,
-/// LDL's symbolic pass). The numeric phase needs exactly that order.
+/// paths with a per-row mark visits every entry once: `O(nnz(L))`. The
+/// first walk also builds the tree: a node reached with no parent yet is a
+/// root of the forest of columns `< k`, and gets parent `k` (Davis, LDL's
+/// symbolic pass, 2005). It counts the entries of each column and row; the
+/// second walk fills both structures: columns get their rows in ascending
+/// order (as `k` increases), and each row gets its columns in a
+/// *topological* order of the row subtree (every column before its etree
+/// ancestors), by placing each newly found path, itself ascending, in front
+/// of the paths found before it. The numeric phase needs exactly that order.
 ///
-/// Returns `(l_colptr, l_rowind, r_ptr, r_col)`.
+/// Returns `(parent, l_colptr, l_rowind, r_ptr, r_col)`.
+#[allow(clippy::type_complexity)]
 fn lower_structure(
     n: usize,
     c_ptr: &[usize],
     c_row: &[u32],
-    parent: &[u32],
-) -> (Vec<usize>, Vec<u32>, Vec<usize>, Vec<u32>) {
+) -> (Vec<u32>, Vec<usize>, Vec<u32>, Vec<usize>, Vec<u32>) {
+    let mut parent = vec![NONE; n];
     let mut mark = vec![NONE; n];
     let mut colptr = vec![0usize; n + 1];
     let mut r_ptr = vec![0usize; n + 1];
@@ -263,6 +242,9 @@ fn lower_structure(
             // Every r < k has k as an etree ancestor, so the climb stops at
             // k (marked) at the latest.
             while mark[i] != k as u32 {
+                if parent[i] == NONE {
+                    parent[i] = k as u32;
+                }
                 colptr[i + 1] += 1;
                 r_ptr[k + 1] += 1;
                 mark[i] = k as u32;
@@ -298,5 +280,5 @@ fn lower_structure(
         }
         debug_assert_eq!(top, r_ptr[k]);
     }
-    (colptr, l_rowind, r_ptr, r_col)
+    (parent, colptr, l_rowind, r_ptr, r_col)
 }
