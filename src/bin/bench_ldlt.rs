@@ -90,6 +90,9 @@ struct Timing {
 /// solution and nnz(L).
 type Run = ([f64; 4], Vec<f64>, usize);
 
+/// A solver under test: its name and one timed run.
+type Solver = (&'static str, fn(&CsMat<f64>, &[f64]) -> Run);
+
 fn ms(t: Instant) -> f64 {
     t.elapsed().as_secs_f64() * 1e3
 }
@@ -104,8 +107,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 /// solver; the warm-up matters under V8, where a wasm function starts in the
 /// baseline compiler and is swapped for optimized code only at a later call.
 fn bench_pair(a: &CsMat<f64>, b: &[f64], runs: usize) -> [Timing; 2] {
-    let solvers: [(&'static str, fn(&CsMat<f64>, &[f64]) -> Run); 2] =
-        [("ours", run_ours), ("sprs-ldl", run_sprs_ldl)];
+    let solvers: [Solver; 2] = [("ours", run_ours), ("sprs-ldl", run_sprs_ldl)];
     for (_, run) in &solvers {
         run(a, b);
     }

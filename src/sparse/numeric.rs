@@ -46,7 +46,13 @@ pub struct Inertia {
 pub struct Ldlt {
     symbolic: Arc<LdltSymbolic>,
     check: PivotCheck,
-    /// Strictly lower `L`, values in the symbolic column structure.
+    /// Row indices of strictly lower `L` by column (ascending), written by
+    /// the first complete numeric pass: they are the transpose of the
+    /// symbolic row structure, cheapest to produce while filling `lx`.
+    l_rowind: Vec<u32>,
+    /// Whether `l_rowind` is complete (a numeric pass has finished).
+    rows_ready: bool,
+    /// Values of strictly lower `L`, by column.
     lx: Vec<f64>,
     /// Pivots `D`, in permuted order.
     d: Vec<f64>,
@@ -83,6 +89,8 @@ impl Ldlt {
         let symbolic = symbolic.into();
         let n = symbolic.dim();
         let mut ldlt = Ldlt {
+            l_rowind: vec![0; symbolic.nnz_l()],
+            rows_ready: false,
             lx: vec![0.0; symbolic.nnz_l()],
             d: vec![0.0; n],
             y: vec![0.0; n],
@@ -123,9 +131,20 @@ impl Ldlt {
             return Err(SparseError::PatternMismatch);
         }
         let scale = finite_max_abs(a)?;
+        if self.rows_ready {
+            self.numeric::<false>(a.data(), scale)
+        } else {
+            self.numeric::<true>(a.data(), scale)?;
+            self.rows_ready = true;
+            Ok(())
+        }
+    }
+
+    /// The numeric pass over values `data` (in the analyzed layout), also
+    /// writing `L`'s row indices when `WRITE_ROWS`.
+    fn numeric<const WRITE_ROWS: bool>(&mut self, data: &[f64], scale: f64) -> Result<(), SparseError> {
         let s = &*self.symbolic;
-        let data = a.data();
-        let (lx, d, y, next) = (&mut self.lx, &mut self.d, &mut self.y, &mut self.next);
+        let (l_rowind, lx, d, y, next) = (&mut self.l_rowind, &mut self.lx, &mut self.d, &mut self.y, &mut self.next);
         next.copy_from_slice(&s.l_colptr[..s.n]);
         // Up-looking LDLᵀ (Davis, "Algorithm 849: A concise sparse Cholesky
         // factorization package", 2005): row k of L solves
@@ -147,10 +166,13 @@ impl Ldlt {
                 let (start, end) = (s.l_colptr[i], next[i]);
                 // Rows of column i filled so far are exactly its rows < k.
                 // SAFETY: rows of L are < n = y.len() (symbolic invariant).
-                unsafe { scatter_sub(y, &s.l_rowind[start..end], &lx[start..end], yi) };
+                unsafe { scatter_sub(y, &l_rowind[start..end], &lx[start..end], yi) };
                 let lki = yi / d[i];
                 dk -= lki * yi;
                 lx[end] = lki;
+                if WRITE_ROWS {
+                    l_rowind[end] = k as u32;
+                }
                 next[i] = end + 1;
             }
             d[k] = dk;
@@ -219,7 +241,7 @@ impl Ldlt {
             if wj != 0.0 {
                 let range = s.l_colptr[j]..s.l_colptr[j + 1];
                 // SAFETY: rows of L are < n = w.len() (symbolic invariant).
-                unsafe { scatter_sub(&mut w, &s.l_rowind[range.clone()], &self.lx[range], wj) };
+                unsafe { scatter_sub(&mut w, &self.l_rowind[range.clone()], &self.lx[range], wj) };
             }
         }
         for (wj, &dj) in w.iter_mut().zip(&self.d) {
@@ -228,7 +250,7 @@ impl Ldlt {
         for j in (0..s.n).rev() {
             let range = s.l_colptr[j]..s.l_colptr[j + 1];
             // SAFETY: rows of L are < n = w.len() (symbolic invariant).
-            w[j] -= unsafe { gather_dot(&w, &s.l_rowind[range.clone()], &self.lx[range]) };
+            w[j] -= unsafe { gather_dot(&w, &self.l_rowind[range.clone()], &self.lx[range]) };
         }
         for (&p, &wk) in s.perm.iter().zip(&w) {
             x[p as usize] = wk;
@@ -244,6 +266,18 @@ impl Ldlt {
     /// Entries of `L` strictly below the diagonal.
     pub fn nnz_l(&self) -> usize {
         self.symbolic.nnz_l()
+    }
+
+    /// The structure of strictly lower `L` (permuted numbering): column
+    /// pointers and row indices, ascending within each column; `L`'s values
+    /// in the same layout are [`Ldlt::l_values`].
+    pub fn l_structure(&self) -> (&[usize], &[u32]) {
+        (&self.symbolic.l_colptr, &self.l_rowind)
+    }
+
+    /// Values of strictly lower `L`, in the layout of [`Ldlt::l_structure`].
+    pub fn l_values(&self) -> &[f64] {
+        &self.lx
     }
 
     /// The pivots `D`, in elimination order: `d()[k]` belongs to original

@@ -16,15 +16,15 @@ pub(crate) const NONE: u32 = u32::MAX;
 ///
 /// - the AMD permutation `perm` (`perm[k]` = original index of the `k`-th pivot);
 /// - the elimination tree of `PAPᵀ`;
-/// - the structure of the strictly lower triangle of `L`, by columns (the
-///   storage the numeric phase fills, sized exactly once) and by rows (the
-///   order the up-looking numeric phase visits it in);
+/// - the column counts of `L` (so the numeric phase sizes `L` exactly once)
+///   and its row structure, in the order the up-looking numeric phase
+///   visits it;
 /// - a gather plan: for each column `k` of the upper triangle of `PAPᵀ`,
 ///   which stored entries of `A` land in which row;
 /// - a copy of `A`'s pattern, so `refactor` can reject a different one.
 ///
-/// Memory is `O(nnz(A) + nnz(L) + n)`: 4 bytes per entry of `L` for each of
-/// its two index structures, 16 bytes per stored entry of `A`.
+/// Memory is `O(nnz(A) + nnz(L) + n)`: 4 bytes per entry of `L` (its row
+/// structure), 16 bytes per stored entry of `A`.
 #[derive(Clone, Debug)]
 pub struct LdltSymbolic {
     pub(crate) n: usize,
@@ -32,8 +32,6 @@ pub struct LdltSymbolic {
     pub(crate) parent: Vec<u32>,
     /// Column pointers of strict-lower `L` (length `n + 1`).
     pub(crate) l_colptr: Vec<usize>,
-    /// Row indices of strict-lower `L`, ascending within each column.
-    pub(crate) l_rowind: Vec<u32>,
     /// Row pointers of strict-lower `L` (length `n + 1`).
     pub(crate) r_ptr: Vec<usize>,
     /// Column indices of strict-lower `L` by row, each row in a topological
@@ -76,7 +74,7 @@ impl LdltSymbolic {
         }
         let indptr = a.proper_indptr();
         let indices = a.indices();
-        let (perm, iperm) = amd_order(n, &indptr, indices);
+        let (perm, iperm, lnz_hint) = amd_order(n, &indptr, indices);
 
         // Gather plan for the upper triangle of C = PAPᵀ, column by column.
         // Entry (i, j) of A goes to (iperm[i], iperm[j]); of each mirrored
@@ -109,14 +107,13 @@ impl LdltSymbolic {
             }
         }
 
-        let (parent, l_colptr, l_rowind, r_ptr, r_col) = lower_structure(n, &c_ptr, &c_row);
+        let (parent, l_colptr, r_ptr, r_col) = lower_structure(n, &c_ptr, &c_row, lnz_hint);
 
         Ok(LdltSymbolic {
             n,
             perm,
             parent,
             l_colptr,
-            l_rowind,
             r_ptr,
             r_col,
             c_ptr,
@@ -158,10 +155,11 @@ impl LdltSymbolic {
     }
 }
 
-/// AMD ordering of the (symmetrized) pattern. Returns `(perm, iperm)`.
-fn amd_order(n: usize, indptr: &[usize], indices: &[usize]) -> (Vec<u32>, Vec<u32>) {
+/// AMD ordering of the (symmetrized) pattern. Returns `(perm, iperm)` and
+/// AMD's estimate of `nnz(L)` (a capacity hint only).
+fn amd_order(n: usize, indptr: &[usize], indices: &[usize]) -> (Vec<u32>, Vec<u32>, usize) {
     if n == 0 {
-        return (Vec::new(), Vec::new());
+        return (Vec::new(), Vec::new(), 0);
     }
     // `amd::order` symmetrizes A + Aᵀ itself and tolerates unsorted or
     // duplicate indices. It rejects only malformed compressed storage, which
@@ -177,9 +175,9 @@ fn amd_order(n: usize, indptr: &[usize], indices: &[usize]) -> (Vec<u32>, Vec<u3
     } else {
         (indptr, indices)
     };
-    let perm: Vec<usize> = match amd::order::<usize>(n, indptr, indices, &amd::Control::default()) {
-        Ok((p, _, _)) if p.len() == n => p,
-        _ => (0..n).collect(),
+    let (perm, lnz): (Vec<usize>, usize) = match amd::order::<usize>(n, indptr, indices, &amd::Control::default()) {
+        Ok((p, _, info)) if p.len() == n => (p, info.lnz),
+        _ => ((0..n).collect(), indptr[n]),
     };
     let mut iperm = vec![NONE; n];
     for (k, &i) in perm.iter().enumerate() {
@@ -187,9 +185,11 @@ fn amd_order(n: usize, indptr: &[usize], indices: &[usize]) -> (Vec<u32>, Vec<u3
     }
     if iperm.contains(&NONE) {
         // Not a permutation (cannot happen for a valid AMD result): identity.
-        return ((0..n as u32).collect(), (0..n as u32).collect());
+        return ((0..n as u32).collect(), (0..n as u32).collect(), indptr[n]);
     }
-    (perm.into_iter().map(|i| i as u32).collect(), iperm)
+    // The estimate is exact without dense rows; never trust it beyond n²/2.
+    let lnz = lnz.min(n.saturating_mul(n.saturating_sub(1)) / 2);
+    (perm.into_iter().map(|i| i as u32).collect(), iperm, lnz)
 }
 
 /// The pattern with every diagonal entry present, each column sorted.
@@ -209,35 +209,43 @@ fn pattern_with_diagonal(n: usize, indptr: &[usize], indices: &[usize]) -> (Vec<
     (ptr, ind)
 }
 
-/// The elimination tree and the structure of the strictly lower triangle
-/// of `L`, by columns and by rows.
+/// The elimination tree, the column counts of `L` and its row structure.
 ///
 /// Row `k` of `L` is the set of nodes on the etree paths from each `r < k`
 /// with `c[r, k] != 0` up to `k` (the "row subtree"), so walking those
-/// paths with a per-row mark visits every entry once: `O(nnz(L))`. The
-/// first walk also builds the tree: a node reached with no parent yet is a
-/// root of the forest of columns `< k`, and gets parent `k` (Davis, LDL's
-/// symbolic pass, 2005). It counts the entries of each column and row; the
-/// second walk fills both structures: columns get their rows in ascending
-/// order (as `k` increases), and each row gets its columns in a
-/// *topological* order of the row subtree (every column before its etree
-/// ancestors), by placing each newly found path, itself ascending, in front
-/// of the paths found before it. The numeric phase needs exactly that order.
+/// paths with a per-row mark visits every entry once: `O(nnz(L))`, in a
+/// single walk. The walk also builds the tree: a node reached with no parent
+/// yet is a root of the forest of columns `< k` and gets parent `k` (Davis,
+/// LDL's symbolic pass, 2005). Each row's columns are stored in a
+/// *topological* order of its row subtree (every column before its etree
+/// ancestors), which the numeric phase needs: each path found, itself
+/// ascending, goes in front of the paths found before it, because it ends
+/// below one of them. The column structure (row indices of `L`) is then the
+/// transpose, which the first numeric pass writes as it goes.
 ///
-/// Returns `(parent, l_colptr, l_rowind, r_ptr, r_col)`.
-#[allow(clippy::type_complexity)]
+/// `capacity` is a guess of `nnz(L)` (AMD's estimate) to size `r_col`.
+/// Returns `(parent, l_colptr, r_ptr, r_col)`.
 fn lower_structure(
     n: usize,
     c_ptr: &[usize],
     c_row: &[u32],
-) -> (Vec<u32>, Vec<usize>, Vec<u32>, Vec<usize>, Vec<u32>) {
+    capacity: usize,
+) -> (Vec<u32>, Vec<usize>, Vec<usize>, Vec<u32>) {
     let mut parent = vec![NONE; n];
     let mut mark = vec![NONE; n];
     let mut colptr = vec![0usize; n + 1];
-    let mut r_ptr = vec![0usize; n + 1];
+    let mut r_ptr = Vec::with_capacity(n + 1);
+    r_ptr.push(0);
+    let mut r_col: Vec<u32> = Vec::with_capacity(capacity);
+    // Row k in discovery order, and where each path starts in it.
+    let mut row: Vec<u32> = Vec::with_capacity(n);
+    let mut path_starts: Vec<usize> = Vec::with_capacity(n);
     for k in 0..n {
         mark[k] = k as u32;
+        row.clear();
+        path_starts.clear();
         for &r in &c_row[c_ptr[k]..c_ptr[k + 1]] {
+            path_starts.push(row.len());
             let mut i = r as usize;
             // Every r < k has k as an etree ancestor, so the climb stops at
             // k (marked) at the latest.
@@ -245,40 +253,21 @@ fn lower_structure(
                 if parent[i] == NONE {
                     parent[i] = k as u32;
                 }
+                row.push(i as u32);
                 colptr[i + 1] += 1;
-                r_ptr[k + 1] += 1;
                 mark[i] = k as u32;
                 i = parent[i] as usize;
             }
         }
+        let mut end = row.len();
+        for &start in path_starts.iter().rev() {
+            r_col.extend_from_slice(&row[start..end]);
+            end = start;
+        }
+        r_ptr.push(r_col.len());
     }
     for k in 0..n {
         colptr[k + 1] += colptr[k];
-        r_ptr[k + 1] += r_ptr[k];
     }
-    let mut next = colptr[..n].to_vec();
-    let mut l_rowind = vec![0u32; colptr[n]];
-    let mut r_col = vec![0u32; r_ptr[n]];
-    let mut path = Vec::with_capacity(n);
-    mark.fill(NONE);
-    for k in 0..n {
-        mark[k] = k as u32;
-        let mut top = r_ptr[k + 1];
-        for &r in &c_row[c_ptr[k]..c_ptr[k + 1]] {
-            let mut i = r as usize;
-            while mark[i] != k as u32 {
-                path.push(i as u32);
-                l_rowind[next[i]] = k as u32;
-                next[i] += 1;
-                mark[i] = k as u32;
-                i = parent[i] as usize;
-            }
-            let len = path.len();
-            r_col[top - len..top].copy_from_slice(&path);
-            top -= len;
-            path.clear();
-        }
-        debug_assert_eq!(top, r_ptr[k]);
-    }
-    (parent, colptr, l_rowind, r_ptr, r_col)
+    (parent, colptr, r_ptr, r_col)
 }

@@ -161,12 +161,18 @@ fn structure_of_l_matches_brute_force_elimination() {
     let mut rng = Rng(5);
     for seed_n in [12usize, 40] {
         let a = random_laplacian(seed_n, 2 * seed_n, 1.0, &mut rng);
-        let sym = LdltSymbolic::analyze(&a).unwrap();
+        let ldlt = Ldlt::factor(&a, PivotCheck::PositiveDefinite).unwrap();
+        let sym = ldlt.symbolic();
         let full = brute_force_fill(&a, sym.permutation());
+        let (colptr, rowind) = ldlt.l_structure();
         for j in 0..seed_n {
             let expected: Vec<u32> = (j + 1..seed_n).filter(|&r| full[r][j]).map(|r| r as u32).collect();
-            let got = &sym.l_rowind[sym.l_colptr[j]..sym.l_colptr[j + 1]];
-            assert_eq!(got, expected.as_slice(), "column {j}");
+            assert_eq!(&rowind[colptr[j]..colptr[j + 1]], expected.as_slice(), "column {j}");
+            // Row j's symbolic pattern holds the same entries, transposed.
+            let mut row: Vec<u32> = sym.r_col[sym.r_ptr[j]..sym.r_ptr[j + 1]].to_vec();
+            row.sort_unstable();
+            let expected_row: Vec<u32> = (0..j).filter(|&c| full[j][c]).map(|c| c as u32).collect();
+            assert_eq!(row, expected_row, "row {j}");
         }
         // The etree parent of j is the first off-diagonal row of column j.
         for (j, p) in sym.etree().enumerate() {
