@@ -85,7 +85,7 @@
 //! analysis is AMD plus `O(nnz(A) + nnz(L))`; the numeric pass costs
 //! `Σ_j |L_j|²` multiply–adds and no allocation; a solve `O(n + nnz(L))`.
 //! Memory: `nnz(L)` × 16 bytes (values + two index structures) plus
-//! `O(nnz(A) + n)`. For a 2D mesh Laplacian AMD gives `nnz(L) ≈ 10–20 n`
+//! `O(nnz(A) + n)`. For a 2D mesh Laplacian AMD gives `nnz(L) ≈ 20–30 n`
 //! at 10⁴–10⁵ unknowns (see `bench/README.md` for timings).
 
 mod error;
