@@ -18,8 +18,10 @@
 
 pub mod error;
 pub mod features;
+pub mod input;
 pub mod io;
 pub mod mesh;
+pub mod repair;
 pub mod sparse;
 pub mod summary;
 
