@@ -27,4 +27,7 @@ if (!existsSync(meshDir)) console.error(`note: ${meshDir} not found; no mesh fol
 const wasi = new WASI({ version: 'preview1', args: [wasmPath, ...argv], env: {}, preopens });
 const module = await WebAssembly.compile(await readFile(wasmPath));
 const instance = await WebAssembly.instantiate(module, wasi.getImportObject());
-process.exitCode = wasi.start(instance);
+// WASI writes stdout synchronously, so exiting at once loses nothing; it also
+// skips a teardown during which Node 20 once crashed (after all output) with
+// a large wasm memory.
+process.exit(wasi.start(instance));
