@@ -21,6 +21,7 @@ pub mod features;
 pub mod input;
 pub mod io;
 pub mod mesh;
+pub mod quad;
 pub mod sparse;
 pub mod summary;
 

@@ -1,0 +1,797 @@
+//! Grid points, iso-line arcs and faces of an integer-grid map (QEx-style
+//! extraction; see the [module docs](super)).
+//!
+//! Robustness comes from deciding every combinatorial question once:
+//!
+//! - uv coordinates within [`SNAP`] of an integer are that integer, so a
+//!   vertex on an iso-line is *exactly* on it in every chart (transitions map
+//!   integers to integers exactly);
+//! - "is the line `u = i` on this side of a vertex" is a comparison of two
+//!   floats, exact;
+//! - where an iso-line crosses an edge, and whether the crossing is a grid
+//!   point, is computed once per edge in the chart of its first face
+//!   (`face(edge_halfedge(e))`) and carried to the other face by the
+//!   transition — both faces see the same node;
+//! - a face owns only the grid points strictly between two crossings of one
+//!   of its iso-lines.
+
+use super::QuadMesh;
+use crate::mesh::{EdgeData, EdgeId, FaceId, HalfedgeData, HalfedgeId, HalfedgeMesh, Vec3, VertexData, VertexId};
+use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
+use std::fmt;
+
+const NONE: u32 = u32::MAX;
+
+/// A uv coordinate this close to an integer is snapped to it (grid units).
+pub(crate) const SNAP: f64 = 1e-6;
+
+/// Upper bound on the number of iso-line crossings of one edge; a larger
+/// count means the map is scaled absurdly and would exhaust memory.
+const MAX_CROSSINGS_PER_EDGE: f64 = 1.0e6;
+
+/// The map between the charts of two faces sharing an edge:
+/// `uv' = R^k·uv + t`, `R` the rotation by π/2 counter-clockwise.
+/// Field-identical to the parameterization stage's transition.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Transition {
+    /// `k`: `R^k` rotates by `k·π/2` counter-clockwise; `0..4`.
+    pub rotation: u8,
+    /// `t`: integers (to 1e-9).
+    pub translation: [f64; 2],
+}
+
+impl Transition {
+    /// `uv' = uv`.
+    pub const IDENTITY: Transition = Transition { rotation: 0, translation: [0.0, 0.0] };
+
+    /// `R^k·d` (a direction: no translation).
+    pub fn rotate(&self, d: [f64; 2]) -> [f64; 2] {
+        rotate(d, self.rotation)
+    }
+    /// `R^k·p + t`.
+    pub fn apply(&self, p: [f64; 2]) -> [f64; 2] {
+        let q = rotate(p, self.rotation);
+        [q[0] + self.translation[0], q[1] + self.translation[1]]
+    }
+    /// The map back: `uv = R^{-k}·uv' − R^{-k}·t`.
+    pub fn inverse(&self) -> Transition {
+        let k = (4 - self.rotation % 4) % 4;
+        let t = rotate(self.translation, k);
+        Transition { rotation: k, translation: [-t[0], -t[1]] }
+    }
+}
+
+/// `R^k·p`, `R` the rotation by π/2 counter-clockwise.
+fn rotate(p: [f64; 2], k: u8) -> [f64; 2] {
+    match k % 4 {
+        0 => p,
+        1 => [-p[1], p[0]],
+        2 => [-p[0], -p[1]],
+        _ => [p[1], -p[0]],
+    }
+}
+
+/// The integer-grid map to extract from: the extraction's view of stage 5's
+/// `Parameterization` on the input mesh.
+#[derive(Clone, Copy, Debug)]
+pub struct GridMap<'a> {
+    /// The input connectivity.
+    pub mesh: &'a HalfedgeMesh,
+    /// The input positions, one per vertex.
+    pub positions: &'a VertexData<Vec3>,
+    /// uv of every face corner: `uv[h]` is the corner at `tail(h)` in `face(h)`
+    /// (interior halfedges; boundary entries, if present, are ignored).
+    pub uv: &'a HalfedgeData<[f64; 2]>,
+    /// For every edge, with `h = edge_halfedge(e)`: chart of `face(h)` →
+    /// chart of `face(twin(h))`. Identity off the cut; ignored on the boundary.
+    pub transition: &'a EdgeData<Transition>,
+}
+
+/// Why a [`GridMap`] cannot be extracted from. These are broken invariants of
+/// stage 5, hence internal errors once converted into [`crate::Error`].
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum QuadError {
+    /// A container does not have one entry per element.
+    WrongLength { what: &'static str, expected: usize, found: usize },
+    /// A uv coordinate is NaN or infinite.
+    NonFiniteUv { halfedge: HalfedgeId },
+    /// A transition has `k ≥ 4` or a translation that is not an integer.
+    BadTransition { edge: EdgeId, rotation: u8, translation: [f64; 2] },
+    /// An edge crosses more iso-lines than memory allows (the map is scaled absurdly).
+    TooManyGridLines { edge: EdgeId, count: f64 },
+}
+
+impl fmt::Display for QuadError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            QuadError::WrongLength { what, expected, found } => {
+                write!(f, "grid map: {what} has {found} entries, expected {expected}")
+            }
+            QuadError::NonFiniteUv { halfedge } => write!(f, "grid map: uv of corner {halfedge} is not finite"),
+            QuadError::BadTransition { edge, rotation, translation } => write!(
+                f,
+                "grid map: transition of edge {edge} (k = {rotation}, t = {translation:?}) is not R^k + integer"
+            ),
+            QuadError::TooManyGridLines { edge, count } => {
+                write!(f, "grid map: edge {edge} crosses {count:.3e} iso-lines")
+            }
+        }
+    }
+}
+
+impl std::error::Error for QuadError {}
+
+impl From<QuadError> for crate::Error {
+    fn from(e: QuadError) -> Self {
+        crate::Error::Internal { stage: "quad", message: e.to_string() }
+    }
+}
+
+/// Where a quad vertex was found on the input.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum GridPointSource {
+    /// At an input vertex.
+    Vertex { vertex: VertexId },
+    /// On an edge, at parameter `t` from tail to head of `edge_halfedge(edge)`.
+    Edge { edge: EdgeId, t: f64 },
+    /// Inside a face, at `uv` in that face's chart.
+    Face { face: FaceId, uv: [f64; 2] },
+}
+
+/// What extraction could not make perfect; every count is 0 for a valid
+/// integer-grid map without fold-overs.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct ExtractionDefects {
+    /// Triangles whose uv image is clockwise (fold-overs).
+    pub flipped_triangles: usize,
+    /// Triangles whose uv image has zero area.
+    pub degenerate_triangles: usize,
+    /// Vertices whose corners disagree on how many integer coordinates they have.
+    pub inconsistent_vertices: usize,
+    /// Iso-lines that do not cross a triangle's boundary exactly twice.
+    pub inconsistent_lines: usize,
+    /// Iso-lines that end at a point that is not a grid point (e.g. on a
+    /// boundary that is not an iso-line).
+    pub dangling_lines: usize,
+    /// Non-grid points where more than two iso-line pieces meet.
+    pub branching_points: usize,
+    /// Grid points no iso-line reaches (dropped from the output).
+    pub isolated_grid_points: usize,
+    /// Face walks that ran into an unmatched edge (dropped from the output).
+    pub open_faces: usize,
+    /// Faces that are not quadrilaterals (kept in [`QuadMesh::polygons`]).
+    pub non_quad_faces: usize,
+}
+
+impl ExtractionDefects {
+    /// True when every count is zero.
+    pub fn is_clean(&self) -> bool {
+        *self == ExtractionDefects::default()
+    }
+}
+
+/// The result of [`extract`].
+#[derive(Clone, Debug, Serialize)]
+pub struct Extraction {
+    /// The extracted polygon mesh.
+    pub mesh: QuadMesh,
+    /// Per output vertex: where it lies on the input.
+    pub sources: Vec<GridPointSource>,
+    /// Every quad edge that runs along input edges, as its two vertices and
+    /// the first input edge it follows (for feature and boundary lookups).
+    pub along_input_edges: Vec<([u32; 2], EdgeId)>,
+    /// What went wrong, if anything.
+    pub defects: ExtractionDefects,
+}
+
+/// Extracts the quad mesh of an integer-grid map. O(F + E + grid points·log).
+///
+/// # Errors
+/// [`QuadError`] when the map's containers have the wrong length, a uv is
+/// not finite, a transition is not `R^k` plus an integer translation, or an
+/// edge crosses more than 10⁶ iso-lines. Geometric defects (fold-overs,
+/// lines ending nowhere, non-quad faces) are not errors: they are counted
+/// in [`Extraction::defects`].
+pub fn extract(map: &GridMap<'_>) -> Result<Extraction, QuadError> {
+    validate(map)?;
+    let mut b = Builder::new(map);
+    b.vertex_nodes();
+    b.edge_events()?;
+    b.face_arcs();
+    b.along_edge_arcs();
+    Ok(b.finish())
+}
+
+fn validate(map: &GridMap<'_>) -> Result<(), QuadError> {
+    let m = map.mesh;
+    let check = |what, expected: usize, found: usize, at_least: bool| {
+        let ok = if at_least { found >= expected } else { found == expected };
+        if ok {
+            Ok(())
+        } else {
+            Err(QuadError::WrongLength { what, expected, found })
+        }
+    };
+    check("positions", m.vertex_count(), map.positions.len(), false)?;
+    check("uv", m.interior_halfedge_count(), map.uv.len(), true)?;
+    check("transition", m.edge_count(), map.transition.len(), false)?;
+    for h in m.interior_halfedges() {
+        if !map.uv[h].iter().all(|c| c.is_finite()) {
+            return Err(QuadError::NonFiniteUv { halfedge: h });
+        }
+    }
+    for (e, t) in map.transition.iter() {
+        let integral = t.translation.iter().all(|c| c.is_finite() && (c - c.round()).abs() <= 1e-6);
+        if t.rotation >= 4 || !integral {
+            return Err(QuadError::BadTransition { edge: e, rotation: t.rotation, translation: t.translation });
+        }
+    }
+    Ok(())
+}
+
+fn snap(x: f64) -> f64 {
+    let r = x.round();
+    if (x - r).abs() <= SNAP {
+        r
+    } else {
+        x
+    }
+}
+
+/// `Some(x)` for an (already snapped) integral coordinate.
+fn integral(x: f64) -> Option<i64> {
+    (x == x.round()).then_some(x as i64)
+}
+
+fn sub(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    [a[0] - b[0], a[1] - b[1]]
+}
+fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[1] - a[1] * b[0]
+}
+fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[0] + a[1] * b[1]
+}
+
+/// Counter-clockwise angle on the surface from `reference` to `d`, both in a
+/// chart of orientation `sigma` (−1 for a flipped triangle, whose chart is
+/// mirrored against the surface).
+fn surface_angle(reference: [f64; 2], d: [f64; 2], sigma: f64) -> f64 {
+    (sigma * cross(reference, d)).atan2(dot(reference, d))
+}
+
+/// A point where the grid graph has a node.
+struct Node {
+    position: [f64; 3],
+    grid: bool,
+    source: GridPointSource,
+}
+
+/// One end of an iso-line piece at a node, with its place in the node's
+/// counter-clockwise order: `(slot, angle)` sorted lexicographically.
+#[derive(Clone, Copy)]
+struct End {
+    node: u32,
+    slot: u32,
+    angle: f64,
+    arc: u32,
+    side: u8,
+}
+
+/// A straight iso-line piece inside one triangle or along one edge.
+#[derive(Clone, Copy)]
+struct Arc {
+    /// The input edge it runs along, or NONE.
+    along: u32,
+    /// The side whose dart has the outside of the surface on its left
+    /// (boundary edges), or 2.
+    outside_side: u8,
+}
+
+/// An iso-line crossing of an edge, in the chart of the edge's first face.
+#[derive(Clone, Copy)]
+struct Event {
+    node: u32,
+    p: [f64; 2],
+    on: [Option<i64>; 2],
+}
+
+/// A node on a triangle's boundary as seen from inside that triangle.
+#[derive(Clone, Copy)]
+struct BoundaryPoint {
+    node: u32,
+    p: [f64; 2],
+    on: [Option<i64>; 2],
+    slot: u32,
+    reference: [f64; 2],
+}
+
+struct Builder<'a> {
+    map: &'a GridMap<'a>,
+    uv: Vec<[f64; 2]>,
+    /// Index of each halfedge among the outgoing halfedges of its tail.
+    outgoing_index: Vec<u32>,
+    vertex_node: Vec<u32>,
+    event_start: Vec<u32>,
+    events: Vec<Event>,
+    nodes: Vec<Node>,
+    ends: Vec<End>,
+    arcs: Vec<Arc>,
+    defects: ExtractionDefects,
+}
+
+impl<'a> Builder<'a> {
+    fn new(map: &'a GridMap<'a>) -> Self {
+        let m = map.mesh;
+        let uv = m.interior_halfedges().map(|h| map.uv[h].map(snap)).collect();
+        let mut outgoing_index = vec![0u32; m.halfedge_count()];
+        for v in m.vertices() {
+            for (i, h) in m.outgoing(v).enumerate() {
+                outgoing_index[h.idx()] = i as u32;
+            }
+        }
+        Builder {
+            map,
+            uv,
+            outgoing_index,
+            vertex_node: vec![NONE; m.vertex_count()],
+            event_start: Vec::new(),
+            events: Vec::new(),
+            nodes: Vec::new(),
+            ends: Vec::new(),
+            arcs: Vec::new(),
+            defects: ExtractionDefects::default(),
+        }
+    }
+
+    fn corner(&self, h: HalfedgeId) -> [f64; 2] {
+        self.uv[h.idx()]
+    }
+
+    fn position(&self, v: VertexId) -> [f64; 3] {
+        let p = self.map.positions[v];
+        [p.x, p.y, p.z]
+    }
+
+    fn add_node(&mut self, position: [f64; 3], grid: bool, source: GridPointSource) -> u32 {
+        self.nodes.push(Node { position, grid, source });
+        (self.nodes.len() - 1) as u32
+    }
+
+    fn add_arc(&mut self, a: (u32, u32, f64), b: (u32, u32, f64), along: u32, outside_side: u8) {
+        let arc = self.arcs.len() as u32;
+        self.arcs.push(Arc { along, outside_side });
+        self.ends.push(End { node: a.0, slot: a.1, angle: a.2, arc, side: 0 });
+        self.ends.push(End { node: b.0, slot: b.1, angle: b.2, arc, side: 1 });
+    }
+
+    /// A node for every vertex on an iso-line; a grid point when both of its
+    /// coordinates are integers.
+    fn vertex_nodes(&mut self) {
+        let m = self.map.mesh;
+        for v in m.vertices() {
+            let mut first: Option<usize> = None;
+            for h in m.outgoing(v).filter(|&h| !m.is_boundary_halfedge(h)) {
+                let c = self.corner(h);
+                let n = c.iter().filter(|x| integral(**x).is_some()).count();
+                match first {
+                    None => first = Some(n),
+                    Some(f) if f != n => {
+                        self.defects.inconsistent_vertices += 1;
+                        break;
+                    }
+                    _ => {}
+                }
+            }
+            if let Some(n @ 1..) = first {
+                let id = self.add_node(self.position(v), n == 2, GridPointSource::Vertex { vertex: v });
+                self.vertex_node[v.idx()] = id;
+            }
+        }
+    }
+
+    /// Every iso-line crossing of every edge, computed in the chart of the
+    /// edge's first face and sorted from tail to head.
+    fn edge_events(&mut self) -> Result<(), QuadError> {
+        let m = self.map.mesh;
+        self.event_start.reserve(m.edge_count() + 1);
+        for e in m.edges() {
+            self.event_start.push(self.events.len() as u32);
+            let h = m.edge_halfedge(e);
+            let (a, b) = (self.corner(h), self.corner(m.next(h)));
+            let count = (a[0] - b[0]).abs() + (a[1] - b[1]).abs();
+            if count > MAX_CROSSINGS_PER_EDGE {
+                return Err(QuadError::TooManyGridLines { edge: e, count });
+            }
+            let (pa, pb) = (self.position(m.tail(h)), self.position(m.head(h)));
+            for (t, p, on) in edge_crossings(a, b) {
+                let grid = on[0].is_some() && on[1].is_some();
+                let position = std::array::from_fn(|i| pa[i] + t * (pb[i] - pa[i]));
+                let node = self.add_node(position, grid, GridPointSource::Edge { edge: e, t });
+                self.events.push(Event { node, p, on });
+            }
+        }
+        self.event_start.push(self.events.len() as u32);
+        Ok(())
+    }
+
+    /// The nodes on the boundary of face `hs` (its halfedges), in its chart.
+    fn boundary_points(&mut self, hs: [HalfedgeId; 3], out: &mut Vec<BoundaryPoint>) {
+        let m = self.map.mesh;
+        out.clear();
+        for (k, &h) in hs.iter().enumerate() {
+            let c = self.corner(h);
+            let reference = sub(self.corner(hs[(k + 1) % 3]), c);
+            let node = self.vertex_node[m.tail(h).idx()];
+            if node != NONE {
+                let on = c.map(integral);
+                if on.iter().any(Option::is_some) {
+                    let slot = 2 * self.outgoing_index[h.idx()] + 1;
+                    out.push(BoundaryPoint { node, p: c, on, slot, reference });
+                }
+            }
+            let e = m.edge(h);
+            let canonical = m.edge_halfedge(e) == h;
+            let transition = self.map.transition[e];
+            let slot = if canonical { 1 } else { 3 };
+            let range = self.event_start[e.idx()] as usize..self.event_start[e.idx() + 1] as usize;
+            for ev in &self.events[range] {
+                let (p, on) = if canonical { (ev.p, ev.on) } else { transform_event(ev, &transition) };
+                out.push(BoundaryPoint { node: ev.node, p, on, slot, reference });
+            }
+        }
+    }
+
+    /// The iso-line pieces inside every face, with the face's interior grid points.
+    fn face_arcs(&mut self) {
+        let m = self.map.mesh;
+        let mut bps = Vec::new();
+        let mut interior: HashMap<[i64; 2], u32> = HashMap::new();
+        for f in m.faces() {
+            let hs = m.face_halfedges(f);
+            let c = hs.map(|h| self.corner(h));
+            let area = cross(sub(c[1], c[0]), sub(c[2], c[0]));
+            let sigma = if area < 0.0 {
+                self.defects.flipped_triangles += 1;
+                -1.0
+            } else {
+                if area == 0.0 {
+                    self.defects.degenerate_triangles += 1;
+                    continue;
+                }
+                1.0
+            };
+            self.boundary_points(hs, &mut bps);
+            interior.clear();
+            for axis in 0..2 {
+                let o = 1 - axis;
+                let lo = c.iter().map(|p| p[axis]).fold(f64::INFINITY, f64::min);
+                let hi = c.iter().map(|p| p[axis]).fold(f64::NEG_INFINITY, f64::max);
+                let mut i = lo.floor() as i64 + 1;
+                while (i as f64) < hi {
+                    let mut on_line = bps.iter().filter(|bp| bp.on[axis] == Some(i));
+                    let (Some(&p0), Some(&p1), None) = (on_line.next(), on_line.next(), on_line.next()) else {
+                        self.defects.inconsistent_lines += 1;
+                        i += 1;
+                        continue;
+                    };
+                    let (p0, p1) = if p0.p[o] <= p1.p[o] { (p0, p1) } else { (p1, p0) };
+                    let mut up = [0.0; 2];
+                    up[o] = 1.0;
+                    let down = [-up[0], -up[1]];
+                    let mut prev = (p0.node, p0.slot, surface_angle(p0.reference, up, sigma));
+                    let mut j = p0.p[o].floor() as i64 + 1;
+                    while (j as f64) < p1.p[o] {
+                        let mut g = [0i64; 2];
+                        g[axis] = i;
+                        g[o] = j;
+                        let node = match interior.get(&g) {
+                            Some(&n) => n,
+                            None => {
+                                let n = self.face_node(f, hs, c, [g[0] as f64, g[1] as f64]);
+                                interior.insert(g, n);
+                                n
+                            }
+                        };
+                        self.add_arc(prev, (node, 0, surface_angle([1.0, 0.0], down, sigma)), NONE, 2);
+                        prev = (node, 0, surface_angle([1.0, 0.0], up, sigma));
+                        j += 1;
+                    }
+                    self.add_arc(prev, (p1.node, p1.slot, surface_angle(p1.reference, down, sigma)), NONE, 2);
+                    i += 1;
+                }
+            }
+        }
+    }
+
+    /// A grid point inside face `f` at chart point `p`, pulled back barycentrically.
+    fn face_node(&mut self, f: FaceId, hs: [HalfedgeId; 3], c: [[f64; 2]; 3], p: [f64; 2]) -> u32 {
+        let m = self.map.mesh;
+        let area = cross(sub(c[1], c[0]), sub(c[2], c[0]));
+        let l1 = cross(sub(c[2], c[0]), sub(p, c[0])) / -area;
+        let l2 = cross(sub(c[1], c[0]), sub(p, c[0])) / area;
+        let l = [1.0 - l1 - l2, l1, l2];
+        let x = hs.map(|h| self.position(m.tail(h)));
+        let position = std::array::from_fn(|i| l[0] * x[0][i] + l[1] * x[1][i] + l[2] * x[2][i]);
+        self.add_node(position, true, GridPointSource::Face { face: f, uv: p })
+    }
+
+    /// Iso-line pieces lying on input edges (boundary, feature and other
+    /// edges whose both ends are on the same iso-line), from tail to head.
+    fn along_edge_arcs(&mut self) {
+        let m = self.map.mesh;
+        for e in m.edges() {
+            let h = m.edge_halfedge(e);
+            let (a, b) = (self.corner(h), self.corner(m.next(h)));
+            let on_line = (0..2).filter(|&ax| a[ax] == b[ax] && integral(a[ax]).is_some()).count();
+            if on_line != 1 {
+                continue;
+            }
+            let (tail, head) = (self.vertex_node[m.tail(h).idx()], self.vertex_node[m.head(h).idx()]);
+            if tail == NONE || head == NONE {
+                self.defects.inconsistent_vertices += 1;
+                continue;
+            }
+            let outside_side = if m.is_boundary_edge(e) { 1 } else { 2 };
+            let range = self.event_start[e.idx()] as usize..self.event_start[e.idx() + 1] as usize;
+            let mut prev = (tail, 2 * self.outgoing_index[h.idx()], 0.0);
+            for k in range {
+                let node = self.events[k].node;
+                self.add_arc(prev, (node, 2, 0.0), e.0, outside_side);
+                prev = (node, 0, 0.0);
+            }
+            let twin = m.twin(h);
+            self.add_arc(prev, (head, 2 * self.outgoing_index[twin.idx()], 0.0), e.0, outside_side);
+        }
+    }
+
+    /// Glues arcs into quad edges at non-grid nodes, walks the faces, and
+    /// numbers the grid points that carry an edge.
+    fn finish(mut self) -> Extraction {
+        let node_count = self.nodes.len();
+        self.ends.sort_by(|x, y| {
+            (x.node, x.slot).cmp(&(y.node, y.slot)).then(x.angle.total_cmp(&y.angle))
+        });
+        let mut start = vec![0u32; node_count + 1];
+        for e in &self.ends {
+            start[e.node as usize + 1] += 1;
+        }
+        for i in 0..node_count {
+            start[i + 1] += start[i];
+        }
+        let mut arc_end = vec![[0u32; 2]; self.arcs.len()];
+        for (g, e) in self.ends.iter().enumerate() {
+            arc_end[e.arc as usize][e.side as usize] = g as u32;
+        }
+        for n in 0..node_count {
+            let degree = start[n + 1] - start[n];
+            if self.nodes[n].grid && degree == 0 {
+                self.defects.isolated_grid_points += 1;
+            }
+            if !self.nodes[n].grid && degree == 1 {
+                self.defects.dangling_lines += 1;
+            }
+            if !self.nodes[n].grid && degree > 2 {
+                self.defects.branching_points += 1;
+            }
+        }
+
+        // Dart twins: from a grid end along the chain to the grid end it reaches.
+        let mut twin = vec![NONE; self.ends.len()];
+        for g in 0..self.ends.len() {
+            if self.nodes[self.ends[g].node as usize].grid {
+                twin[g] = self.walk_chain(g as u32, &start, &arc_end);
+            }
+        }
+
+        let mut index = vec![NONE; node_count];
+        let mut positions = Vec::new();
+        let mut sources = Vec::new();
+        for n in 0..node_count {
+            if self.nodes[n].grid && start[n + 1] > start[n] {
+                index[n] = positions.len() as u32;
+                positions.push(self.nodes[n].position);
+                sources.push(self.nodes[n].source);
+            }
+        }
+
+        let mut along_input_edges = Vec::new();
+        for (g, &t) in twin.iter().enumerate() {
+            if t != NONE && (g as u32) < t {
+                let along = self.arcs[self.ends[g].arc as usize].along;
+                if along != NONE {
+                    let (a, b) = (self.ends[g].node as usize, self.ends[t as usize].node as usize);
+                    along_input_edges.push(([index[a], index[b]], EdgeId(along)));
+                }
+            }
+        }
+
+        let mut quads = Vec::new();
+        let mut polygons = Vec::new();
+        let mut visited = vec![false; self.ends.len()];
+        let mut face = Vec::new();
+        for s in 0..self.ends.len() {
+            if visited[s] || twin[s] == NONE {
+                continue;
+            }
+            face.clear();
+            let (mut g, mut open, mut outside) = (s, false, false);
+            loop {
+                visited[g] = true;
+                face.push(index[self.ends[g].node as usize]);
+                let arc = self.arcs[self.ends[g].arc as usize];
+                outside |= arc.outside_side == self.ends[g].side;
+                let t = twin[g];
+                if t == NONE {
+                    open = true;
+                    break;
+                }
+                let n = self.ends[t as usize].node as usize;
+                let (lo, degree) = (start[n], start[n + 1] - start[n]);
+                // Arriving at n through end t, the face on our left continues
+                // along the end just before t in counter-clockwise order.
+                g = (lo + (t - lo + degree - 1) % degree) as usize;
+                if g == s {
+                    break;
+                }
+                if visited[g] {
+                    open = true;
+                    break;
+                }
+            }
+            if open {
+                self.defects.open_faces += 1;
+            } else if outside {
+                // A boundary loop of the surface, not a face.
+            } else if face.len() == 4 {
+                quads.push([face[0], face[1], face[2], face[3]]);
+            } else {
+                polygons.push(face.clone());
+            }
+        }
+        self.defects.non_quad_faces = polygons.len();
+        Extraction { mesh: QuadMesh { positions, quads, polygons }, sources, along_input_edges, defects: self.defects }
+    }
+
+    /// Follows the chain of arcs leaving end `g` through non-grid nodes (each
+    /// with exactly two ends) to the grid end it arrives at; NONE when the
+    /// chain dangles or branches.
+    fn walk_chain(&self, g: u32, start: &[u32], arc_end: &[[u32; 2]]) -> u32 {
+        let mut current = g as usize;
+        for _ in 0..=self.arcs.len() {
+            let end = self.ends[current];
+            let other = arc_end[end.arc as usize][1 - end.side as usize];
+            let n = self.ends[other as usize].node as usize;
+            if self.nodes[n].grid {
+                return other;
+            }
+            if start[n + 1] - start[n] != 2 {
+                return NONE;
+            }
+            current = if start[n] == other { start[n] as usize + 1 } else { start[n] as usize };
+        }
+        NONE
+    }
+}
+
+/// An edge event seen from the edge's second face.
+fn transform_event(ev: &Event, t: &Transition) -> ([f64; 2], [Option<i64>; 2]) {
+    let mut p = t.apply(ev.p);
+    let swapped = t.rotation % 2 == 1;
+    let mut on = [None; 2];
+    for ax in 0..2 {
+        let source = if swapped { 1 - ax } else { ax };
+        if ev.on[source].is_some() {
+            p[ax] = p[ax].round();
+            on[ax] = Some(p[ax] as i64);
+        }
+    }
+    (p, on)
+}
+
+/// The iso-line crossings strictly inside segment `a`–`b` (a chart edge), as
+/// `(t, point, integer coordinates)` sorted by `t`. A crossing within
+/// [`SNAP`] of a grid point is that grid point; a line carrying a grid point
+/// crosses the segment nowhere else (a straight segment crosses a straight
+/// line once), which keeps the classification consistent when one line meets
+/// the segment at a grazing angle.
+fn edge_crossings(a: [f64; 2], b: [f64; 2]) -> Vec<(f64, [f64; 2], [Option<i64>; 2])> {
+    let mut grid: Vec<[i64; 2]> = Vec::new();
+    let mut lines: Vec<(f64, [f64; 2], usize, i64)> = Vec::new();
+    let along = a[0] == b[0] || a[1] == b[1];
+    for axis in 0..2 {
+        let o = 1 - axis;
+        let (lo, hi) = (a[axis].min(b[axis]), a[axis].max(b[axis]));
+        let mut i = lo.floor() as i64 + 1;
+        while (i as f64) < hi {
+            let t = (i as f64 - a[axis]) / (b[axis] - a[axis]);
+            let other = a[o] + t * (b[o] - a[o]);
+            if (other - other.round()).abs() <= SNAP {
+                let mut g = [0i64; 2];
+                g[axis] = i;
+                g[o] = other.round() as i64;
+                // Off an iso-line, a second grid point on the same line
+                // would be a second crossing of that line: keep the first.
+                let taken = grid.iter().any(|q| if along { q == &g } else { q[0] == g[0] || q[1] == g[1] });
+                if !taken {
+                    grid.push(g);
+                }
+            } else {
+                let mut p = [0.0; 2];
+                p[axis] = i as f64;
+                p[o] = other;
+                lines.push((t, p, axis, i));
+            }
+            i += 1;
+        }
+    }
+    lines.retain(|&(_, _, axis, i)| !grid.iter().any(|g| g[axis] == i));
+    let d = sub(b, a);
+    let len2 = dot(d, d);
+    let mut out: Vec<(f64, [f64; 2], [Option<i64>; 2])> = grid
+        .iter()
+        .map(|g| {
+            let p = [g[0] as f64, g[1] as f64];
+            let t = (dot(sub(p, a), d) / len2).clamp(0.0, 1.0);
+            (t, p, [Some(g[0]), Some(g[1])])
+        })
+        .collect();
+    for (t, p, axis, i) in lines {
+        let mut on = [None; 2];
+        on[axis] = Some(i);
+        out.push((t, p, on));
+    }
+    out.sort_by(|x, y| x.0.total_cmp(&y.0));
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn transitions_compose_with_their_inverse() {
+        for k in 0..4 {
+            let t = Transition { rotation: k, translation: [3.0, -2.0] };
+            let p = [0.3, 1.7];
+            let q = t.inverse().apply(t.apply(p));
+            assert!((q[0] - p[0]).abs() < 1e-12 && (q[1] - p[1]).abs() < 1e-12, "k = {k}");
+        }
+        let quarter = Transition { rotation: 1, translation: [0.0, 0.0] };
+        assert_eq!(quarter.rotate([1.0, 0.0]), [0.0, 1.0]);
+    }
+
+    #[test]
+    fn crossings_of_a_diagonal_are_grid_points_only() {
+        // (0.5, 0.5) → (2.5, 2.5) passes through (1,1) and (2,2) and nothing else.
+        let c = edge_crossings([0.5, 0.5], [2.5, 2.5]);
+        assert_eq!(c.len(), 2);
+        assert_eq!(c[0].2, [Some(1), Some(1)]);
+        assert_eq!(c[1].2, [Some(2), Some(2)]);
+        assert!((c[0].0 - 0.25).abs() < 1e-12);
+    }
+
+    #[test]
+    fn crossings_are_sorted_and_classified() {
+        // (0.2, 0.1) → (2.2, 0.6): crosses u = 1 and u = 2, no v line.
+        let c = edge_crossings([0.2, 0.1], [2.2, 0.6]);
+        assert_eq!(c.iter().map(|x| x.2).collect::<Vec<_>>(), vec![[Some(1), None], [Some(2), None]]);
+        assert!(c[0].0 < c[1].0);
+        // Along the iso-line u = 1 from v = 0.5 to 3.5: grid points (1,1), (1,2), (1,3).
+        let c = edge_crossings([1.0, 0.5], [1.0, 3.5]);
+        assert_eq!(c.len(), 3);
+        assert!(c.iter().all(|x| x.2[0] == Some(1) && x.2[1].is_some()));
+    }
+
+    #[test]
+    fn a_grazing_line_is_one_grid_point() {
+        // Nearly vertical segment grazing (1, 1): v = 1 crossing is 1e-9 from u = 1.
+        let c = edge_crossings([1.0 - 1e-9, 0.5], [1.0 + 1e-7, 1.5]);
+        let grid: Vec<_> = c.iter().filter(|x| x.2[0].is_some() && x.2[1].is_some()).collect();
+        assert_eq!(grid.len(), 1);
+        assert_eq!(c.len(), 1, "no separate crossing of u = 1 or v = 1");
+    }
+}
