@@ -401,3 +401,108 @@ fn cube_with_rotated_shifted_jittered_charts() {
         check_cube(7, 2, true, 0.02, seed);
     }
 }
+
+/// Moves the uv of interior vertex `v` (all its corners) to `to`.
+fn move_vertex_uv(mesh: &SurfaceMesh, uv: &mut HalfedgeData<[f64; 2]>, v: ricciquad::mesh::VertexId, to: [f64; 2]) {
+    for h in mesh.outgoing(v) {
+        uv[h] = to;
+    }
+}
+
+/// Every fold-over candidate of the square: a vertex `v`, the face (v, a, b)
+/// across whose edge a–b it is pushed, and its new uv `m + s·(m − v)`, m the
+/// midpoint of a–b. Returns (v, new uv, star bbox including the new uv).
+fn fold_candidates(mesh: &SurfaceMesh, uv: &HalfedgeData<[f64; 2]>, s: f64) -> Vec<(ricciquad::mesh::VertexId, [f64; 2], [f64; 4])> {
+    let mut out = Vec::new();
+    for v in mesh.vertices().filter(|&v| !mesh.is_boundary_vertex(v)) {
+        let h = mesh.vertex_halfedge(v);
+        let p = uv[h];
+        let (a, b) = (uv[mesh.next(h)], uv[mesh.prev(h)]);
+        let m = [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0];
+        let to = [m[0] + s * (m[0] - p[0]), m[1] + s * (m[1] - p[1])];
+        let mut bbox = [to[0], to[1], to[0], to[1]];
+        for g in mesh.outgoing(v) {
+            for q in [uv[g], uv[mesh.next(g)]] {
+                bbox = [bbox[0].min(q[0]), bbox[1].min(q[1]), bbox[2].max(q[0]), bbox[3].max(q[1])];
+            }
+        }
+        out.push((v, to, bbox));
+    }
+    out
+}
+
+fn contains_grid_point(b: [f64; 4]) -> bool {
+    b[0].ceil() <= b[2] && b[1].ceil() <= b[3]
+}
+
+#[test]
+fn fold_over_without_grid_points_is_tolerated_and_reported() {
+    let n = 5;
+    let mut rng = Lcg(7);
+    let (mesh, uv0) = square(23, n as f64, &mut rng);
+    let candidates = fold_candidates(&mesh, &uv0, 0.2);
+    // One fold away from every iso-line, one with an iso-line through it.
+    let away = candidates.iter().find(|c| c.2[0].floor() == c.2[2].floor() && c.2[1].floor() == c.2[3].floor());
+    let crossed = candidates.iter().find(|c| !contains_grid_point(c.2) && (c.2[0].floor() != c.2[2].floor()));
+    for (v, to, _) in [away.expect("a fold inside one cell"), crossed.expect("a fold across an iso-line")] {
+        let mut uv = uv0.clone();
+        move_vertex_uv(&mesh, &mut uv, *v, *to);
+        let x = run(&mesh, &uv);
+        assert!(x.defects.flipped_triangles >= 1, "the fold-over is reported");
+        let c = check_obj(&x.mesh.to_obj());
+        // No grid point lies in the fold, so the grid graph is unchanged.
+        assert_eq!((c.faces, c.non_quads, c.vertices, c.bad_edges), (n * n, 0, (n + 1) * (n + 1), 0));
+    }
+}
+
+#[test]
+fn fold_over_with_a_grid_point_is_valid_or_reported() {
+    let n = 5;
+    let mut rng = Lcg(8);
+    let (mesh, uv0) = square(23, n as f64, &mut rng);
+    let mut tried = 0;
+    for (v, to, bbox) in fold_candidates(&mesh, &uv0, 1.5) {
+        if !contains_grid_point(bbox) || tried == 5 {
+            continue;
+        }
+        tried += 1;
+        let mut uv = uv0.clone();
+        move_vertex_uv(&mesh, &mut uv, v, to);
+        let x = run(&mesh, &uv);
+        let d = &x.defects;
+        assert!(d.flipped_triangles >= 1);
+        let c = check_obj(&x.mesh.to_obj());
+        let valid = (c.faces, c.non_quads, c.vertices, c.bad_edges) == (n * n, 0, (n + 1) * (n + 1), 0);
+        let structural = d.non_quad_faces + d.open_faces + d.dangling_lines + d.branching_points + d.inconsistent_lines;
+        eprintln!("fold with grid point: valid {valid}, faces {} non-quads {} bad edges {}, {d:?}", c.faces, c.non_quads, c.bad_edges);
+        assert!(valid || structural > 0 || c.bad_edges > 0, "an invalid result must come with a defect: {d:?} {c:?}");
+        assert_eq!(d.non_quad_faces, c.non_quads, "every non-quad face is reported");
+    }
+    assert!(tried > 0);
+}
+
+#[test]
+fn a_wrong_transition_is_reported() {
+    // Shift the translation of one seam edge of the torus by one unit: the
+    // iso-lines no longer close up, which must show in the defects.
+    let mut rng = Lcg(9);
+    let (mesh, uv) = torus(13, 11, 6.0, 4.0, &mut rng);
+    let mut transition = infer_transitions(&mesh, &uv);
+    let e = mesh.edges().find(|&e| transition[e].translation != [0.0, 0.0]).unwrap();
+    transition[e].translation[1] += 1.0;
+    let map = GridMap { mesh: mesh.connectivity(), positions: mesh.positions(), uv: &uv, transition: &transition };
+    let x = extract(&map).unwrap();
+    assert!(!x.defects.is_clean(), "{:?}", x.defects);
+}
+
+#[test]
+fn a_non_integer_translation_is_an_error() {
+    let mut rng = Lcg(9);
+    let (mesh, uv) = torus(13, 11, 6.0, 4.0, &mut rng);
+    let mut transition = infer_transitions(&mesh, &uv);
+    transition.as_mut_slice()[0].translation[0] += 0.5;
+    let map = GridMap { mesh: mesh.connectivity(), positions: mesh.positions(), uv: &uv, transition: &transition };
+    let err = extract(&map).unwrap_err();
+    assert!(matches!(err, ricciquad::quad::QuadError::BadTransition { .. }));
+    assert_eq!(ricciquad::Error::from(err).exit_code(), 4);
+}

@@ -149,6 +149,9 @@ pub struct ExtractionDefects {
     pub flipped_triangles: usize,
     /// Triangles whose uv image has zero area.
     pub degenerate_triangles: usize,
+    /// Interior edges whose corner uvs on the two sides are not related by the
+    /// edge's transition (to 1e-6): the map is not continuous there.
+    pub inconsistent_transitions: usize,
     /// Vertices whose corners disagree on how many integer coordinates they have.
     pub inconsistent_vertices: usize,
     /// Iso-lines that do not cross a triangle's boundary exactly twice.
@@ -198,6 +201,7 @@ pub struct Extraction {
 pub fn extract(map: &GridMap<'_>) -> Result<Extraction, QuadError> {
     validate(map)?;
     let mut b = Builder::new(map);
+    b.defects.inconsistent_transitions = inconsistent_transitions(map);
     b.vertex_nodes();
     b.edge_events()?;
     b.face_arcs();
@@ -230,6 +234,26 @@ fn validate(map: &GridMap<'_>) -> Result<(), QuadError> {
         }
     }
     Ok(())
+}
+
+/// Interior edges whose two sides' corners disagree with the transition.
+fn inconsistent_transitions(map: &GridMap<'_>) -> usize {
+    let m = map.mesh;
+    m.edges()
+        .filter(|&e| {
+            let h = m.edge_halfedge(e);
+            let t = m.twin(h);
+            if m.is_boundary_halfedge(t) {
+                return false;
+            }
+            let tr = map.transition[e];
+            // tail(h) is uv[h] on this side, uv[next(t)] on the other; head(h) uv[next(h)] / uv[t].
+            [(map.uv[h], map.uv[m.next(t)]), (map.uv[m.next(h)], map.uv[t])].iter().any(|&(a, b)| {
+                let q = tr.apply(a);
+                (q[0] - b[0]).abs() > SNAP || (q[1] - b[1]).abs() > SNAP
+            })
+        })
+        .count()
 }
 
 fn snap(x: f64) -> f64 {
