@@ -506,3 +506,51 @@ fn a_non_integer_translation_is_an_error() {
     assert!(matches!(err, ricciquad::quad::QuadError::BadTransition { .. }));
     assert_eq!(ricciquad::Error::from(err).exit_code(), 4);
 }
+
+#[test]
+fn report_on_the_cube() {
+    // Unjittered charts: every quad is a square of side 1/n on a cube face.
+    let n = 3;
+    let mut rng = Lcg(21);
+    let (mesh, uv) = cube(5, n as f64, true, 0.0, &mut rng);
+    let x = run(&mesh, &uv);
+    // The cube's edges are its features: dihedral angle π/2.
+    let normals = mesh.face_normals();
+    let features: Vec<_> = mesh
+        .edges()
+        .filter(|&e| match mesh.edge_faces(e) {
+            (Some(f), Some(g)) => normals[f].dot(&normals[g]) < 0.5,
+            _ => true,
+        })
+        .collect();
+    assert_eq!(features.len(), 12 * 5, "12 cube edges of 5 mesh edges each");
+    let r = ricciquad::quad::quality_report(&x.mesh, &mesh, &features);
+    assert_eq!((r.quads, r.non_quad_faces, r.flipped_quads), (6 * n * n, 0, 0));
+    assert_eq!(r.irregular_interior.get(&3), Some(&8));
+    assert_eq!(r.irregular_interior.len(), 1);
+    assert!(r.irregular_boundary.is_empty());
+    assert!((r.scaled_jacobian.min - 1.0).abs() < 1e-9, "{:?}", r.scaled_jacobian);
+    assert!(r.angle_deviation_deg.max < 1e-6);
+    assert!((r.aspect_ratio.max - 1.0).abs() < 1e-9);
+    assert!(r.hausdorff.relative < 1e-9, "{:?}", r.hausdorff);
+    assert_eq!(r.feature_preservation.samples, 4 * features.len());
+    assert_eq!(r.feature_preservation.fraction, 1.0);
+    assert!(r.topology.is_oriented_manifold());
+    assert_eq!((r.topology.genus, r.topology.boundary_loops), (0, 0));
+}
+
+#[test]
+fn report_on_the_torus_is_coarse_but_clean() {
+    // A 12 × 8 grid on a torus of radii 2 and 0.7: no flipped quads, and the
+    // chords' distance from the surface is bounded by the sagitta of a
+    // tube arc of angle 2π/8: 0.7·(1 − cos(π/8)) ≈ 0.053 (plus the φ arc).
+    let mut rng = Lcg(22);
+    let (mesh, uv) = torus(37, 23, 12.0, 8.0, &mut rng);
+    let x = run(&mesh, &uv);
+    let r = ricciquad::quad::quality_report(&x.mesh, &mesh, &[]);
+    assert_eq!((r.quads, r.flipped_quads), (96, 0));
+    let tube = 0.7 * (1.0 - (std::f64::consts::PI / 8.0).cos());
+    let ring = 2.7 * (1.0 - (std::f64::consts::PI / 12.0).cos());
+    assert!(r.hausdorff.two_sided < tube + ring, "{:?}", r.hausdorff);
+    assert!(r.scaled_jacobian.min > 0.5, "{:?}", r.scaled_jacobian);
+}

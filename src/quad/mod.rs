@@ -55,9 +55,16 @@
 //! ```
 
 mod extract;
+mod report;
+mod spatial;
 mod topology;
 
 pub use extract::{extract, Extraction, ExtractionDefects, GridMap, GridPointSource, QuadError, Transition};
+pub use report::{
+    aspect_ratio, corner_angle_deviations, feature_preservation, hausdorff_distance, quad_normal, quality_report,
+    scaled_jacobian, summarize, FeaturePreservation, HausdorffDistance, QualityReport, Summary, FEATURE_TOLERANCE,
+};
+pub use spatial::{ClosestPrimitive, PrimitiveGrid};
 pub use topology::{poly_topology, PolyTopology};
 
 use serde::Serialize;

@@ -1,0 +1,296 @@
+//! Closest-point queries against many triangles or segments: a uniform grid
+//! of buckets (each primitive listed in every cell its bounding box touches),
+//! searched in growing rings of cells around the query until no closer
+//! primitive can exist. Used by the quality report for Hausdorff distances,
+//! feature preservation and "closest input face" lookups; sized to about one
+//! cell per primitive, so memory stays linear (300k triangles ≈ a few MB).
+
+use crate::mesh::Vec3;
+
+/// The nearest primitive to a query point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ClosestPrimitive {
+    /// Index of the primitive in the list the grid was built from.
+    pub index: usize,
+    /// The closest point on it.
+    pub point: Vec3,
+    /// Distance from the query to `point`.
+    pub distance: f64,
+}
+
+#[derive(Clone, Debug)]
+enum Primitives {
+    Triangles(Vec<[Vec3; 3]>),
+    Segments(Vec<[Vec3; 2]>),
+}
+
+/// A bucket grid over triangles or segments; see the [module docs](self).
+#[derive(Clone, Debug)]
+pub struct PrimitiveGrid {
+    primitives: Primitives,
+    origin: Vec3,
+    cell: f64,
+    dims: [usize; 3],
+    cell_start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl PrimitiveGrid {
+    /// A grid over triangles. O(n) cells and entries for well-shaped input.
+    pub fn triangles(triangles: Vec<[Vec3; 3]>) -> Self {
+        let boxes: Vec<(Vec3, Vec3)> = triangles.iter().map(|t| bbox(t)).collect();
+        Self::build(Primitives::Triangles(triangles), &boxes)
+    }
+
+    /// A grid over segments.
+    pub fn segments(segments: Vec<[Vec3; 2]>) -> Self {
+        let boxes: Vec<(Vec3, Vec3)> = segments.iter().map(|s| bbox(s)).collect();
+        Self::build(Primitives::Segments(segments), &boxes)
+    }
+
+    /// Number of primitives.
+    pub fn len(&self) -> usize {
+        match &self.primitives {
+            Primitives::Triangles(t) => t.len(),
+            Primitives::Segments(s) => s.len(),
+        }
+    }
+
+    /// True when there is no primitive.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    fn build(primitives: Primitives, boxes: &[(Vec3, Vec3)]) -> Self {
+        let n = boxes.len();
+        let (mut lo, mut hi) = (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY));
+        let mut extent_sum = 0.0;
+        for (a, b) in boxes {
+            lo = lo.inf(a);
+            hi = hi.sup(b);
+            extent_sum += (b - a).max();
+        }
+        if n == 0 {
+            lo = Vec3::zeros();
+            hi = Vec3::zeros();
+        }
+        let diagonal = (hi - lo).norm();
+        // About one primitive per cell; never more than 4n + 64 cells.
+        let mut cell = (extent_sum / n.max(1) as f64).max(diagonal * 1e-6).max(f64::MIN_POSITIVE);
+        let dims_for = |cell: f64| -> [usize; 3] { std::array::from_fn(|i| ((hi[i] - lo[i]) / cell) as usize + 1) };
+        let mut dims = dims_for(cell);
+        while dims.iter().product::<usize>() > 4 * n + 64 {
+            cell *= 1.25;
+            dims = dims_for(cell);
+        }
+        let mut grid = PrimitiveGrid { primitives, origin: lo, cell, dims, cell_start: Vec::new(), items: Vec::new() };
+        let cells = dims.iter().product::<usize>();
+        let mut count = vec![0u32; cells + 1];
+        for (a, b) in boxes {
+            grid.for_cells(a, b, |c| count[c + 1] += 1);
+        }
+        for i in 0..cells {
+            count[i + 1] += count[i];
+        }
+        let mut fill = count.clone();
+        let mut items = vec![0u32; count[cells] as usize];
+        for (k, (a, b)) in boxes.iter().enumerate() {
+            grid.for_cells(a, b, |c| {
+                items[fill[c] as usize] = k as u32;
+                fill[c] += 1;
+            });
+        }
+        grid.cell_start = count;
+        grid.items = items;
+        grid
+    }
+
+    fn cell_of(&self, p: &Vec3) -> [usize; 3] {
+        std::array::from_fn(|i| {
+            let x = ((p[i] - self.origin[i]) / self.cell).floor();
+            (x.max(0.0) as usize).min(self.dims[i] - 1)
+        })
+    }
+
+    fn cell_index(&self, c: [usize; 3]) -> usize {
+        (c[2] * self.dims[1] + c[1]) * self.dims[0] + c[0]
+    }
+
+    fn for_cells(&self, a: &Vec3, b: &Vec3, mut f: impl FnMut(usize)) {
+        let (ca, cb) = (self.cell_of(a), self.cell_of(b));
+        for z in ca[2]..=cb[2] {
+            for y in ca[1]..=cb[1] {
+                for x in ca[0]..=cb[0] {
+                    f(self.cell_index([x, y, z]));
+                }
+            }
+        }
+    }
+
+    fn distance_to(&self, k: usize, p: &Vec3) -> Vec3 {
+        match &self.primitives {
+            Primitives::Triangles(t) => closest_on_triangle(p, &t[k]),
+            Primitives::Segments(s) => closest_on_segment(p, &s[k][0], &s[k][1]),
+        }
+    }
+
+    /// The nearest primitive to `p`; `None` when there is none.
+    ///
+    /// Searches the rings of cells at Chebyshev distance r = 0, 1, … around
+    /// the cell of `p` (projected onto the grid box). A primitive only in
+    /// rings beyond r is at least r·cell from the projection, hence from `p`
+    /// (projection onto a box is non-expansive), so the search stops once the
+    /// best distance is within r·cell.
+    pub fn closest(&self, p: &Vec3) -> Option<ClosestPrimitive> {
+        if self.is_empty() {
+            return None;
+        }
+        let c = self.cell_of(p);
+        let mut best: Option<ClosestPrimitive> = None;
+        let max_ring = *self.dims.iter().max().unwrap();
+        for r in 0..=max_ring {
+            let lo: [usize; 3] = std::array::from_fn(|i| c[i].saturating_sub(r));
+            let hi: [usize; 3] = std::array::from_fn(|i| (c[i] + r).min(self.dims[i] - 1));
+            for z in lo[2]..=hi[2] {
+                for y in lo[1]..=hi[1] {
+                    for x in lo[0]..=hi[0] {
+                        let ring = [x, y, z].iter().zip(&c).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
+                        if ring != r {
+                            continue;
+                        }
+                        let cell = self.cell_index([x, y, z]);
+                        for &k in &self.items[self.cell_start[cell] as usize..self.cell_start[cell + 1] as usize] {
+                            let q = self.distance_to(k as usize, p);
+                            let d = (q - p).norm();
+                            if best.is_none_or(|b| d < b.distance) {
+                                best = Some(ClosestPrimitive { index: k as usize, point: q, distance: d });
+                            }
+                        }
+                    }
+                }
+            }
+            if best.is_some_and(|b| b.distance <= r as f64 * self.cell) {
+                break;
+            }
+        }
+        best
+    }
+}
+
+fn bbox(points: &[Vec3]) -> (Vec3, Vec3) {
+    let mut lo = points[0];
+    let mut hi = points[0];
+    for p in &points[1..] {
+        lo = lo.inf(p);
+        hi = hi.sup(p);
+    }
+    (lo, hi)
+}
+
+/// The closest point to `p` on segment `a`–`b`.
+pub(crate) fn closest_on_segment(p: &Vec3, a: &Vec3, b: &Vec3) -> Vec3 {
+    let d = b - a;
+    let len2 = d.norm_squared();
+    if len2 == 0.0 {
+        return *a;
+    }
+    let t = ((p - a).dot(&d) / len2).clamp(0.0, 1.0);
+    a + d * t
+}
+
+/// The closest point to `p` on triangle `t`, by the region of the
+/// triangle's Voronoi diagram `p` projects into (vertex, edge, or face;
+/// Ericson, "Real-Time Collision Detection", §5.1.5). A degenerate triangle
+/// falls back to its three edges.
+pub(crate) fn closest_on_triangle(p: &Vec3, t: &[Vec3; 3]) -> Vec3 {
+    let [a, b, c] = t;
+    let (ab, ac, ap) = (b - a, c - a, p - a);
+    let (d1, d2) = (ab.dot(&ap), ac.dot(&ap));
+    if d1 <= 0.0 && d2 <= 0.0 {
+        return *a;
+    }
+    let bp = p - b;
+    let (d3, d4) = (ab.dot(&bp), ac.dot(&bp));
+    if d3 >= 0.0 && d4 <= d3 {
+        return *b;
+    }
+    let vc = d1 * d4 - d3 * d2;
+    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+        return a + ab * (d1 / (d1 - d3));
+    }
+    let cp = p - c;
+    let (d5, d6) = (ab.dot(&cp), ac.dot(&cp));
+    if d6 >= 0.0 && d5 <= d6 {
+        return *c;
+    }
+    let vb = d5 * d2 - d1 * d6;
+    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+        return a + ac * (d2 / (d2 - d6));
+    }
+    let va = d3 * d6 - d5 * d4;
+    if va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0 {
+        return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+    }
+    let sum = va + vb + vc;
+    if !(sum.abs() > 0.0) || !sum.is_finite() {
+        let candidates = [closest_on_segment(p, a, b), closest_on_segment(p, b, c), closest_on_segment(p, c, a)];
+        return candidates.into_iter().min_by(|x, y| (x - p).norm().total_cmp(&(y - p).norm())).unwrap();
+    }
+    a + ab * (vb / sum) + ac * (vc / sum)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn v(x: f64, y: f64, z: f64) -> Vec3 {
+        Vec3::new(x, y, z)
+    }
+
+    #[test]
+    fn closest_point_on_a_triangle_by_region() {
+        let t = [v(0.0, 0.0, 0.0), v(1.0, 0.0, 0.0), v(0.0, 1.0, 0.0)];
+        assert!((closest_on_triangle(&v(0.2, 0.2, 3.0), &t) - v(0.2, 0.2, 0.0)).norm() < 1e-12);
+        assert_eq!(closest_on_triangle(&v(-1.0, -1.0, 0.0), &t), v(0.0, 0.0, 0.0));
+        assert_eq!(closest_on_triangle(&v(0.5, -2.0, 0.0), &t), v(0.5, 0.0, 0.0));
+        let q = closest_on_triangle(&v(1.0, 1.0, 0.0), &t);
+        assert!((q - v(0.5, 0.5, 0.0)).norm() < 1e-12);
+    }
+
+    #[test]
+    fn grid_search_matches_brute_force() {
+        // A bumpy sheet of triangles and pseudo-random queries around it.
+        let mut tris = Vec::new();
+        let h = |x: f64, y: f64| 0.3 * (3.0 * x).sin() * (2.0 * y).cos();
+        for j in 0..20 {
+            for i in 0..20 {
+                let (x, y) = (i as f64 * 0.1, j as f64 * 0.1);
+                let p = |x: f64, y: f64| v(x, y, h(x, y));
+                tris.push([p(x, y), p(x + 0.1, y), p(x + 0.1, y + 0.1)]);
+                tris.push([p(x, y), p(x + 0.1, y + 0.1), p(x, y + 0.1)]);
+            }
+        }
+        let grid = PrimitiveGrid::triangles(tris.clone());
+        let mut seed = 12345u64;
+        let mut rnd = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..300 {
+            let p = v(rnd() * 3.0 - 0.5, rnd() * 3.0 - 0.5, rnd() * 2.0 - 1.0);
+            let brute = tris.iter().map(|t| (closest_on_triangle(&p, t) - p).norm()).fold(f64::INFINITY, f64::min);
+            let found = grid.closest(&p).unwrap();
+            assert!((found.distance - brute).abs() < 1e-12, "{p:?}: {} vs {brute}", found.distance);
+        }
+    }
+
+    #[test]
+    fn segments_too() {
+        let grid = PrimitiveGrid::segments(vec![[v(0.0, 0.0, 0.0), v(1.0, 0.0, 0.0)], [v(0.0, 5.0, 0.0), v(0.0, 6.0, 0.0)]]);
+        let c = grid.closest(&v(0.5, 1.0, 0.0)).unwrap();
+        assert_eq!(c.index, 0);
+        assert!((c.distance - 1.0).abs() < 1e-12);
+        let c = grid.closest(&v(0.2, 5.5, 0.0)).unwrap();
+        assert_eq!(c.index, 1);
+    }
+}
