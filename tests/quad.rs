@@ -554,3 +554,48 @@ fn report_on_the_torus_is_coarse_but_clean() {
     assert!(r.hausdorff.two_sided < tube + ring, "{:?}", r.hausdorff);
     assert!(r.scaled_jacobian.min > 0.5, "{:?}", r.scaled_jacobian);
 }
+
+#[test]
+fn motorcycle_graph_of_the_cube() {
+    use ricciquad::quad::{motorcycle_graph, Stop};
+    let n = 4;
+    let mut rng = Lcg(31);
+    let (mesh, uv) = cube(5, n as f64, true, 0.02, &mut rng);
+    let x = run(&mesh, &uv);
+    // No features: 3 separatrices from each of the 8 corners run along the
+    // cube edges and meet; the 6 cube faces are the patches.
+    let g = motorcycle_graph(&x.mesh, &[]);
+    assert_eq!(g.separatrices.len(), 24);
+    assert!(g.separatrices.iter().all(|s| matches!(s.stop, Stop::Separatrix | Stop::Cone)));
+    assert_eq!(g.patch_count, 6);
+    for patch in 0..6u32 {
+        assert_eq!(g.patch_of_quad.iter().filter(|&&p| p == patch).count(), n * n);
+    }
+    // The 12 cube edges as features: nothing left to trace, same 6 patches.
+    let normals = mesh.face_normals();
+    let is_feature = EdgeData::from_vec(
+        mesh.edges()
+            .map(|e| match mesh.edge_faces(e) {
+                (Some(f), Some(g)) => normals[f].dot(&normals[g]) < 0.5,
+                _ => true,
+            })
+            .collect(),
+    );
+    let features = x.quad_edges_along(&is_feature);
+    assert_eq!(features.len(), 12 * n, "every cube edge is n quad edges");
+    let g = motorcycle_graph(&x.mesh, &features);
+    assert!(g.separatrices.is_empty());
+    assert_eq!(g.patch_count, 6);
+}
+
+#[test]
+fn motorcycle_graph_of_the_torus_and_square() {
+    use ricciquad::quad::motorcycle_graph;
+    let mut rng = Lcg(32);
+    let (mesh, uv) = torus(13, 11, 6.0, 4.0, &mut rng);
+    let g = motorcycle_graph(&run(&mesh, &uv).mesh, &[]);
+    assert_eq!((g.separatrices.len(), g.patch_count), (0, 1), "no cones, one patch");
+    let (mesh, uv) = square(7, 5.0, &mut rng);
+    let g = motorcycle_graph(&run(&mesh, &uv).mesh, &[]);
+    assert_eq!((g.separatrices.len(), g.patch_count), (0, 1));
+}

@@ -190,6 +190,15 @@ pub struct Extraction {
     pub defects: ExtractionDefects,
 }
 
+impl Extraction {
+    /// The quad edges running along input edges marked in `marked` (e.g. the
+    /// feature edges), as vertex pairs: the stop curves of
+    /// [`motorcycle_graph`](super::motorcycle_graph).
+    pub fn quad_edges_along(&self, marked: &EdgeData<bool>) -> Vec<[u32; 2]> {
+        self.along_input_edges.iter().filter(|(_, e)| marked[*e]).map(|(q, _)| *q).collect()
+    }
+}
+
 /// Extracts the quad mesh of an integer-grid map. O(F + E + grid points·log).
 ///
 /// # Errors

@@ -55,11 +55,13 @@
 //! ```
 
 mod extract;
+mod motorcycle;
 mod report;
 mod spatial;
 mod topology;
 
 pub use extract::{extract, Extraction, ExtractionDefects, GridMap, GridPointSource, QuadError, Transition};
+pub use motorcycle::{motorcycle_graph, MotorcycleGraph, Separatrix, Stop};
 pub use report::{
     aspect_ratio, corner_angle_deviations, feature_preservation, hausdorff_distance, quad_normal, quality_report,
     scaled_jacobian, summarize, FeaturePreservation, HausdorffDistance, QualityReport, Summary, FEATURE_TOLERANCE,
