@@ -114,10 +114,8 @@ fn check_obj(text: &str) -> Checked {
     let mut boundary_next: HashMap<usize, usize> = HashMap::new();
     for &(a, b) in directed.keys() {
         undirected.insert((a.min(b), a.max(b)));
-        if !directed.contains_key(&(b, a)) {
-            if boundary_next.insert(b, a).is_some() {
-                bad_edges += 1; // two boundary edges leave one vertex
-            }
+        if !directed.contains_key(&(b, a)) && boundary_next.insert(b, a).is_some() {
+            bad_edges += 1; // two boundary edges leave one vertex
         }
     }
     let mut seen = HashSet::new();

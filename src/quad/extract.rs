@@ -614,9 +614,9 @@ impl<'a> Builder<'a> {
 
         // Dart twins: from a grid end along the chain to the grid end it reaches.
         let mut twin = vec![NONE; self.ends.len()];
-        for g in 0..self.ends.len() {
+        for (g, t) in twin.iter_mut().enumerate() {
             if self.nodes[self.ends[g].node as usize].grid {
-                twin[g] = self.walk_chain(g as u32, &start, &arc_end);
+                *t = self.walk_chain(g as u32, &start, &arc_end);
             }
         }
 

@@ -363,7 +363,7 @@ mod tests {
     const SQUARE: [[f64; 3]; 4] = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]];
 
     fn square() -> [Vec3; 4] {
-        SQUARE.map(|p| to_vec3(p))
+        SQUARE.map(to_vec3)
     }
 
     #[test]

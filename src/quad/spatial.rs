@@ -232,7 +232,7 @@ pub(crate) fn closest_on_triangle(p: &Vec3, t: &[Vec3; 3]) -> Vec3 {
         return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
     }
     let sum = va + vb + vc;
-    if !(sum.abs() > 0.0) || !sum.is_finite() {
+    if sum == 0.0 || !sum.is_finite() {
         let candidates = [closest_on_segment(p, a, b), closest_on_segment(p, b, c), closest_on_segment(p, c, a)];
         return candidates.into_iter().min_by(|x, y| (x - p).norm().total_cmp(&(y - p).norm())).unwrap();
     }

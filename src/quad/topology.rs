@@ -100,12 +100,7 @@ pub fn poly_topology<'a>(vertex_count: usize, faces: impl IntoIterator<Item = &'
         }
     }
     t.boundary_loops = count_loops(&boundary_next);
-    for (v, cs) in corners.iter().enumerate() {
-        if !cs.is_empty() && fans(cs) != 1 {
-            t.non_manifold_vertices += 1;
-        }
-        let _ = v;
-    }
+    t.non_manifold_vertices = corners.iter().filter(|cs| !cs.is_empty() && fans(cs) != 1).count();
     t.vertices = used.iter().filter(|&&u| u).count();
     t.unreferenced_vertices = vertex_count - t.vertices;
     let mut roots: Vec<u32> = (0..vertex_count as u32).filter(|&v| used[v as usize]).map(|v| find(&mut parent, v)).collect();
@@ -142,8 +137,7 @@ fn count_loops(next: &HashMap<u32, Vec<u32>>) -> usize {
     for start in keys {
         while remaining.get(&start).is_some_and(|s| !s.is_empty()) {
             let mut v = start;
-            loop {
-                let Some(to) = remaining.get_mut(&v).and_then(|s| s.pop()) else { break };
+            while let Some(to) = remaining.get_mut(&v).and_then(|s| s.pop()) {
                 v = to;
                 if v == start {
                     break;
@@ -198,7 +192,7 @@ mod tests {
     #[test]
     fn a_cube_is_a_sphere_and_a_flipped_face_is_caught() {
         // Outward-oriented cube on vertices 0..8 (bit i of the index = coordinate i).
-        let mut cube = vec![[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
+        let mut cube = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
         let t = poly_topology(8, cube.iter().map(|f| &f[..]));
         assert!(t.is_oriented_manifold());
         assert_eq!((t.euler_characteristic, t.genus, t.boundary_loops), (2, 0, 0));
