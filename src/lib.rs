@@ -22,6 +22,7 @@ pub mod input;
 pub mod io;
 pub mod mesh;
 pub mod quad;
+pub mod repair;
 pub mod sparse;
 pub mod summary;
 

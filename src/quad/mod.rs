@@ -91,20 +91,10 @@ impl QuadMesh {
     pub fn face_count(&self) -> usize {
         self.quads.len() + self.polygons.len()
     }
-    /// Writes the mesh as Wavefront OBJ text (`v` lines, then 1-based `f` lines).
+    /// Writes the mesh as Wavefront OBJ text (quads, then the other polygons)
+    /// with [`crate::io::write_obj`].
     pub fn to_obj(&self) -> String {
-        use std::fmt::Write;
-        let mut s = String::with_capacity(32 * (self.positions.len() + self.face_count()));
-        for p in &self.positions {
-            let _ = writeln!(s, "v {} {} {}", p[0], p[1], p[2]);
-        }
-        for f in self.faces() {
-            s.push('f');
-            for &i in f {
-                let _ = write!(s, " {}", i + 1);
-            }
-            s.push('\n');
-        }
-        s
+        let faces: Vec<&[u32]> = self.faces().collect();
+        crate::io::write_obj(&self.positions, &faces)
     }
 }
