@@ -180,7 +180,7 @@ fn quad_triangles(quad: &QuadMesh) -> Vec<[Vec3; 3]> {
     out
 }
 
-/// Sample points of a polygon soup: vertices, edge midpoints, face centroids.
+/// Sample points of the quad mesh: vertices, edge midpoints, face centroids.
 fn samples<'a>(positions: &[Vec3], faces: impl Iterator<Item = &'a [u32]>) -> Vec<Vec3> {
     let mut out: Vec<Vec3> = positions.to_vec();
     for f in faces {
@@ -224,8 +224,14 @@ fn hausdorff_with(
     input: &SurfaceMesh,
     diagonal: f64,
 ) -> HausdorffDistance {
-    let triangles = input.triangles();
-    let input_samples = samples(input.positions().as_slice(), triangles.iter().map(|t| &t[..]));
+    // Input samples: vertices and face centroids (edge midpoints would
+    // double the queries and add little on a triangle mesh).
+    let p = input.positions();
+    let mut input_samples: Vec<Vec3> = p.as_slice().to_vec();
+    input_samples.extend(input.faces().map(|f| {
+        let [a, b, c] = input.face_vertices(f).map(|v| p[v]);
+        (a + b + c) / 3.0
+    }));
     let quad_grid = PrimitiveGrid::triangles(quad_triangles(quad));
     let (forward, forward_mean) = directed_distance(quad_samples, input_grid);
     let (backward, backward_mean) = directed_distance(&input_samples, &quad_grid);

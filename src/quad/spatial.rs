@@ -134,13 +134,31 @@ impl PrimitiveGrid {
         }
     }
 
+    /// A lower bound on the distance from `p` to anything outside the block
+    /// of cells within Chebyshev distance `r` of cell `c`: the distance from
+    /// `p`'s projection onto the grid box to the nearest side of the block
+    /// that still has cells beyond it (projection onto a box is
+    /// non-expansive, so this bounds the distance from `p` too).
+    fn unexplored_bound(&self, p: &Vec3, c: [usize; 3], r: usize) -> f64 {
+        let mut bound = f64::INFINITY;
+        for i in 0..3 {
+            let lo = self.origin[i];
+            let x = p[i].clamp(lo, lo + self.dims[i] as f64 * self.cell);
+            if c[i] > r {
+                bound = bound.min(x - (lo + (c[i] - r) as f64 * self.cell));
+            }
+            if c[i] + r + 1 < self.dims[i] {
+                bound = bound.min(lo + (c[i] + r + 1) as f64 * self.cell - x);
+            }
+        }
+        bound.max(0.0)
+    }
+
     /// The nearest primitive to `p`; `None` when there is none.
     ///
     /// Searches the rings of cells at Chebyshev distance r = 0, 1, … around
-    /// the cell of `p` (projected onto the grid box). A primitive only in
-    /// rings beyond r is at least r·cell from the projection, hence from `p`
-    /// (projection onto a box is non-expansive), so the search stops once the
-    /// best distance is within r·cell.
+    /// the cell of `p` (projected onto the grid box) and stops once the best
+    /// distance found is within the distance to the unexplored cells.
     pub fn closest(&self, p: &Vec3) -> Option<ClosestPrimitive> {
         if self.is_empty() {
             return None;
@@ -169,7 +187,7 @@ impl PrimitiveGrid {
                     }
                 }
             }
-            if best.is_some_and(|b| b.distance <= r as f64 * self.cell) {
+            if best.is_some_and(|b| b.distance <= self.unexplored_bound(p, c, r)) {
                 break;
             }
         }
