@@ -348,6 +348,13 @@ fn square_gives_an_n_by_n_grid() {
             }
         }
         assert_eq!(c.duplicate_positions, 0);
+        // The lattice quads are squares of side 1/n on the input square.
+        let boundary: Vec<_> = mesh.edges().filter(|&e| mesh.is_boundary_edge(e)).collect();
+        let r = ricciquad::quad::quality_report(&x.mesh, &mesh, &boundary);
+        assert_eq!((r.t_junctions, r.flipped_quads), (0, 0));
+        assert!((r.scaled_jacobian.min - 1.0).abs() < 1e-9 && r.hausdorff.relative < 1e-9);
+        assert_eq!(r.feature_preservation.fraction, 1.0);
+        assert_eq!(r.irregular_boundary.get(&1), Some(&4));
     }
 }
 

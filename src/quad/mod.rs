@@ -64,7 +64,7 @@ pub use extract::{extract, Extraction, ExtractionDefects, GridMap, GridPointSour
 pub use motorcycle::{motorcycle_graph, MotorcycleGraph, Separatrix, Stop};
 pub use report::{
     aspect_ratio, corner_angle_deviations, feature_preservation, hausdorff_distance, quad_normal, quality_report,
-    scaled_jacobian, summarize, FeaturePreservation, HausdorffDistance, QualityReport, Summary, FEATURE_TOLERANCE,
+    scaled_jacobian, summarize, t_junctions, FeaturePreservation, HausdorffDistance, QualityReport, Summary, FEATURE_TOLERANCE,
 };
 pub use spatial::{ClosestPrimitive, PrimitiveGrid};
 pub use topology::{poly_topology, PolyTopology};

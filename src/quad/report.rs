@@ -101,6 +101,9 @@ pub struct QualityReport {
     pub angle_deviation_deg: Summary,
     /// Per quad: longest over shortest edge.
     pub aspect_ratio: Summary,
+    /// Boundary vertices lying on another boundary edge (to 1e-9 of the
+    /// diagonal): a vertex of one face in the middle of another's edge.
+    pub t_junctions: usize,
     /// Quads whose normal points against the nearest input face's normal.
     pub flipped_quads: usize,
     /// Distance between the quad mesh and the input.
@@ -287,6 +290,33 @@ pub fn feature_preservation(quad: &QuadMesh, input: &SurfaceMesh, features: &[Ed
     }
 }
 
+/// Boundary vertices of `quad` that lie on a boundary edge they are not an
+/// end of (within `tolerance`): T-junctions, which topology alone shows only
+/// as extra boundary.
+pub fn t_junctions(quad: &QuadMesh, tolerance: f64) -> usize {
+    let mut directed = HashSet::new();
+    for f in quad.faces() {
+        for i in 0..f.len() {
+            directed.insert((f[i], f[(i + 1) % f.len()]));
+        }
+    }
+    let boundary: Vec<(u32, u32)> = directed.iter().copied().filter(|&(a, b)| !directed.contains(&(b, a))).collect();
+    let p = |v: u32| to_vec3(quad.positions[v as usize]);
+    let grid = PrimitiveGrid::segments(boundary.iter().map(|&(a, b)| [p(a), p(b)]).collect());
+    let mut vertices: Vec<u32> = boundary.iter().flat_map(|&(a, b)| [a, b]).collect();
+    vertices.sort_unstable();
+    vertices.dedup();
+    vertices
+        .iter()
+        .filter(|&&v| {
+            grid.within(&p(v), tolerance).iter().any(|&k| {
+                let (a, b) = boundary[k];
+                a != v && b != v && (p(a) - p(v)).norm() > tolerance && (p(b) - p(v)).norm() > tolerance
+            })
+        })
+        .count()
+}
+
 /// Vertices by number of incident faces, interior and boundary apart.
 fn valences(quad: &QuadMesh) -> (BTreeMap<usize, usize>, BTreeMap<usize, usize>) {
     let n = quad.positions.len();
@@ -351,6 +381,7 @@ pub fn quality_report(quad: &QuadMesh, input: &SurfaceMesh, features: &[EdgeId])
         scaled_jacobian: summarize(&mut jacobians),
         angle_deviation_deg: summarize(&mut angles),
         aspect_ratio: summarize(&mut aspects),
+        t_junctions: t_junctions(quad, 1e-9 * diagonal),
         flipped_quads,
         hausdorff: hausdorff_with(&quad_samples, &input_grid, quad, input, diagonal),
         feature_preservation: feature_preservation(quad, input, features, FEATURE_TOLERANCE * diagonal),
@@ -393,6 +424,26 @@ mod tests {
         assert!(scaled_jacobian(&dart) < 0.0);
         let thin = [v(0.0, 0.0, 0.0), v(4.0, 0.0, 0.0), v(4.0, 1.0, 0.0), v(0.0, 1.0, 0.0)];
         assert_eq!(aspect_ratio(&thin), 4.0);
+    }
+
+    #[test]
+    fn a_t_junction_is_found() {
+        // Two unit quads on the left, one 1 × 2 quad on the right: vertex 2
+        // at (1, 1) sits in the middle of the right quad's edge.
+        let positions = vec![
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [1.0, 2.0, 0.0],
+            [0.0, 2.0, 0.0],
+            [2.0, 0.0, 0.0],
+            [2.0, 2.0, 0.0],
+        ];
+        let quad = QuadMesh { positions, quads: vec![[0, 1, 2, 3], [3, 2, 4, 5], [1, 6, 7, 4]], polygons: vec![] };
+        assert_eq!(t_junctions(&quad, 1e-9), 1);
+        let fine = QuadMesh { quads: vec![[0, 1, 2, 3], [3, 2, 4, 5]], ..quad };
+        assert_eq!(t_junctions(&fine, 1e-9), 0);
     }
 
     #[test]

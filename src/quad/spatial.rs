@@ -195,6 +195,28 @@ impl PrimitiveGrid {
     }
 }
 
+impl PrimitiveGrid {
+    /// Every primitive within `radius` of `p` (each listed once, in
+    /// increasing index order).
+    pub fn within(&self, p: &Vec3, radius: f64) -> Vec<usize> {
+        let mut out = Vec::new();
+        if self.is_empty() {
+            return out;
+        }
+        let r = Vec3::repeat(radius);
+        self.for_cells(&(p - r), &(p + r), |cell| {
+            for &k in &self.items[self.cell_start[cell] as usize..self.cell_start[cell + 1] as usize] {
+                if (self.distance_to(k as usize, p) - p).norm() <= radius {
+                    out.push(k as usize);
+                }
+            }
+        });
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+}
+
 fn bbox(points: &[Vec3]) -> (Vec3, Vec3) {
     let mut lo = points[0];
     let mut hi = points[0];
@@ -310,5 +332,7 @@ mod tests {
         assert!((c.distance - 1.0).abs() < 1e-12);
         let c = grid.closest(&v(0.2, 5.5, 0.0)).unwrap();
         assert_eq!(c.index, 1);
+        assert_eq!(grid.within(&v(0.0, 2.5, 0.0), 2.6), vec![0, 1]);
+        assert_eq!(grid.within(&v(0.0, 2.5, 0.0), 2.4), Vec::<usize>::new());
     }
 }
