@@ -139,8 +139,7 @@ fn check_obj(text: &str) -> Checked {
         *map.entry(face_count_at[v]).or_default() += 1;
     }
     let mut keys = HashSet::new();
-    let duplicate_positions =
-        positions.iter().filter(|p| !keys.insert(p.map(|c| (c * 1e6).round() as i64))).count();
+    let duplicate_positions = positions.iter().filter(|p| !keys.insert(p.map(|c| (c * 1e6).round() as i64))).count();
     Checked {
         vertices: used.len(),
         faces: faces.len(),
@@ -259,6 +258,19 @@ fn corners_from(mesh: &SurfaceMesh, corner_uv: &HashMap<(u32, u32), [f64; 2]>) -
 /// the surface (free coordinates only) when `jitter > 0`, so the cube edges
 /// stay on iso-lines and the corners on grid points.
 fn cube(k: usize, n: f64, scramble: bool, jitter: f64, rng: &mut Lcg) -> (SurfaceMesh, HalfedgeData<[f64; 2]>) {
+    cube_moved(k, n, scramble, jitter, None, rng)
+}
+
+/// [`cube`] with the parameter-space position of one lattice vertex replaced
+/// (consistently in every chart it appears in).
+fn cube_moved(
+    k: usize,
+    n: f64,
+    scramble: bool,
+    jitter: f64,
+    moved: Option<([usize; 3], [f64; 3])>,
+    rng: &mut Lcg,
+) -> (SurfaceMesh, HalfedgeData<[f64; 2]>) {
     let mut index: HashMap<[usize; 3], u32> = HashMap::new();
     let mut lattice: Vec<[usize; 3]> = Vec::new();
     let mut triangles = Vec::new();
@@ -310,6 +322,10 @@ fn cube(k: usize, n: f64, scramble: bool, jitter: f64, rng: &mut Lcg) -> (Surfac
             })
         })
         .collect();
+    let mut param = param;
+    if let Some((at, to)) = moved {
+        param[index[&at] as usize] = to;
+    }
     let positions = lattice.iter().map(|p| p.map(|c| c as f64 / k as f64)).collect();
     let mut corner_uv = HashMap::new();
     for (f, t) in triangles.iter().enumerate() {
@@ -417,7 +433,11 @@ fn move_vertex_uv(mesh: &SurfaceMesh, uv: &mut HalfedgeData<[f64; 2]>, v: ricciq
 /// Every fold-over candidate of the square: a vertex `v`, the face (v, a, b)
 /// across whose edge a–b it is pushed, and its new uv `m + s·(m − v)`, m the
 /// midpoint of a–b. Returns (v, new uv, star bbox including the new uv).
-fn fold_candidates(mesh: &SurfaceMesh, uv: &HalfedgeData<[f64; 2]>, s: f64) -> Vec<(ricciquad::mesh::VertexId, [f64; 2], [f64; 4])> {
+fn fold_candidates(
+    mesh: &SurfaceMesh,
+    uv: &HalfedgeData<[f64; 2]>,
+    s: f64,
+) -> Vec<(ricciquad::mesh::VertexId, [f64; 2], [f64; 4])> {
     let mut out = Vec::new();
     for v in mesh.vertices().filter(|&v| !mesh.is_boundary_vertex(v)) {
         let h = mesh.vertex_halfedge(v);
@@ -453,7 +473,7 @@ fn fold_over_without_grid_points_is_tolerated_and_reported() {
         let mut uv = uv0.clone();
         move_vertex_uv(&mesh, &mut uv, *v, *to);
         let x = run(&mesh, &uv);
-        assert!(x.defects.flipped_triangles >= 1, "the fold-over is reported");
+        assert!(x.defects.flipped_input_triangles >= 1, "the fold-over is reported");
         let c = check_obj(&x.mesh.to_obj());
         // No grid point lies in the fold, so the grid graph is unchanged.
         assert_eq!((c.faces, c.non_quads, c.vertices, c.bad_edges), (n * n, 0, (n + 1) * (n + 1), 0));
@@ -475,11 +495,15 @@ fn fold_over_with_a_grid_point_is_valid_or_reported() {
         move_vertex_uv(&mesh, &mut uv, v, to);
         let x = run(&mesh, &uv);
         let d = &x.defects;
-        assert!(d.flipped_triangles >= 1);
+        assert!(d.flipped_input_triangles >= 1);
         let c = check_obj(&x.mesh.to_obj());
         let valid = (c.faces, c.non_quads, c.vertices, c.bad_edges) == (n * n, 0, (n + 1) * (n + 1), 0);
+        assert!(valid || d.flipped_triangles > 0, "no fold-over left, so the grid must be exact: {d:?}");
         let structural = d.non_quad_faces + d.open_faces + d.dangling_lines + d.branching_points + d.inconsistent_lines;
-        eprintln!("fold with grid point: valid {valid}, faces {} non-quads {} bad edges {}, {d:?}", c.faces, c.non_quads, c.bad_edges);
+        eprintln!(
+            "fold with grid point: valid {valid}, faces {} non-quads {} bad edges {}, {d:?}",
+            c.faces, c.non_quads, c.bad_edges
+        );
         assert!(valid || structural > 0 || c.bad_edges > 0, "an invalid result must come with a defect: {d:?} {c:?}");
         assert_eq!(d.non_quad_faces, c.non_quads, "every non-quad face is reported");
     }
@@ -603,4 +627,23 @@ fn motorcycle_graph_of_the_torus_and_square() {
     let (mesh, uv) = square(7, 5.0, &mut rng);
     let g = motorcycle_graph(&run(&mesh, &uv).mesh, &[]);
     assert_eq!((g.separatrices.len(), g.patch_count), (0, 1));
+}
+
+#[test]
+fn fold_over_on_the_cut_is_untangled() {
+    // Push a vertex of a cube edge (a seam between two rotated charts) past
+    // its neighbour along the edge: triangles on both sides fold over; in the
+    // second case the fold also swallows the grid point at uv 2 on that edge.
+    let (k, n) = (5, 3usize);
+    for to in [0.63, 0.72] {
+        let mut rng = Lcg(41);
+        let (mesh, uv) = cube_moved(k, n as f64, true, 0.0, Some(([2, 0, 0], [to, 0.0, 0.0])), &mut rng);
+        let x = run(&mesh, &uv);
+        let d = &x.defects;
+        assert!(d.flipped_input_triangles >= 2, "{d:?}");
+        assert_eq!((d.flipped_triangles, d.inconsistent_transitions), (0, 0), "{d:?}");
+        let c = check_obj(&x.mesh.to_obj());
+        assert_eq!((c.faces, c.non_quads, c.vertices, c.bad_edges, c.genus), (6 * n * n, 0, 6 * n * n + 2, 0, 0));
+        assert_eq!(c.valence.get(&3), Some(&8));
+    }
 }

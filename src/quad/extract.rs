@@ -30,6 +30,9 @@ pub(crate) const SNAP: f64 = 1e-6;
 /// count means the map is scaled absurdly and would exhaust memory.
 const MAX_CROSSINGS_PER_EDGE: f64 = 1.0e6;
 
+/// Sweeps of [`super::untangle`] over the vertices of fold-overs.
+const UNTANGLE_ROUNDS: usize = 20;
+
 /// The map between the charts of two faces sharing an edge:
 /// `uv' = R^k·uv + t`, `R` the rotation by π/2 counter-clockwise.
 /// Field-identical to the parameterization stage's transition.
@@ -145,7 +148,11 @@ pub enum GridPointSource {
 /// integer-grid map without fold-overs.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize)]
 pub struct ExtractionDefects {
-    /// Triangles whose uv image is clockwise (fold-overs).
+    /// Triangles of the input map whose uv image is clockwise or degenerate
+    /// (fold-overs), before untangling.
+    pub flipped_input_triangles: usize,
+    /// Fold-overs left after untangling; extracted through, but a grid point
+    /// inside one may leave a hole.
     pub flipped_triangles: usize,
     /// Triangles whose uv image has zero area.
     pub degenerate_triangles: usize,
@@ -211,6 +218,7 @@ pub fn extract(map: &GridMap<'_>) -> Result<Extraction, QuadError> {
     validate(map)?;
     let mut b = Builder::new(map);
     b.defects.inconsistent_transitions = inconsistent_transitions(map);
+    b.untangle();
     b.vertex_nodes();
     b.edge_events()?;
     b.face_arcs();
@@ -377,6 +385,23 @@ impl<'a> Builder<'a> {
             ends: Vec::new(),
             arcs: Vec::new(),
             defects: ExtractionDefects::default(),
+        }
+    }
+
+    /// Counts the fold-overs of the input and untangles what it can.
+    fn untangle(&mut self) {
+        let m = self.map.mesh;
+        let folded = |uv: &[[f64; 2]]| {
+            m.faces()
+                .filter(|&f| {
+                    let c = m.face_halfedges(f).map(|h| uv[h.idx()]);
+                    cross(sub(c[1], c[0]), sub(c[2], c[0])) <= 0.0
+                })
+                .count()
+        };
+        self.defects.flipped_input_triangles = folded(&self.uv);
+        if self.defects.flipped_input_triangles > 0 {
+            super::untangle::untangle(self.map, &mut self.uv, UNTANGLE_ROUNDS);
         }
     }
 
@@ -585,9 +610,7 @@ impl<'a> Builder<'a> {
     /// numbers the grid points that carry an edge.
     fn finish(mut self) -> Extraction {
         let node_count = self.nodes.len();
-        self.ends.sort_by(|x, y| {
-            (x.node, x.slot).cmp(&(y.node, y.slot)).then(x.angle.total_cmp(&y.angle))
-        });
+        self.ends.sort_by(|x, y| (x.node, x.slot).cmp(&(y.node, y.slot)).then(x.angle.total_cmp(&y.angle)));
         let mut start = vec![0u32; node_count + 1];
         for e in &self.ends {
             start[e.node as usize + 1] += 1;

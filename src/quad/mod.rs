@@ -22,10 +22,15 @@
 //! 4. **Back to 3D**: each grid point is pulled back by barycentric (or edge)
 //!    interpolation in the triangle it was found in.
 //!
+//! 0. **Untangling**: small fold-overs are first relaxed away by local
+//!    Laplacian moves of free vertices in uv, through the transitions, keeping
+//!    every integer coordinate (so the map stays an integer-grid map).
+//!
 //! Invariants needed (from stage 5): transitions `R^k·uv + t` with `k ∈ 0..4`
-//! and integer `t`; cones at integer points; boundary and feature edges on
-//! integer iso-lines. Tolerated and reported: a few flipped or degenerate
-//! triangles, iso-lines that end nowhere ([`ExtractionDefects`]).
+//! and integer `t`; corner uvs related by them; cones at integer points;
+//! boundary and feature edges on integer iso-lines. Tolerated and reported
+//! ([`ExtractionDefects`]): fold-overs (untangled when possible), degenerate
+//! triangles, iso-lines that end nowhere, corners that contradict a transition.
 //!
 //! Invariants given: one vertex per grid point (no duplicates across the
 //! cut); faces consistently oriented with the input; quads in
@@ -59,12 +64,14 @@ mod motorcycle;
 mod report;
 mod spatial;
 mod topology;
+mod untangle;
 
 pub use extract::{extract, Extraction, ExtractionDefects, GridMap, GridPointSource, QuadError, Transition};
 pub use motorcycle::{motorcycle_graph, MotorcycleGraph, Separatrix, Stop};
 pub use report::{
     aspect_ratio, corner_angle_deviations, feature_preservation, hausdorff_distance, quad_normal, quality_report,
-    scaled_jacobian, summarize, t_junctions, FeaturePreservation, HausdorffDistance, QualityReport, Summary, FEATURE_TOLERANCE,
+    scaled_jacobian, summarize, t_junctions, FeaturePreservation, HausdorffDistance, QualityReport, Summary,
+    FEATURE_TOLERANCE,
 };
 pub use spatial::{ClosestPrimitive, PrimitiveGrid};
 pub use topology::{poly_topology, PolyTopology};

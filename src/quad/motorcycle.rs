@@ -131,8 +131,7 @@ pub fn motorcycle_graph(quad: &QuadMesh, feature_edges: &[[u32; 2]]) -> Motorcyc
         on_feature[a as usize] = true;
         on_feature[b as usize] = true;
     }
-    let is_boundary_edge =
-        |a: u32, b: u32| !(he.directed.contains_key(&(a, b)) && he.directed.contains_key(&(b, a)));
+    let is_boundary_edge = |a: u32, b: u32| !(he.directed.contains_key(&(a, b)) && he.directed.contains_key(&(b, a)));
 
     // Cones and the separatrices leaving them.
     let mut claimed = vec![false; quad.positions.len()];
@@ -192,10 +191,8 @@ pub fn motorcycle_graph(quad: &QuadMesh, feature_edges: &[[u32; 2]]) -> Motorcyc
         .into_iter()
         .map(|(vertices, stop)| Separatrix { vertices, stop: stop.unwrap_or(Stop::Defect) })
         .collect();
-    let polylines = separatrices
-        .iter()
-        .map(|s| s.vertices.iter().map(|&v| quad.positions[v as usize]).collect())
-        .collect();
+    let polylines =
+        separatrices.iter().map(|s| s.vertices.iter().map(|&v| quad.positions[v as usize]).collect()).collect();
 
     // Patches: quads joined across edges that no separatrix, feature or boundary cuts.
     let mut cut: HashSet<(u32, u32)> = features;

@@ -257,7 +257,12 @@ fn input_grid(input: &SurfaceMesh) -> PrimitiveGrid {
 
 /// Samples four points on each feature edge and counts those within
 /// `tolerance` of an edge of `quad`.
-pub fn feature_preservation(quad: &QuadMesh, input: &SurfaceMesh, features: &[EdgeId], tolerance: f64) -> FeaturePreservation {
+pub fn feature_preservation(
+    quad: &QuadMesh,
+    input: &SurfaceMesh,
+    features: &[EdgeId],
+    tolerance: f64,
+) -> FeaturePreservation {
     let diagonal = input.bbox_diagonal();
     let mut edges = HashSet::new();
     for f in quad.faces() {
@@ -266,8 +271,10 @@ pub fn feature_preservation(quad: &QuadMesh, input: &SurfaceMesh, features: &[Ed
             edges.insert((a.min(b), a.max(b)));
         }
     }
-    let segments: Vec<[Vec3; 2]> =
-        edges.iter().map(|&(a, b)| [to_vec3(quad.positions[a as usize]), to_vec3(quad.positions[b as usize])]).collect();
+    let segments: Vec<[Vec3; 2]> = edges
+        .iter()
+        .map(|&(a, b)| [to_vec3(quad.positions[a as usize]), to_vec3(quad.positions[b as usize])])
+        .collect();
     let grid = PrimitiveGrid::segments(segments);
     let p = input.positions();
     let (mut samples, mut within, mut max) = (0, 0, 0.0f64);

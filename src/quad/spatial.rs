@@ -326,7 +326,8 @@ mod tests {
 
     #[test]
     fn segments_too() {
-        let grid = PrimitiveGrid::segments(vec![[v(0.0, 0.0, 0.0), v(1.0, 0.0, 0.0)], [v(0.0, 5.0, 0.0), v(0.0, 6.0, 0.0)]]);
+        let grid =
+            PrimitiveGrid::segments(vec![[v(0.0, 0.0, 0.0), v(1.0, 0.0, 0.0)], [v(0.0, 5.0, 0.0), v(0.0, 6.0, 0.0)]]);
         let c = grid.closest(&v(0.5, 1.0, 0.0)).unwrap();
         assert_eq!(c.index, 0);
         assert!((c.distance - 1.0).abs() < 1e-12);

@@ -103,7 +103,8 @@ pub fn poly_topology<'a>(vertex_count: usize, faces: impl IntoIterator<Item = &'
     t.non_manifold_vertices = corners.iter().filter(|cs| !cs.is_empty() && fans(cs) != 1).count();
     t.vertices = used.iter().filter(|&&u| u).count();
     t.unreferenced_vertices = vertex_count - t.vertices;
-    let mut roots: Vec<u32> = (0..vertex_count as u32).filter(|&v| used[v as usize]).map(|v| find(&mut parent, v)).collect();
+    let mut roots: Vec<u32> =
+        (0..vertex_count as u32).filter(|&v| used[v as usize]).map(|v| find(&mut parent, v)).collect();
     roots.sort_unstable();
     roots.dedup();
     t.components = roots.len();
