@@ -391,15 +391,14 @@ impl<'a> Builder<'a> {
     /// Counts the fold-overs of the input and untangles what it can.
     fn untangle(&mut self) {
         let m = self.map.mesh;
-        let folded = |uv: &[[f64; 2]]| {
-            m.faces()
-                .filter(|&f| {
-                    let c = m.face_halfedges(f).map(|h| uv[h.idx()]);
-                    cross(sub(c[1], c[0]), sub(c[2], c[0])) <= 0.0
-                })
-                .count()
-        };
-        self.defects.flipped_input_triangles = folded(&self.uv);
+        let uv = &self.uv;
+        self.defects.flipped_input_triangles = m
+            .faces()
+            .filter(|&f| {
+                let c = m.face_halfedges(f).map(|h| uv[h.idx()]);
+                cross(sub(c[1], c[0]), sub(c[2], c[0])) <= 0.0
+            })
+            .count();
         if self.defects.flipped_input_triangles > 0 {
             super::untangle::untangle(self.map, &mut self.uv, UNTANGLE_ROUNDS);
         }

@@ -41,7 +41,7 @@ fn star_charts(map: &GridMap<'_>, v: VertexId) -> Vec<(HalfedgeId, Transition)> 
             previous = None;
             continue;
         }
-        if let Some(p) = previous {
+        if previous.is_some() {
             // face(h) and face(p) share edge(h) (h = twin(prev(p))).
             let e = m.edge(h);
             let t = map.transition[e];
