@@ -18,6 +18,7 @@
 
 pub mod error;
 pub mod features;
+pub mod field;
 pub mod input;
 pub mod io;
 pub mod mesh;

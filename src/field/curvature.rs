@@ -1,0 +1,91 @@
+//! Principal curvature directions per face, as 4-power targets for the
+//! optional curvature-alignment term.
+//!
+//! The shape operator of each face is fitted by least squares to the change
+//! of the vertex normals along its three edges, S·d_j ≈ Δn_j (Rusinkiewicz
+//! 2004, "Estimating curvatures and their derivatives on triangle meshes",
+//! §3, without the per-vertex averaging). In the face frame S = [[a, b], [b, c]];
+//! its principal directions are at angle φ with e^{2iφ} ∝ w = (a − c) + 2ib and
+//! the anisotropy is |κ1 − κ2| = |w|. Both principal directions give the same
+//! 4th power e^{4iφ} = w²/|w|², so the target is w²/|w| — the anisotropy times
+//! the cross of principal directions (Knöppel et al. 2013 §6, curvature
+//! alignment), normalized by the mean anisotropy.
+
+use crate::mesh::{FaceData, SurfaceMesh, Vec3, VertexData};
+use nalgebra::{Complex, Matrix3, Vector3};
+
+/// Per-face 4-power curvature target c_f with |c_f| = anisotropy / mean
+/// anisotropy, clamped to at most 1 (so a few very sharp faces do not dominate).
+pub(crate) fn curvature_targets(mesh: &SurfaceMesh, frames: &FaceData<[Vec3; 2]>) -> FaceData<Complex<f64>> {
+    let positions = mesh.positions();
+    let vertex_normals = angle_weighted_normals(mesh);
+    let raw: Vec<Complex<f64>> = mesh
+        .faces()
+        .map(|f| {
+            let [e1, e2] = frames[f];
+            let vs = mesh.face_vertices(f);
+            // Normal equations of the 6 equations in (a, b, c).
+            let mut m = Matrix3::zeros();
+            let mut rhs = Vector3::zeros();
+            for j in 0..3 {
+                let (p, q) = (vs[j], vs[(j + 1) % 3]);
+                let d = positions[q] - positions[p];
+                let dn = vertex_normals[q] - vertex_normals[p];
+                let (u, v) = (d.dot(&e1), d.dot(&e2));
+                let (nu, nv) = (dn.dot(&e1), dn.dot(&e2));
+                // a·u + b·v = nu ;  b·u + c·v = nv
+                let r1 = Vector3::new(u, v, 0.0);
+                let r2 = Vector3::new(0.0, u, v);
+                m += r1 * r1.transpose() + r2 * r2.transpose();
+                rhs += r1 * nu + r2 * nv;
+            }
+            match m.try_inverse() {
+                Some(inv) => {
+                    let s = inv * rhs;
+                    let w = Complex::new(s[0] - s[2], 2.0 * s[1]);
+                    let n = w.norm();
+                    if n > 0.0 && n.is_finite() {
+                        w * w / n
+                    } else {
+                        Complex::new(0.0, 0.0)
+                    }
+                }
+                None => Complex::new(0.0, 0.0),
+            }
+        })
+        .collect();
+    let mean = raw.iter().map(|c| c.norm()).sum::<f64>() / raw.len().max(1) as f64;
+    FaceData::from_vec(
+        raw.into_iter()
+            .map(|c| {
+                if mean > 0.0 {
+                    let c = c / mean;
+                    if c.norm() > 1.0 {
+                        c / c.norm()
+                    } else {
+                        c
+                    }
+                } else {
+                    Complex::new(0.0, 0.0)
+                }
+            })
+            .collect(),
+    )
+}
+
+/// Unit vertex normals, the face normals weighted by the corner angle.
+fn angle_weighted_normals(mesh: &SurfaceMesh) -> VertexData<Vec3> {
+    let positions = mesh.positions();
+    let face_normals = mesh.face_normals();
+    let mut normals = VertexData::filled(mesh.vertex_count(), Vec3::zeros());
+    for h in mesh.interior_halfedges() {
+        let v = mesh.tail(h);
+        let u = positions[mesh.head(h)] - positions[v];
+        let w = positions[mesh.tail(mesh.prev(h))] - positions[v];
+        let angle = u.cross(&w).norm().atan2(u.dot(&w));
+        if let Some(f) = mesh.face(h) {
+            normals[v] += face_normals[f] * angle;
+        }
+    }
+    normals.map(|n| n.try_normalize(0.0).unwrap_or_else(Vec3::zeros))
+}

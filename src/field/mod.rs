@@ -1,0 +1,312 @@
+//! Stage 2 — the feature-aligned 4-RoSy cross field and its singularities
+//! (paper §2.3, Def. 2.5–2.6; §3.2: the singularities and their indices are
+//! the cone targets of the Ricci flow, K̄_v = q_v·π/2).
+//!
+//! One cross per face, stored as an angle θ_f in the face's tangent frame
+//! ([`face_frames`]: e1 along `face_halfedge(f)`, e2 = n × e1); its four
+//! directions are θ_f + kπ/2. The field is computed in the power
+//! representation z_f = e^{4iθ_f}, where smoothness is the quadratic energy
+//!
+//!   E(z) = Σ_{interior e = (f, g)} w_e |z_g − e^{4iρ_e} z_f|²,  w_e = |e|² / (A_f + A_g)
+//!
+//! (Ray et al. 2008, "N-symmetry direction field design"; Knöppel, Crane,
+//! Pinkall, Schröder 2013, "Globally optimal direction fields"), with ρ_e the
+//! discrete Levi-Civita transport ([`transport_angles`]). w_e is the ratio of
+//! the edge length to the distance between the two face centroids, up to a
+//! constant factor 2/3 (the face-based Dirichlet weight).
+//!
+//! - **Alignment** (hard): every face on a feature or boundary edge is fixed
+//!   to that edge's direction; a face with two feature edges takes a cross
+//!   compatible with both when they are within 20° of orthogonal, else the
+//!   longer edge's. The other faces minimize E with those fixed.
+//! - **No features**: the globally smoothest field, the eigenvector of the
+//!   connection Laplacian with the smallest eigenvalue (inverse iteration).
+//! - **Curvature alignment** (optional, [`FieldOptions::curvature_alignment`]
+//!   = λ > 0): adds λ Σ_f (A_f / Ā) |z_f − c_f|², c_f the 4th power of the
+//!   principal directions scaled by the anisotropy |κ1 − κ2|.
+//! - **Matchings and indices**: period jumps p_e and vertex indices q_v in
+//!   integer quarters, so that Σ q_v = 4χ holds exactly ([`index`] docs).
+//!
+//! Invariants of [`CrossField`] (checked by [`CrossField::validate`]):
+//! p_e ∈ {0,1,2,3} and 0 on boundary edges; Σ_v q_v = 4χ; `singularities`
+//! lists exactly the vertices with q_v ≠ 0, in id order; θ_f ∈ (−π/4, π/4].
+//!
+//! ```
+//! use ricciquad::mesh::{IndexedMesh, SurfaceMesh};
+//! use ricciquad::features::{detect_features, FeatureOptions};
+//! use ricciquad::field::{compute_cross_field, FieldOptions};
+//! // A tetrahedron: all edges are sharp and every face is constrained. Each
+//! // vertex has angle defect π, and the field gives it index +2/4 (a cone
+//! // of three quarter-turns would be -…; here each corner is a valence-2 quad corner).
+//! let tet = IndexedMesh {
+//!     positions: vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+//!     triangles: vec![[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]],
+//! };
+//! let mesh = SurfaceMesh::new(&tet).unwrap();
+//! let features = detect_features(&mesh, &FeatureOptions::default()).unwrap();
+//! let field = compute_cross_field(&mesh, &features, &FieldOptions::default()).unwrap();
+//! // Poincaré–Hopf: the indices add up to χ = 2, i.e. 8 quarters.
+//! assert_eq!(field.vertex_index.as_slice().iter().sum::<i32>(), 8);
+//! field.validate(&mesh).unwrap();
+//! ```
+
+mod constraints;
+mod curvature;
+mod frames;
+mod index;
+mod solve;
+mod solver;
+
+pub use frames::{face_frames, halfedge_angles, transport_angles};
+
+use crate::error::Error;
+use crate::features::Features;
+use crate::mesh::{face_areas, EdgeData, FaceData, SurfaceMesh, Vec3, VertexData, VertexId};
+use frames::wrap_quarter;
+use nalgebra::Complex;
+use serde::Serialize;
+
+/// How the cross field is computed.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct FieldOptions {
+    /// Weight λ of the principal-curvature alignment term, relative to the
+    /// smoothness energy. Default 0 (off); valid range [0, ∞). Values around
+    /// 0.1–1 follow the curvature on organic models.
+    pub curvature_alignment: f64,
+    /// Maximum inverse-iteration steps for the smoothest field of a surface
+    /// part without features. Default 100; must be at least 1.
+    pub max_eigen_iterations: usize,
+}
+
+impl FieldOptions {
+    /// The defaults: no curvature alignment, 100 inverse-iteration steps.
+    pub const DEFAULT: FieldOptions = FieldOptions { curvature_alignment: 0.0, max_eigen_iterations: 100 };
+
+    /// Sets [`Self::curvature_alignment`].
+    pub fn with_curvature_alignment(mut self, weight: f64) -> Self {
+        self.curvature_alignment = weight;
+        self
+    }
+    /// Sets [`Self::max_eigen_iterations`].
+    pub fn with_max_eigen_iterations(mut self, iterations: usize) -> Self {
+        self.max_eigen_iterations = iterations;
+        self
+    }
+}
+
+impl Default for FieldOptions {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+/// A vertex where the field is singular.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct Singularity {
+    pub vertex: VertexId,
+    /// Index in quarters: +1 for a valence-3 (interior) singularity, −1 for valence 5.
+    pub index_quarters: i32,
+}
+
+/// A 4-RoSy cross field on the faces of a mesh; see the [module docs](self).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CrossField {
+    /// Per face: angle θ_f ∈ (−π/4, π/4] of one of the four cross directions,
+    /// in the face's tangent frame (e1 = unit vector along face_halfedge(f),
+    /// e2 = n × e1); the directions are θ_f + kπ/2.
+    pub angle: FaceData<f64>,
+    /// Per edge: period jump p_e ∈ {0,1,2,3} for crossing from
+    /// f = face(edge_halfedge(e)) to g = face(twin(edge_halfedge(e))):
+    /// θ_g ≈ θ_f + ρ_e + p_e·π/2 (mod 2π), with ρ_e = [`transport_angles`];
+    /// equivalently direction k of f, transported to g, is direction
+    /// (k − p_e) mod 4 of g. 0 on boundary edges.
+    pub period_jump: EdgeData<u8>,
+    /// Per vertex: index in quarter units. Interior: 4·index (valence-3
+    /// singularity +1, valence-5 −1). Boundary: q_v = 2 − n_v with n_v the
+    /// number of quad corners the field puts at v (straight boundary 0,
+    /// convex 90° corner +1, concave 270° corner −1). Σ_v q_v = 4χ exactly.
+    pub vertex_index: VertexData<i32>,
+    /// Vertices with non-zero `vertex_index`, in id order.
+    pub singularities: Vec<Singularity>,
+    /// The smoothness energy Σ w_e |u_g − e^{4iρ_e} u_f|² of the unit power
+    /// field u_f = e^{4iθ_f} (the curvature term excluded).
+    pub energy: f64,
+}
+
+/// One singularity in the summary: index as a fraction (±0.25, …).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SingularityRecord {
+    pub vertex: u32,
+    pub index: f64,
+}
+
+/// What `ricciquad field` prints (without the timing), and the JSON the
+/// JavaScript API returns next to the glyphs.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FieldSummary {
+    pub singularities: Vec<SingularityRecord>,
+    /// Σ indices (= χ).
+    pub index_sum: f64,
+    /// Singularities of index +1/4.
+    pub valence3: usize,
+    /// Singularities of index −1/4.
+    pub valence5: usize,
+    /// Singularities of any other index.
+    pub other: usize,
+    pub energy: f64,
+}
+
+/// Computes the feature-aligned smooth cross field of `mesh`; see the
+/// [module docs](self) for the method.
+///
+/// # Errors
+/// [`Error::InvalidOption`] for a negative or non-finite curvature weight, zero
+/// iterations, or `features` not made for this mesh; [`Error::Linear`] if
+/// the solve fails; [`Error::Internal`] if the result breaks an invariant.
+pub fn compute_cross_field(mesh: &SurfaceMesh, features: &Features, options: &FieldOptions) -> Result<CrossField, Error> {
+    let lambda = options.curvature_alignment;
+    if !(lambda >= 0.0 && lambda.is_finite()) {
+        return Err(Error::invalid_option("curvature_alignment", "must be a finite number ≥ 0"));
+    }
+    if options.max_eigen_iterations == 0 {
+        return Err(Error::invalid_option("max_eigen_iterations", "must be at least 1"));
+    }
+    if features.is_feature.len() != mesh.edge_count() {
+        return Err(Error::invalid_option("features", "feature flags do not match the mesh's edges"));
+    }
+    let frames = face_frames(mesh);
+    let angles = halfedge_angles(mesh, &frames);
+    let transport = transport_angles(mesh, &angles);
+    let lengths = mesh.edge_lengths();
+    let areas = face_areas(mesh, &lengths);
+    let mean_area = areas.as_slice().iter().sum::<f64>() / areas.len() as f64;
+    let mass = areas.map(|a| a / mean_area);
+    let weights = EdgeData::from_vec(
+        mesh.edges()
+            .map(|e| match mesh.edge_faces(e) {
+                (Some(f), Some(g)) => lengths[e] * lengths[e] / (areas[f] + areas[g]),
+                _ => 0.0,
+            })
+            .collect(),
+    );
+    let fixed = constraints::feature_constraints(mesh, features, &angles, &lengths);
+    let targets = (lambda > 0.0).then(|| curvature::curvature_targets(mesh, &frames));
+    let problem = solve::PowerProblem {
+        mesh,
+        transport: &transport,
+        weights: &weights,
+        mass: &mass,
+        fixed: &fixed,
+        curvature: targets.as_ref().map(|t| (lambda, t)),
+        max_iterations: options.max_eigen_iterations,
+    };
+    let z = solve::solve_power_field(&problem)?;
+    // Fixed faces keep their exact angle; free ones take arg(z)/4.
+    let angle = FaceData::from_vec(
+        mesh.faces()
+            .map(|f| match fixed[f] {
+                Some(t) => t,
+                None if z[f].norm() > 0.0 => wrap_quarter(z[f].arg() / 4.0),
+                None => 0.0,
+            })
+            .collect(),
+    );
+    let matching = index::matchings(mesh, &transport, &angle);
+    let defects = frames::angle_defects_from_positions(mesh);
+    let vertex_index = index::vertex_indices(mesh, &angles, &transport, &angle, &matching, &defects)?;
+    let period_jump = matching.map(|m| m.rem_euclid(4) as u8);
+    let energy = unit_energy(mesh, &transport, &weights, &angle);
+    let singularities = mesh
+        .vertices()
+        .filter(|&v| vertex_index[v] != 0)
+        .map(|v| Singularity { vertex: v, index_quarters: vertex_index[v] })
+        .collect();
+    let field = CrossField { angle, period_jump, vertex_index, singularities, energy };
+    field.validate(mesh)?;
+    Ok(field)
+}
+
+/// Σ w_e |e^{4iθ_g} − e^{4iρ_e} e^{4iθ_f}|² over interior edges.
+fn unit_energy(mesh: &SurfaceMesh, transport: &EdgeData<f64>, weights: &EdgeData<f64>, angle: &FaceData<f64>) -> f64 {
+    mesh.edges()
+        .filter_map(|e| match mesh.edge_faces(e) {
+            (Some(f), Some(g)) => {
+                let d = Complex::from_polar(1.0, 4.0 * angle[g]) - Complex::from_polar(1.0, 4.0 * (angle[f] + transport[e]));
+                Some(weights[e] * d.norm_sqr())
+            }
+            _ => None,
+        })
+        .sum()
+}
+
+impl CrossField {
+    /// Checks the invariants listed in the [module docs](self).
+    ///
+    /// # Errors
+    /// [`Error::Internal`] naming the first broken invariant.
+    pub fn validate(&self, mesh: &SurfaceMesh) -> Result<(), Error> {
+        let fail = |message: String| Err(Error::Internal { stage: "field", message });
+        if self.angle.len() != mesh.face_count()
+            || self.period_jump.len() != mesh.edge_count()
+            || self.vertex_index.len() != mesh.vertex_count()
+        {
+            return fail("container sizes do not match the mesh".into());
+        }
+        if let Some((f, t)) = self.angle.iter().find(|(_, t)| !(t.is_finite() && t.abs() <= std::f64::consts::FRAC_PI_4 + 1e-12)) {
+            return fail(format!("face {f} has angle {t}, outside (−π/4, π/4]"));
+        }
+        for (e, &p) in self.period_jump.iter() {
+            if p > 3 || (p != 0 && mesh.is_boundary_edge(e)) {
+                return fail(format!("edge {e} has period jump {p}"));
+            }
+        }
+        let chi = mesh.vertex_count() as i64 - mesh.edge_count() as i64 + mesh.face_count() as i64;
+        let sum: i64 = self.vertex_index.as_slice().iter().map(|&q| q as i64).sum();
+        if sum != 4 * chi {
+            return fail(format!("indices sum to {sum} quarters, not 4χ = {}", 4 * chi));
+        }
+        let expected: Vec<Singularity> = mesh
+            .vertices()
+            .filter(|&v| self.vertex_index[v] != 0)
+            .map(|v| Singularity { vertex: v, index_quarters: self.vertex_index[v] })
+            .collect();
+        if expected != self.singularities {
+            return fail("singularity list does not match the vertex indices".into());
+        }
+        Ok(())
+    }
+
+    /// The summary record (singularities, counts, energy).
+    pub fn summary(&self) -> FieldSummary {
+        let count = |q: i32| self.singularities.iter().filter(|s| s.index_quarters == q).count();
+        let (valence3, valence5) = (count(1), count(-1));
+        FieldSummary {
+            singularities: self
+                .singularities
+                .iter()
+                .map(|s| SingularityRecord { vertex: s.vertex.0, index: s.index_quarters as f64 / 4.0 })
+                .collect(),
+            index_sum: self.vertex_index.as_slice().iter().map(|&q| q as f64).sum::<f64>() / 4.0,
+            valence3,
+            valence5,
+            other: self.singularities.len() - valence3 - valence5,
+            energy: self.energy,
+        }
+    }
+}
+
+/// The unit 3D direction θ_f (the first of the four) of the cross on every
+/// face, for drawing glyphs; the others are it rotated by kπ/2 about the normal.
+pub fn cross_directions(mesh: &SurfaceMesh, field: &CrossField) -> FaceData<Vec3> {
+    let frames = face_frames(mesh);
+    FaceData::from_vec(
+        mesh.faces()
+            .map(|f| {
+                let [e1, e2] = frames[f];
+                let t = field.angle[f];
+                e1 * t.cos() + e2 * t.sin()
+            })
+            .collect(),
+    )
+}

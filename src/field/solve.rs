@@ -1,0 +1,252 @@
+//! The power-field system: minimize the smoothness energy of z_f = e^{4iθ_f}
+//!
+//!   E(z) = Σ_{interior e=(f,g)} w_e |z_g − r_e z_f|²  +  λ Σ_f m_f |z_f − c_f|²,
+//!
+//! r_e = e^{4iρ_e} (transport, [`super::frames::transport_angles`]), over the
+//! free faces with the constrained faces fixed (Ray et al. 2008 §4; Knöppel
+//! et al. 2013 §5–6). Its normal equations A z = b have a Hermitian positive
+//! (semi)definite A, solved in the real form: each complex entry a becomes
+//! the 2×2 block [[Re a, −Im a], [Im a, Re a]], which makes the real matrix
+//! symmetric. Per connected set of free faces:
+//!
+//! - *driven* (it borders a fixed face, or the curvature term pulls it):
+//!   A is positive definite and z = A⁻¹ b;
+//! - *undriven* (no features, no curvature): the smoothest unit field is the
+//!   eigenvector of A z = μ M z with the smallest μ, found by inverse
+//!   iteration with A + εM (ε tiny, to make it definite) — the same
+//!   factorization as the driven solve, since the blocks are decoupled.
+
+use super::frames::directed_transport;
+use super::solver::SpdSolver;
+use crate::error::Error;
+use crate::mesh::{EdgeData, FaceData, FaceId, SurfaceMesh};
+use crate::sparse::TriMat;
+use nalgebra::Complex;
+
+/// Shift ε (in units of the normalized mass) of the undriven eigenproblem:
+/// small against the smallest eigenvalue of any sensible mesh (≈ (h/R)²),
+/// large enough that A + εM factors stably.
+const EIGEN_SHIFT: f64 = 1e-8;
+/// Inverse iteration stops when the unit iterate changes by less than this.
+const EIGEN_TOLERANCE: f64 = 1e-10;
+
+/// Everything the solve needs, precomputed by the caller.
+pub(crate) struct PowerProblem<'a> {
+    pub mesh: &'a SurfaceMesh,
+    /// ρ_e per edge.
+    pub transport: &'a EdgeData<f64>,
+    /// w_e per edge (0 on the boundary).
+    pub weights: &'a EdgeData<f64>,
+    /// m_f = A_f / mean area.
+    pub mass: &'a FaceData<f64>,
+    /// θ_f of the fixed faces.
+    pub fixed: &'a FaceData<Option<f64>>,
+    /// λ and the targets c_f, when curvature alignment is on (λ > 0).
+    pub curvature: Option<(f64, &'a FaceData<Complex<f64>>)>,
+    /// Maximum number of inverse iteration steps.
+    pub max_iterations: usize,
+}
+
+/// Solves for z on every face (fixed faces get e^{4iθ}).
+///
+/// # Errors
+/// What the factorization reports ([`Error::Linear`] / [`Error::Internal`]).
+pub(crate) fn solve_power_field(p: &PowerProblem) -> Result<FaceData<Complex<f64>>, Error> {
+    let mesh = p.mesh;
+    let mut z: FaceData<Complex<f64>> = FaceData::from_vec(
+        mesh.faces().map(|f| p.fixed[f].map_or(Complex::new(0.0, 0.0), |t| Complex::from_polar(1.0, 4.0 * t))).collect(),
+    );
+    let slot = free_slots(p.fixed);
+    let free: Vec<FaceId> = mesh.faces().filter(|&f| p.fixed[f].is_none()).collect();
+    if free.is_empty() {
+        return Ok(z);
+    }
+    let (component, driven) = free_components(p, &slot, free.len());
+
+    let n = free.len();
+    let mut triplets = TriMat::new((2 * n, 2 * n));
+    let mut rhs = vec![Complex::new(0.0, 0.0); n];
+    let mut add = |i: usize, j: usize, a: Complex<f64>| {
+        triplets.add_triplet(2 * i, 2 * j, a.re);
+        triplets.add_triplet(2 * i, 2 * j + 1, -a.im);
+        triplets.add_triplet(2 * i + 1, 2 * j, a.im);
+        triplets.add_triplet(2 * i + 1, 2 * j + 1, a.re);
+    };
+    for e in mesh.edges() {
+        if mesh.is_boundary_edge(e) {
+            continue;
+        }
+        let h = mesh.edge_halfedge(e);
+        let (Some(f), Some(g)) = (mesh.face(h), mesh.face(mesh.twin(h))) else { continue };
+        let (rho, _) = directed_transport(mesh, p.transport, h);
+        let r = Complex::from_polar(1.0, 4.0 * rho);
+        let w = p.weights[e];
+        // ∂E/∂z̄ of w|z_g − r z_f|²: w(z_f − r̄ z_g) for f and w(z_g − r z_f) for g.
+        match (slot[f.idx()], slot[g.idx()]) {
+            (Some(i), Some(j)) => {
+                add(i, i, Complex::new(w, 0.0));
+                add(j, j, Complex::new(w, 0.0));
+                add(i, j, -r.conj() * w);
+                add(j, i, -r * w);
+            }
+            (Some(i), None) => {
+                add(i, i, Complex::new(w, 0.0));
+                rhs[i] += r.conj() * z[g] * w;
+            }
+            (None, Some(j)) => {
+                add(j, j, Complex::new(w, 0.0));
+                rhs[j] += r * z[f] * w;
+            }
+            (None, None) => {}
+        }
+    }
+    for (i, &f) in free.iter().enumerate() {
+        if let Some((lambda, targets)) = p.curvature {
+            let k = lambda * p.mass[f];
+            add(i, i, Complex::new(k, 0.0));
+            rhs[i] += targets[f] * k;
+        }
+        if !driven[component[i]] {
+            add(i, i, Complex::new(EIGEN_SHIFT * p.mass[f], 0.0));
+        }
+    }
+    let solver = SpdSolver::factor(&triplets.to_csc())?;
+    let flat = |c: &[Complex<f64>]| c.iter().flat_map(|z| [z.re, z.im]).collect::<Vec<f64>>();
+    let unflat = |x: &[f64]| x.chunks_exact(2).map(|p| Complex::new(p[0], p[1])).collect::<Vec<_>>();
+
+    let mut x = unflat(&solver.solve(&flat(&rhs)));
+    if driven.iter().any(|d| !d) {
+        inverse_iteration(p, &solver, &free, &component, &driven, &rhs, &mut x, flat, unflat);
+    }
+    for (i, &f) in free.iter().enumerate() {
+        z[f] = x[i];
+    }
+    Ok(z)
+}
+
+/// Inverse iteration on the undriven components: x ← (A + εM)⁻¹ M x,
+/// normalized per component. The start is a pseudo-random unit z per face,
+/// hashed from the face id: intrinsic (independent of the embedding, so a
+/// rigid motion gives the same field) and generic, so that on a symmetric
+/// surface with a repeated smallest eigenvalue (a round sphere has a
+/// 9-dimensional one) it does not single out a special member such as the
+/// field with two index-1 poles.
+#[allow(clippy::too_many_arguments)]
+fn inverse_iteration(
+    p: &PowerProblem,
+    solver: &SpdSolver,
+    free: &[FaceId],
+    component: &[usize],
+    driven: &[bool],
+    rhs: &[Complex<f64>],
+    x: &mut [Complex<f64>],
+    flat: impl Fn(&[Complex<f64>]) -> Vec<f64>,
+    unflat: impl Fn(&[f64]) -> Vec<Complex<f64>>,
+) {
+    let components = driven.len();
+    let undriven = |i: usize| !driven[component[i]];
+    for (i, xi) in x.iter_mut().enumerate() {
+        if undriven(i) {
+            *xi = Complex::from_polar(1.0, hashed_angle(free[i].0));
+        }
+    }
+    normalize(p, free, component, driven, x, components);
+    for _ in 0..p.max_iterations {
+        let b: Vec<Complex<f64>> = (0..free.len())
+            .map(|i| if undriven(i) { x[i] * p.mass[free[i]] } else { rhs[i] })
+            .collect();
+        let mut y = unflat(&solver.solve(&flat(&b)));
+        normalize(p, free, component, driven, &mut y, components);
+        let mut change = 0.0;
+        let mut total = 0.0;
+        for i in 0..free.len() {
+            if undriven(i) {
+                let m = p.mass[free[i]];
+                change += m * (y[i] - x[i]).norm_sqr();
+                total += m;
+            }
+        }
+        x.copy_from_slice(&y);
+        if std::env::var("RQ_DEBUG").is_ok() { eprintln!("inverse iteration change {:.3e}", (change / total).sqrt()); }
+        if change <= EIGEN_TOLERANCE * EIGEN_TOLERANCE * total {
+            break;
+        }
+    }
+}
+
+/// An angle in [0, 2π) from a 64-bit mix of `id` (SplitMix64's finalizer).
+fn hashed_angle(id: u32) -> f64 {
+    let mut x = (id as u64).wrapping_add(0x9E37_79B9_7F4A_7C15);
+    x = (x ^ (x >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    x = (x ^ (x >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    x ^= x >> 31;
+    (x >> 11) as f64 / (1u64 << 53) as f64 * std::f64::consts::TAU
+}
+
+/// Scales each undriven component to mass-weighted mean |z|² = 1.
+fn normalize(p: &PowerProblem, free: &[FaceId], component: &[usize], driven: &[bool], x: &mut [Complex<f64>], components: usize) {
+    let mut norm = vec![0.0; components];
+    let mut mass = vec![0.0; components];
+    for (i, &f) in free.iter().enumerate() {
+        norm[component[i]] += p.mass[f] * x[i].norm_sqr();
+        mass[component[i]] += p.mass[f];
+    }
+    for (i, xi) in x.iter_mut().enumerate() {
+        let c = component[i];
+        if !driven[c] && norm[c] > 0.0 {
+            *xi *= (mass[c] / norm[c]).sqrt();
+        }
+    }
+}
+
+/// Position of every free face among the unknowns.
+fn free_slots(fixed: &FaceData<Option<f64>>) -> Vec<Option<usize>> {
+    let mut next = 0;
+    fixed
+        .as_slice()
+        .iter()
+        .map(|t| {
+            t.is_none().then(|| {
+                next += 1;
+                next - 1
+            })
+        })
+        .collect()
+}
+
+/// Connected components of the free faces (through edges between free
+/// faces), by unknown, and whether each is driven.
+fn free_components(p: &PowerProblem, slot: &[Option<usize>], n: usize) -> (Vec<usize>, Vec<bool>) {
+    let mesh = p.mesh;
+    let mut label = vec![usize::MAX; n];
+    let mut driven = Vec::new();
+    let mut stack = Vec::new();
+    for seed in mesh.faces() {
+        let Some(s) = slot[seed.idx()] else { continue };
+        if label[s] != usize::MAX {
+            continue;
+        }
+        let c = driven.len();
+        let mut is_driven = false;
+        label[s] = c;
+        stack.push(seed);
+        while let Some(f) = stack.pop() {
+            if let Some((lambda, targets)) = p.curvature {
+                is_driven |= lambda > 0.0 && targets[f].norm() > 0.0;
+            }
+            for h in mesh.face_halfedges(f) {
+                let Some(g) = mesh.face(mesh.twin(h)) else { continue };
+                match slot[g.idx()] {
+                    Some(j) if label[j] == usize::MAX => {
+                        label[j] = c;
+                        stack.push(g);
+                    }
+                    Some(_) => {}
+                    None => is_driven = true,
+                }
+            }
+        }
+        driven.push(is_driven);
+    }
+    (label, driven)
+}

@@ -1,0 +1,353 @@
+//! Cross field tests (issue 3): Poincaré–Hopf on every mesh, cube corners,
+//! feature alignment, rigid-motion invariance, torus with curvature alignment.
+
+use ricciquad::features::{detect_features, FeatureOptions, Features};
+use ricciquad::field::{compute_cross_field, cross_directions, face_frames, halfedge_angles, CrossField, FieldOptions};
+use ricciquad::mesh::{topology, IndexedMesh, SurfaceMesh, Vec3, VertexId};
+use std::collections::HashMap;
+use std::f64::consts::PI;
+
+// ----- generated meshes --------------------------------------------------------------------
+
+/// The surface of [0, n]³, each unit square split into two triangles (CCW seen from outside).
+fn cube(n: u32) -> IndexedMesh {
+    let mut index: HashMap<[u32; 3], u32> = HashMap::new();
+    let mut mesh = IndexedMesh::default();
+    let mut vertex = |p: [u32; 3], mesh: &mut IndexedMesh| -> u32 {
+        *index.entry(p).or_insert_with(|| {
+            mesh.positions.push(p.map(|c| c as f64));
+            mesh.positions.len() as u32 - 1
+        })
+    };
+    // For each axis and side: the two in-plane axes (u, v) with u × v pointing outward.
+    for axis in 0..3usize {
+        for side in [0, n] {
+            let (mut u, mut v) = ((axis + 1) % 3, (axis + 2) % 3);
+            if side == 0 {
+                std::mem::swap(&mut u, &mut v);
+            }
+            for i in 0..n {
+                for j in 0..n {
+                    let at = |a: u32, b: u32| {
+                        let mut p = [0; 3];
+                        p[axis] = side;
+                        p[u] = a;
+                        p[v] = b;
+                        p
+                    };
+                    let c = [at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)].map(|p| vertex(p, &mut mesh));
+                    // Alternate the diagonal so the triangulation is not biased.
+                    if (i + j) % 2 == 0 {
+                        mesh.triangles.push([c[0], c[1], c[2]]);
+                        mesh.triangles.push([c[0], c[2], c[3]]);
+                    } else {
+                        mesh.triangles.push([c[0], c[1], c[3]]);
+                        mesh.triangles.push([c[1], c[2], c[3]]);
+                    }
+                }
+            }
+        }
+    }
+    mesh
+}
+
+/// A torus of revolution with radii `big` > `small`, `nu` × `nv` quads split in two.
+fn torus(big: f64, small: f64, nu: u32, nv: u32) -> IndexedMesh {
+    let mut mesh = IndexedMesh::default();
+    for i in 0..nu {
+        for j in 0..nv {
+            let (a, b) = (2.0 * PI * i as f64 / nu as f64, 2.0 * PI * j as f64 / nv as f64);
+            let r = big + small * b.cos();
+            mesh.positions.push([r * a.cos(), r * a.sin(), small * b.sin()]);
+        }
+    }
+    let id = |i: u32, j: u32| (i % nu) * nv + (j % nv);
+    for i in 0..nu {
+        for j in 0..nv {
+            let (p, q, r, s) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+            mesh.triangles.push([p, q, r]);
+            mesh.triangles.push([p, r, s]);
+        }
+    }
+    mesh
+}
+
+/// The cube's surface pushed onto the unit sphere (no features).
+fn sphere(n: u32) -> IndexedMesh {
+    let mut mesh = cube(n);
+    let h = n as f64 / 2.0;
+    for p in &mut mesh.positions {
+        let v = Vec3::new(p[0] - h, p[1] - h, p[2] - h).normalize();
+        *p = [v.x, v.y, v.z];
+    }
+    mesh
+}
+
+/// A flat grid on [0, n]² (a disk with a square boundary), optionally with
+/// the middle `hole` × `hole` squares removed (an annulus).
+fn grid(n: u32, hole: u32) -> IndexedMesh {
+    let mut mesh = IndexedMesh::default();
+    for j in 0..=n {
+        for i in 0..=n {
+            // A slight in-plane shear keeps it from being too symmetric.
+            mesh.positions.push([i as f64 + 0.1 * j as f64, j as f64, 0.0]);
+        }
+    }
+    let id = |i: u32, j: u32| j * (n + 1) + i;
+    let lo = (n - hole) / 2;
+    for j in 0..n {
+        for i in 0..n {
+            if hole > 0 && (lo..lo + hole).contains(&i) && (lo..lo + hole).contains(&j) {
+                continue;
+            }
+            mesh.triangles.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+            mesh.triangles.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    mesh.remove_unreferenced_vertices();
+    mesh
+}
+
+// ----- shared meshes ------------------------------------------------------------------------
+
+const SHARED: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/meshes");
+
+/// Loads `../shared/meshes/<name>`, or `None` (with a note) when the folder is missing.
+pub fn shared_mesh(name: &str) -> Option<SurfaceMesh> {
+    let path = format!("{SHARED}/{name}");
+    let Ok(bytes) = std::fs::read(&path) else {
+        eprintln!("note: {path} not found; skipping");
+        return None;
+    };
+    // TEMPORARY until src/io lands on main: a minimal OFF/OBJ reader.
+    let mut indexed = tiny_read(&String::from_utf8_lossy(&bytes), name.ends_with(".off"));
+    indexed.remove_unreferenced_vertices();
+    Some(SurfaceMesh::new(&indexed).unwrap_or_else(|e| panic!("{name}: {e}")))
+}
+
+/// TEMPORARY (test-only) OFF/OBJ triangle reader, to be replaced by `ricciquad::input::load_mesh`.
+fn tiny_read(text: &str, off: bool) -> IndexedMesh {
+    let mut mesh = IndexedMesh::default();
+    if off {
+        let mut tokens = text.lines().map(|l| l.split('#').next().unwrap_or("")).flat_map(|l| l.split_whitespace());
+        assert_eq!(tokens.next(), Some("OFF"));
+        let counts: Vec<usize> = (0..3).map(|_| tokens.next().unwrap().parse().unwrap()).collect();
+        for _ in 0..counts[0] {
+            let p: Vec<f64> = (0..3).map(|_| tokens.next().unwrap().parse().unwrap()).collect();
+            mesh.positions.push([p[0], p[1], p[2]]);
+        }
+        for _ in 0..counts[1] {
+            let k: usize = tokens.next().unwrap().parse().unwrap();
+            assert_eq!(k, 3);
+            let t: Vec<u32> = (0..3).map(|_| tokens.next().unwrap().parse().unwrap()).collect();
+            mesh.triangles.push([t[0], t[1], t[2]]);
+        }
+    } else {
+        for line in text.lines() {
+            let mut f = line.split_whitespace();
+            match f.next() {
+                Some("v") => {
+                    let p: Vec<f64> = f.take(3).map(|x| x.parse().unwrap()).collect();
+                    mesh.positions.push([p[0], p[1], p[2]]);
+                }
+                Some("f") => {
+                    let t: Vec<u32> = f.map(|x| x.split('/').next().unwrap().parse::<u32>().unwrap() - 1).collect();
+                    mesh.triangles.push([t[0], t[1], t[2]]);
+                }
+                _ => {}
+            }
+        }
+    }
+    mesh
+}
+
+fn shared_names() -> Vec<String> {
+    let Ok(dir) = std::fs::read_dir(SHARED) else {
+        eprintln!("note: {SHARED} not found; skipping the shared meshes");
+        return Vec::new();
+    };
+    let mut names: Vec<String> = dir
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".off") || n.ends_with(".obj"))
+        .collect();
+    names.sort();
+    names
+}
+
+// ----- helpers ------------------------------------------------------------------------------
+
+fn surface(m: &IndexedMesh) -> SurfaceMesh {
+    SurfaceMesh::new(m).expect("valid generated mesh")
+}
+
+pub fn field_of(mesh: &SurfaceMesh, options: &FieldOptions) -> (Features, CrossField) {
+    let features = detect_features(mesh, &FeatureOptions::default()).unwrap();
+    let field = compute_cross_field(mesh, &features, options).unwrap();
+    (features, field)
+}
+
+fn assert_poincare_hopf(name: &str, mesh: &SurfaceMesh, field: &CrossField) {
+    let chi = topology(mesh.connectivity()).euler_characteristic;
+    let sum: i64 = field.vertex_index.as_slice().iter().map(|&q| q as i64).sum();
+    assert_eq!(sum, 4 * chi, "{name}: Σ q = {sum}, 4χ = {}", 4 * chi);
+    field.validate(mesh).unwrap();
+}
+
+/// Misalignment (radians, in [0, π/4]) between the cross θ and a line at angle a.
+fn misalignment(theta: f64, a: f64) -> f64 {
+    let q = PI / 2.0;
+    let d = (theta - a).rem_euclid(q);
+    d.min(q - d)
+}
+
+/// A deterministic pseudo-random rotation (from a unit quaternion) and translation.
+fn rigid_motion(seed: u64) -> (nalgebra::Rotation3<f64>, Vec3) {
+    let mut state = seed;
+    let mut next = || {
+        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    };
+    let q = nalgebra::Quaternion::new(next(), next(), next(), next());
+    let rotation = nalgebra::UnitQuaternion::from_quaternion(q).to_rotation_matrix();
+    let translation = Vec3::new(next(), next(), next()) * 10.0;
+    (rotation, translation)
+}
+
+fn moved(mesh: &SurfaceMesh, seed: u64) -> SurfaceMesh {
+    let (rotation, translation) = rigid_motion(seed);
+    let mut indexed = mesh.to_indexed();
+    for p in &mut indexed.positions {
+        let v = rotation * Vec3::new(p[0], p[1], p[2]) + translation;
+        *p = [v.x, v.y, v.z];
+    }
+    SurfaceMesh::new(&indexed).unwrap()
+}
+
+// ----- tests --------------------------------------------------------------------------------
+
+#[test]
+fn cube_has_eight_quarter_singularities_at_its_corners() {
+    let mesh = surface(&cube(4));
+    let (_, field) = field_of(&mesh, &FieldOptions::default());
+    assert_poincare_hopf("cube", &mesh, &field);
+    assert_eq!(field.singularities.len(), 8, "{:?}", field.singularities);
+    for s in &field.singularities {
+        assert_eq!(s.index_quarters, 1);
+        let p = mesh.positions()[s.vertex];
+        assert!(p.iter().all(|&c| c == 0.0 || c == 4.0), "singularity at {p:?} is not a corner");
+    }
+    // Every face's cross runs along the cube's axes.
+    for (f, d) in cross_directions(&mesh, &field).iter() {
+        let mut c = [d.x.abs(), d.y.abs(), d.z.abs()];
+        c.sort_by(f64::total_cmp);
+        assert!(c[0] < 1e-9 && c[1] < 1e-9, "face {f}: direction {d:?} is not along an axis");
+    }
+    assert!(field.energy < 1e-18, "a cube's aligned field has zero energy, got {}", field.energy);
+}
+
+#[test]
+fn poincare_hopf_on_generated_meshes() {
+    let cases: Vec<(&str, IndexedMesh, f64)> = vec![
+        ("cube 2", cube(2), 0.0),
+        ("cube 5", cube(5), 0.0),
+        ("sphere", sphere(6), 0.0),
+        ("sphere curvature", sphere(6), 0.5),
+        ("torus", torus(3.0, 1.0, 40, 16), 0.0),
+        ("grid (disk)", grid(8, 0), 0.0),
+        ("grid with hole (annulus)", grid(9, 3), 0.0),
+    ];
+    for (name, indexed, lambda) in cases {
+        let mesh = surface(&indexed);
+        let (_, field) = field_of(&mesh, &FieldOptions::default().with_curvature_alignment(lambda));
+        assert_poincare_hopf(name, &mesh, &field);
+    }
+}
+
+#[test]
+fn flat_square_has_four_convex_corners() {
+    let mesh = surface(&grid(6, 0));
+    let (features, field) = field_of(&mesh, &FieldOptions::default());
+    // The sheared grid is a parallelogram with angles 84.3° and 95.7°: near
+    // orthogonal, so each corner takes one quad corner, index +1 each.
+    assert_eq!(features.corners.len(), 4);
+    let corners: Vec<VertexId> = field.singularities.iter().map(|s| s.vertex).collect();
+    assert_eq!(corners, features.corners);
+    assert!(field.singularities.iter().all(|s| s.index_quarters == 1));
+}
+
+#[test]
+fn smooth_torus_has_no_singularities_with_curvature_alignment() {
+    let generated = surface(&torus(3.0, 1.0, 48, 16));
+    let options = FieldOptions::default().with_curvature_alignment(1.0);
+    let (_, field) = field_of(&generated, &options);
+    assert!(field.singularities.is_empty(), "generated torus: {:?}", field.singularities);
+    if let Some(mesh) = shared_mesh("torus.off") {
+        let (_, field) = field_of(&mesh, &options);
+        assert_poincare_hopf("torus.off", &mesh, &field);
+        assert!(field.singularities.is_empty(), "torus.off: {:?}", field.singularities);
+    }
+}
+
+#[test]
+fn fandisk_faces_align_with_their_feature_edges() {
+    let Some(mesh) = shared_mesh("fandisk.off") else { return };
+    let (features, field) = field_of(&mesh, &FieldOptions::default());
+    assert_poincare_hopf("fandisk", &mesh, &field);
+    let angles = halfedge_angles(&mesh, &face_frames(&mesh));
+    let mut checked = 0;
+    for f in mesh.faces() {
+        let sharp: Vec<f64> = mesh
+            .face_halfedges(f)
+            .into_iter()
+            .filter(|&h| features.is_feature[mesh.edge(h)])
+            .map(|h| misalignment(field.angle[f], angles[h]))
+            .collect();
+        match sharp.len() {
+            0 => {}
+            1 => {
+                assert!(sharp[0] < 1e-9, "face {f}: misaligned by {} rad", sharp[0]);
+                checked += 1;
+            }
+            // Corner faces: exactly on one edge, or a compromise within 10° of both.
+            _ => assert!(
+                sharp.iter().any(|&m| m < 1e-9) || sharp.iter().all(|&m| m < 10f64.to_radians()),
+                "corner face {f}: misalignments {sharp:?}"
+            ),
+        }
+    }
+    assert!(checked > 500, "only {checked} faces on feature edges");
+}
+
+#[test]
+fn singularities_are_invariant_under_rigid_motion() {
+    let mut meshes: Vec<(String, SurfaceMesh)> = vec![
+        ("cube".into(), surface(&cube(3))),
+        ("torus".into(), surface(&torus(3.0, 1.2, 30, 12))),
+    ];
+    for name in ["fandisk.off", "bunny.off"] {
+        if let Some(m) = shared_mesh(name) {
+            meshes.push((name.into(), m));
+        }
+    }
+    for (k, (name, mesh)) in meshes.iter().enumerate() {
+        let (_, field) = field_of(mesh, &FieldOptions::default());
+        let other = moved(mesh, 17 + k as u64);
+        let (_, field_moved) = field_of(&other, &FieldOptions::default());
+        assert_eq!(field.singularities, field_moved.singularities, "{name}");
+        if topology(mesh.connectivity()).euler_characteristic != 0 {
+            assert!(!field.singularities.is_empty(), "{name}: χ ≠ 0 needs singularities");
+        }
+    }
+}
+
+#[test]
+fn poincare_hopf_on_every_shared_mesh() {
+    for name in shared_names() {
+        let Some(mesh) = shared_mesh(&name) else { continue };
+        let (_, field) = field_of(&mesh, &FieldOptions::default());
+        assert_poincare_hopf(&name, &mesh, &field);
+        let s = field.summary();
+        eprintln!("{name}: valence3 {} valence5 {} other {} energy {:.3}", s.valence3, s.valence5, s.other, s.energy);
+    }
+}
