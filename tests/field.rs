@@ -3,85 +3,11 @@
 
 use ricciquad::features::{detect_features, FeatureOptions, Features};
 use ricciquad::field::{compute_cross_field, cross_directions, face_frames, halfedge_angles, CrossField, FieldOptions};
+use ricciquad::mesh::shapes::{cube, sphere, torus};
 use ricciquad::mesh::{topology, IndexedMesh, SurfaceMesh, Vec3, VertexId};
-use std::collections::HashMap;
 use std::f64::consts::PI;
 
 // ----- generated meshes --------------------------------------------------------------------
-
-/// The surface of [0, n]³, each unit square split into two triangles (CCW seen from outside).
-fn cube(n: u32) -> IndexedMesh {
-    let mut index: HashMap<[u32; 3], u32> = HashMap::new();
-    let mut mesh = IndexedMesh::default();
-    let mut vertex = |p: [u32; 3], mesh: &mut IndexedMesh| -> u32 {
-        *index.entry(p).or_insert_with(|| {
-            mesh.positions.push(p.map(|c| c as f64));
-            mesh.positions.len() as u32 - 1
-        })
-    };
-    // For each axis and side: the two in-plane axes (u, v) with u × v pointing outward.
-    for axis in 0..3usize {
-        for side in [0, n] {
-            let (mut u, mut v) = ((axis + 1) % 3, (axis + 2) % 3);
-            if side == 0 {
-                std::mem::swap(&mut u, &mut v);
-            }
-            for i in 0..n {
-                for j in 0..n {
-                    let at = |a: u32, b: u32| {
-                        let mut p = [0; 3];
-                        p[axis] = side;
-                        p[u] = a;
-                        p[v] = b;
-                        p
-                    };
-                    let c = [at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)].map(|p| vertex(p, &mut mesh));
-                    // Alternate the diagonal so the triangulation is not biased.
-                    if (i + j) % 2 == 0 {
-                        mesh.triangles.push([c[0], c[1], c[2]]);
-                        mesh.triangles.push([c[0], c[2], c[3]]);
-                    } else {
-                        mesh.triangles.push([c[0], c[1], c[3]]);
-                        mesh.triangles.push([c[1], c[2], c[3]]);
-                    }
-                }
-            }
-        }
-    }
-    mesh
-}
-
-/// A torus of revolution with radii `big` > `small`, `nu` × `nv` quads split in two.
-fn torus(big: f64, small: f64, nu: u32, nv: u32) -> IndexedMesh {
-    let mut mesh = IndexedMesh::default();
-    for i in 0..nu {
-        for j in 0..nv {
-            let (a, b) = (2.0 * PI * i as f64 / nu as f64, 2.0 * PI * j as f64 / nv as f64);
-            let r = big + small * b.cos();
-            mesh.positions.push([r * a.cos(), r * a.sin(), small * b.sin()]);
-        }
-    }
-    let id = |i: u32, j: u32| (i % nu) * nv + (j % nv);
-    for i in 0..nu {
-        for j in 0..nv {
-            let (p, q, r, s) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
-            mesh.triangles.push([p, q, r]);
-            mesh.triangles.push([p, r, s]);
-        }
-    }
-    mesh
-}
-
-/// The cube's surface pushed onto the unit sphere (no features).
-fn sphere(n: u32) -> IndexedMesh {
-    let mut mesh = cube(n);
-    let h = n as f64 / 2.0;
-    for p in &mut mesh.positions {
-        let v = Vec3::new(p[0] - h, p[1] - h, p[2] - h).normalize();
-        *p = [v.x, v.y, v.z];
-    }
-    mesh
-}
 
 /// A flat grid on [0, n]² (a disk with a square boundary), optionally with
 /// the middle `hole` × `hole` squares removed (an annulus).
@@ -235,7 +161,7 @@ fn cube_has_eight_quarter_singularities_at_its_corners() {
     for s in &field.singularities {
         assert_eq!(s.index_quarters, 1);
         let p = mesh.positions()[s.vertex];
-        assert!(p.iter().all(|&c| c == 0.0 || c == 4.0), "singularity at {p:?} is not a corner");
+        assert!(p.iter().all(|&c| c == 0.0 || c == 1.0), "singularity at {p:?} is not a corner");
     }
     // Every face's cross runs along the cube's axes.
     for (f, d) in cross_directions(&mesh, &field).iter() {
@@ -251,9 +177,10 @@ fn poincare_hopf_on_generated_meshes() {
     let cases: Vec<(&str, IndexedMesh, f64)> = vec![
         ("cube 2", cube(2), 0.0),
         ("cube 5", cube(5), 0.0),
-        ("sphere", sphere(6), 0.0),
-        ("sphere curvature", sphere(6), 0.5),
-        ("torus", torus(3.0, 1.0, 40, 16), 0.0),
+        ("sphere", sphere(3), 0.0),
+        ("sphere curvature", sphere(3), 0.5),
+        ("torus", torus(40, 16, 3.0, 1.0), 0.0),
+        ("torus curvature", torus(40, 16, 3.0, 1.0), 0.5),
         ("grid (disk)", grid(8, 0), 0.0),
         ("grid with hole (annulus)", grid(9, 3), 0.0),
     ];
@@ -262,6 +189,17 @@ fn poincare_hopf_on_generated_meshes() {
         let (_, field) = field_of(&mesh, &FieldOptions::default().with_curvature_alignment(lambda));
         assert_poincare_hopf(name, &mesh, &field);
     }
+}
+
+#[test]
+fn smoothest_field_on_a_sphere_has_eight_quarter_singularities() {
+    // The round sphere's smallest eigenspace is degenerate; a generic member
+    // has 8 simple zeros of index +1/4 (not, say, two index-1 poles).
+    let mesh = surface(&sphere(3));
+    let (features, field) = field_of(&mesh, &FieldOptions::default());
+    assert!(features.edges.is_empty());
+    assert_eq!(field.singularities.len(), 8, "{:?}", field.singularities);
+    assert!(field.singularities.iter().all(|s| s.index_quarters == 1));
 }
 
 #[test]
@@ -278,7 +216,7 @@ fn flat_square_has_four_convex_corners() {
 
 #[test]
 fn smooth_torus_has_no_singularities_with_curvature_alignment() {
-    let generated = surface(&torus(3.0, 1.0, 48, 16));
+    let generated = surface(&torus(48, 16, 3.0, 1.0));
     let options = FieldOptions::default().with_curvature_alignment(1.0);
     let (_, field) = field_of(&generated, &options);
     assert!(field.singularities.is_empty(), "generated torus: {:?}", field.singularities);
@@ -323,7 +261,7 @@ fn fandisk_faces_align_with_their_feature_edges() {
 fn singularities_are_invariant_under_rigid_motion() {
     let mut meshes: Vec<(String, SurfaceMesh)> = vec![
         ("cube".into(), surface(&cube(3))),
-        ("torus".into(), surface(&torus(3.0, 1.2, 30, 12))),
+        ("torus".into(), surface(&torus(30, 12, 3.0, 1.2))),
     ];
     for name in ["fandisk.off", "bunny.off"] {
         if let Some(m) = shared_mesh(name) {

@@ -109,3 +109,72 @@ fn holonomy_error(v: VertexId, turns: f64) -> Error {
         message: format!("holonomy around vertex {v} is {turns} turns, not an integer"),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::field::frames::{angle_defects_from_positions, face_frames, halfedge_angles, transport_angles};
+    use crate::mesh::{IndexedMesh, Vec3};
+
+    /// A fan of `n` triangles around vertex 0, lifted to a cone of height `h`.
+    fn fan(n: u32, h: f64) -> SurfaceMesh {
+        let mut positions = vec![[0.0, 0.0, h]];
+        for k in 0..n {
+            let a = 2.0 * PI * k as f64 / n as f64;
+            positions.push([a.cos(), a.sin(), 0.0]);
+        }
+        let triangles = (0..n).map(|k| [0, 1 + k, 1 + (k + 1) % n]).collect();
+        SurfaceMesh::new(&IndexedMesh { positions, triangles }).unwrap()
+    }
+
+    /// θ_f such that the cross makes angle (k/4)·φ with the radial direction at
+    /// azimuth φ of the face centroid: a field of index k/4 at the apex.
+    fn winding_field(mesh: &SurfaceMesh, k: i32) -> FaceData<f64> {
+        let frames = face_frames(mesh);
+        let p = mesh.positions();
+        FaceData::from_vec(
+            mesh.faces()
+                .map(|f| {
+                    let c = mesh.face_vertices(f).iter().fold(Vec3::zeros(), |s, &v| s + p[v]) / 3.0;
+                    let phi = c.y.atan2(c.x);
+                    // Direction at angle k·φ/4 from the x axis, projected into the face.
+                    let t = k as f64 * phi / 4.0;
+                    let d = Vec3::new(t.cos(), t.sin(), 0.0);
+                    let [e1, e2] = frames[f];
+                    d.dot(&e2).atan2(d.dot(&e1))
+                })
+                .collect(),
+        )
+    }
+
+    fn apex_index(mesh: &SurfaceMesh, theta: &FaceData<f64>) -> i32 {
+        let angles = halfedge_angles(mesh, &face_frames(mesh));
+        let transport = transport_angles(mesh, &angles);
+        let m = matchings(mesh, &transport, theta);
+        let q = vertex_indices(mesh, &angles, &transport, theta, &m, &angle_defects_from_positions(mesh)).unwrap();
+        q[VertexId(0)]
+    }
+
+    #[test]
+    fn flat_fan_index_is_the_winding_number() {
+        let mesh = fan(16, 0.0);
+        for k in [-2, -1, 0, 1, 2, 4] {
+            assert_eq!(apex_index(&mesh, &winding_field(&mesh, k)), k, "winding {k}");
+        }
+    }
+
+    #[test]
+    fn cone_apex_with_an_edge_aligned_field_has_its_defect_as_index() {
+        // Three faces around a cube-like corner (defect π/2): a field
+        // following the rim of each face has index +1/4 at the apex.
+        let mesh = SurfaceMesh::new(&IndexedMesh {
+            positions: vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            triangles: vec![[0, 1, 2], [0, 2, 3], [0, 3, 1]],
+        })
+        .unwrap();
+        let angles = halfedge_angles(&mesh, &face_frames(&mesh));
+        // θ_f along the face's edge leaving the apex (exactly orthogonal to the other apex edge).
+        let theta = FaceData::from_vec(mesh.faces().map(|f| angles[mesh.face_halfedge(f)]).collect());
+        assert_eq!(apex_index(&mesh, &theta), 1);
+    }
+}

@@ -35,9 +35,7 @@
 //! use ricciquad::mesh::{IndexedMesh, SurfaceMesh};
 //! use ricciquad::features::{detect_features, FeatureOptions};
 //! use ricciquad::field::{compute_cross_field, FieldOptions};
-//! // A tetrahedron: all edges are sharp and every face is constrained. Each
-//! // vertex has angle defect π, and the field gives it index +2/4 (a cone
-//! // of three quarter-turns would be -…; here each corner is a valence-2 quad corner).
+//! // A tetrahedron: every edge is sharp, so every face is fixed to a feature edge.
 //! let tet = IndexedMesh {
 //!     positions: vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
 //!     triangles: vec![[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]],

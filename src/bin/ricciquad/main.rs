@@ -5,6 +5,7 @@
 //! not converge) or 4 (an internal error).
 
 mod args;
+mod field;
 mod input;
 
 use args::Args;
@@ -15,6 +16,8 @@ const USAGE: &str = "usage: ricciquad <command> MESH [options]
 commands:
   info MESH [--feature-angle DEG] [--features FILE [--replace-features]] [--min-curve-edges K] [--format F]
       counts, topology and features of a mesh, as JSON
+  field MESH [--curvature-alignment W] [input options as for info]
+      the feature-aligned cross field: singularities with their indices, counts, energy, time
 
 formats: obj, off, stl, ply (by --format, else the file extension, else the content)";
 
@@ -34,6 +37,7 @@ fn main() {
     let rest = &argv[1..];
     let result = match command.as_str() {
         "info" => info(rest),
+        "field" => field::run(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
             return;

@@ -1,0 +1,29 @@
+//! `ricciquad field`: the cross field's singularities (paper §2.3, §3.2) as JSON.
+
+use crate::args::Args;
+use crate::input;
+use ricciquad::field::{compute_cross_field, FieldOptions};
+use ricciquad::Error;
+use std::time::Instant;
+
+/// Options of `field` on top of the input options.
+const FIELD_OPTIONS: &[&str] = &["curvature-alignment"];
+
+/// Loads the mesh, detects features, computes the cross field and returns its
+/// summary plus `ms`, the time of the field computation alone (milliseconds).
+pub fn run(raw: &[String]) -> Result<serde_json::Value, Error> {
+    let args = Args::parse(raw, input::INPUT_SWITCHES)?;
+    let known: Vec<&str> = input::INPUT_OPTIONS.iter().chain(FIELD_OPTIONS).copied().collect();
+    args.reject_unknown(&known)?;
+    let input = input::load(&args)?;
+    let mut options = FieldOptions::default();
+    if let Some(weight) = args.value::<f64>("curvature-alignment")? {
+        options = options.with_curvature_alignment(weight);
+    }
+    let start = Instant::now();
+    let field = compute_cross_field(&input.mesh, &input.features, &options)?;
+    let ms = start.elapsed().as_secs_f64() * 1e3;
+    let mut json = serde_json::to_value(field.summary()).expect("plain record");
+    json["ms"] = serde_json::Value::from(ms);
+    Ok(json)
+}
