@@ -289,3 +289,40 @@ fn poincare_hopf_on_every_shared_mesh() {
         eprintln!("{name}: valence3 {} valence5 {} other {} energy {:.3}", s.valence3, s.valence5, s.other, s.energy);
     }
 }
+
+#[test]
+fn cli_prints_the_field_summary() {
+    // A cube as OBJ text in a temporary file.
+    let cube = cube(3);
+    let mut text = String::new();
+    for p in &cube.positions {
+        text += &format!("v {} {} {}\n", p[0], p[1], p[2]);
+    }
+    for t in &cube.triangles {
+        text += &format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1);
+    }
+    let path = std::env::temp_dir().join(format!("ricciquad-field-cli-{}.obj", std::process::id()));
+    std::fs::write(&path, text).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_ricciquad"))
+        .args(["field", path.to_str().unwrap(), "--curvature-alignment", "0.5"])
+        .output()
+        .unwrap();
+    std::fs::remove_file(&path).ok();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(json["valence3"], 8);
+    assert_eq!(json["valence5"], 0);
+    assert_eq!(json["other"], 0);
+    assert_eq!(json["index_sum"].as_f64(), Some(2.0));
+    let singularities = json["singularities"].as_array().unwrap();
+    assert_eq!(singularities.len(), 8);
+    assert!(singularities.iter().all(|s| s["index"].as_f64() == Some(0.25) && s["vertex"].is_u64()));
+    assert!(json["energy"].as_f64().unwrap() >= 0.0);
+    assert!(json["ms"].as_f64().unwrap() >= 0.0);
+
+    let bad = std::process::Command::new(env!("CARGO_BIN_EXE_ricciquad"))
+        .args(["field", "nonexistent.obj", "--curvature-alignment", "-1"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+}

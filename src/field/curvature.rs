@@ -10,13 +10,26 @@
 //! 4th power e^{4iφ} = w²/|w|², so the target is w²/|w| — the anisotropy times
 //! the cross of principal directions (Knöppel et al. 2013 §6, curvature
 //! alignment), normalized by the mean anisotropy.
+//!
+//! A per-face fit is noisy on scanned meshes, so the targets are then
+//! averaged [`SMOOTHING_ROUNDS`] times with their edge neighbours, each
+//! transported into the face first (in the 4-power, where the average of
+//! disagreeing directions shrinks: low confidence gets low weight).
 
-use crate::mesh::{FaceData, SurfaceMesh, Vec3, VertexData};
+use super::frames::directed_transport;
+use crate::mesh::{EdgeData, FaceData, SurfaceMesh, Vec3, VertexData};
 use nalgebra::{Complex, Matrix3, Vector3};
+
+/// Rounds of neighbour averaging of the raw per-face targets.
+pub(crate) const SMOOTHING_ROUNDS: usize = 2;
 
 /// Per-face 4-power curvature target c_f with |c_f| = anisotropy / mean
 /// anisotropy, clamped to at most 1 (so a few very sharp faces do not dominate).
-pub(crate) fn curvature_targets(mesh: &SurfaceMesh, frames: &FaceData<[Vec3; 2]>) -> FaceData<Complex<f64>> {
+pub(crate) fn curvature_targets(
+    mesh: &SurfaceMesh,
+    frames: &FaceData<[Vec3; 2]>,
+    transport: &EdgeData<f64>,
+) -> FaceData<Complex<f64>> {
     let positions = mesh.positions();
     let vertex_normals = angle_weighted_normals(mesh);
     let raw: Vec<Complex<f64>> = mesh
@@ -54,6 +67,7 @@ pub(crate) fn curvature_targets(mesh: &SurfaceMesh, frames: &FaceData<[Vec3; 2]>
             }
         })
         .collect();
+    let raw = smooth(mesh, transport, FaceData::from_vec(raw), SMOOTHING_ROUNDS).into_vec();
     let mean = raw.iter().map(|c| c.norm()).sum::<f64>() / raw.len().max(1) as f64;
     FaceData::from_vec(
         raw.into_iter()
@@ -71,6 +85,31 @@ pub(crate) fn curvature_targets(mesh: &SurfaceMesh, frames: &FaceData<[Vec3; 2]>
             })
             .collect(),
     )
+}
+
+/// Averages every face's value with its edge neighbours', transported into it.
+fn smooth(mesh: &SurfaceMesh, transport: &EdgeData<f64>, mut c: FaceData<Complex<f64>>, rounds: usize) -> FaceData<Complex<f64>> {
+    for _ in 0..rounds {
+        c = FaceData::from_vec(
+            mesh.faces()
+                .map(|f| {
+                    let mut sum = c[f];
+                    let mut count = 1.0;
+                    for h in mesh.face_halfedges(f) {
+                        let t = mesh.twin(h);
+                        if let Some(g) = mesh.face(t) {
+                            // Crossing twin(h) goes from g into f.
+                            let (rho, _) = directed_transport(mesh, transport, t);
+                            sum += c[g] * Complex::from_polar(1.0, 4.0 * rho);
+                            count += 1.0;
+                        }
+                    }
+                    sum / count
+                })
+                .collect(),
+        );
+    }
+    c
 }
 
 /// Unit vertex normals, the face normals weighted by the corner angle.

@@ -189,7 +189,7 @@ pub fn compute_cross_field(mesh: &SurfaceMesh, features: &Features, options: &Fi
             .collect(),
     );
     let fixed = constraints::feature_constraints(mesh, features, &angles, &lengths);
-    let targets = (lambda > 0.0).then(|| curvature::curvature_targets(mesh, &frames));
+    let targets = (lambda > 0.0).then(|| curvature::curvature_targets(mesh, &frames, &transport));
     let problem = solve::PowerProblem {
         mesh,
         transport: &transport,
