@@ -22,6 +22,7 @@ pub mod field;
 pub mod input;
 pub mod io;
 pub mod mesh;
+pub mod repair;
 pub mod sparse;
 pub mod summary;
 
