@@ -45,46 +45,8 @@ pub fn shared_mesh(name: &str) -> Option<SurfaceMesh> {
         eprintln!("note: {path} not found; skipping");
         return None;
     };
-    // TEMPORARY until src/io lands on main: a minimal OFF/OBJ reader.
-    let mut indexed = tiny_read(&String::from_utf8_lossy(&bytes), name.ends_with(".off"));
-    indexed.remove_unreferenced_vertices();
-    Some(SurfaceMesh::new(&indexed).unwrap_or_else(|e| panic!("{name}: {e}")))
-}
-
-/// TEMPORARY (test-only) OFF/OBJ triangle reader, to be replaced by `ricciquad::input::load_mesh`.
-fn tiny_read(text: &str, off: bool) -> IndexedMesh {
-    let mut mesh = IndexedMesh::default();
-    if off {
-        let mut tokens = text.lines().map(|l| l.split('#').next().unwrap_or("")).flat_map(|l| l.split_whitespace());
-        assert_eq!(tokens.next(), Some("OFF"));
-        let counts: Vec<usize> = (0..3).map(|_| tokens.next().unwrap().parse().unwrap()).collect();
-        for _ in 0..counts[0] {
-            let p: Vec<f64> = (0..3).map(|_| tokens.next().unwrap().parse().unwrap()).collect();
-            mesh.positions.push([p[0], p[1], p[2]]);
-        }
-        for _ in 0..counts[1] {
-            let k: usize = tokens.next().unwrap().parse().unwrap();
-            assert_eq!(k, 3);
-            let t: Vec<u32> = (0..3).map(|_| tokens.next().unwrap().parse().unwrap()).collect();
-            mesh.triangles.push([t[0], t[1], t[2]]);
-        }
-    } else {
-        for line in text.lines() {
-            let mut f = line.split_whitespace();
-            match f.next() {
-                Some("v") => {
-                    let p: Vec<f64> = f.take(3).map(|x| x.parse().unwrap()).collect();
-                    mesh.positions.push([p[0], p[1], p[2]]);
-                }
-                Some("f") => {
-                    let t: Vec<u32> = f.map(|x| x.split('/').next().unwrap().parse::<u32>().unwrap() - 1).collect();
-                    mesh.triangles.push([t[0], t[1], t[2]]);
-                }
-                _ => {}
-            }
-        }
-    }
-    mesh
+    let format = ricciquad::io::Format::from_path(name);
+    Some(ricciquad::input::load_mesh(&bytes, format).unwrap_or_else(|e| panic!("{name}: {e}")))
 }
 
 fn shared_names() -> Vec<String> {

@@ -53,7 +53,6 @@ mod curvature;
 mod frames;
 mod index;
 mod solve;
-mod solver;
 
 pub use frames::{face_frames, halfedge_angles, transport_angles};
 

@@ -17,10 +17,9 @@
 //!   factorization as the driven solve, since the blocks are decoupled.
 
 use super::frames::directed_transport;
-use super::solver::SpdSolver;
 use crate::error::Error;
 use crate::mesh::{EdgeData, FaceData, FaceId, SurfaceMesh};
-use crate::sparse::TriMat;
+use crate::sparse::{Ldlt, PivotCheck, TriMat};
 use nalgebra::Complex;
 
 /// Shift ε (in units of the normalized mass) of the undriven eigenproblem:
@@ -50,7 +49,9 @@ pub(crate) struct PowerProblem<'a> {
 /// Solves for z on every face (fixed faces get e^{4iθ}).
 ///
 /// # Errors
-/// What the factorization reports ([`Error::Linear`] / [`Error::Internal`]).
+/// [`Error::Linear`] when the LDLᵀ meets a non-positive pivot (the
+/// assembled matrix is positive definite by construction, so this signals a
+/// degenerate input such as faces of zero area).
 pub(crate) fn solve_power_field(p: &PowerProblem) -> Result<FaceData<Complex<f64>>, Error> {
     let mesh = p.mesh;
     let mut z: FaceData<Complex<f64>> = FaceData::from_vec(
@@ -110,7 +111,7 @@ pub(crate) fn solve_power_field(p: &PowerProblem) -> Result<FaceData<Complex<f64
             add(i, i, Complex::new(EIGEN_SHIFT * p.mass[f], 0.0));
         }
     }
-    let solver = SpdSolver::factor(&triplets.to_csc())?;
+    let solver = Ldlt::factor(&triplets.to_csc(), PivotCheck::PositiveDefinite)?;
     let flat = |c: &[Complex<f64>]| c.iter().flat_map(|z| [z.re, z.im]).collect::<Vec<f64>>();
     let unflat = |x: &[f64]| x.chunks_exact(2).map(|p| Complex::new(p[0], p[1])).collect::<Vec<_>>();
 
@@ -134,7 +135,7 @@ pub(crate) fn solve_power_field(p: &PowerProblem) -> Result<FaceData<Complex<f64
 #[allow(clippy::too_many_arguments)]
 fn inverse_iteration(
     p: &PowerProblem,
-    solver: &SpdSolver,
+    solver: &Ldlt,
     free: &[FaceId],
     component: &[usize],
     driven: &[bool],
@@ -167,7 +168,6 @@ fn inverse_iteration(
             }
         }
         x.copy_from_slice(&y);
-        if std::env::var("RQ_DEBUG").is_ok() { eprintln!("inverse iteration change {:.3e}", (change / total).sqrt()); }
         if change <= EIGEN_TOLERANCE * EIGEN_TOLERANCE * total {
             break;
         }
