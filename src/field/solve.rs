@@ -28,6 +28,10 @@ use nalgebra::Complex;
 const EIGEN_SHIFT: f64 = 1e-8;
 /// Inverse iteration stops when the unit iterate changes by less than this.
 const EIGEN_TOLERANCE: f64 = 1e-10;
+/// … or when the eigenvalue estimate changes by less than this, relatively.
+const EIGEN_QUOTIENT_TOLERANCE: f64 = 1e-6;
+/// Steps always taken, so the start's high frequencies are damped.
+const MIN_EIGEN_STEPS: usize = 8;
 
 /// Everything the solve needs, precomputed by the caller.
 pub(crate) struct PowerProblem<'a> {
@@ -152,25 +156,37 @@ fn inverse_iteration(
         }
     }
     normalize(p, free, component, driven, x, components);
-    for _ in 0..p.max_iterations {
+    let mut previous_quotient = f64::INFINITY;
+    for step in 0..p.max_iterations {
         let b: Vec<Complex<f64>> = (0..free.len())
             .map(|i| if undriven(i) { x[i] * p.mass[free[i]] } else { rhs[i] })
             .collect();
         let mut y = unflat(&solver.solve(&flat(&b)));
+        // Rayleigh quotient estimate: y ≈ x / (μ + ε), so μ ≈ ⟨x, Mx⟩ / ⟨x, My⟩ − ε.
+        let (mut xmx, mut xmy) = (0.0, 0.0);
+        for i in (0..free.len()).filter(|&i| undriven(i)) {
+            let m = p.mass[free[i]];
+            xmx += m * x[i].norm_sqr();
+            xmy += m * (x[i].conj() * y[i]).re;
+        }
+        let quotient = xmx / xmy - EIGEN_SHIFT;
         normalize(p, free, component, driven, &mut y, components);
         let mut change = 0.0;
         let mut total = 0.0;
-        for i in 0..free.len() {
-            if undriven(i) {
-                let m = p.mass[free[i]];
-                change += m * (y[i] - x[i]).norm_sqr();
-                total += m;
-            }
+        for i in (0..free.len()).filter(|&i| undriven(i)) {
+            let m = p.mass[free[i]];
+            change += m * (y[i] - x[i]).norm_sqr();
+            total += m;
         }
         x.copy_from_slice(&y);
-        if change <= EIGEN_TOLERANCE * EIGEN_TOLERANCE * total {
+        // The vector converges slowly within a nearly repeated eigenvalue
+        // (symmetric surfaces), where any member is as smooth; the quotient
+        // (the energy) converges quadratically faster, so it decides too.
+        let settled = (quotient - previous_quotient).abs() <= EIGEN_QUOTIENT_TOLERANCE * quotient.abs();
+        if change <= EIGEN_TOLERANCE * EIGEN_TOLERANCE * total || (step >= MIN_EIGEN_STEPS && settled) {
             break;
         }
+        previous_quotient = quotient;
     }
 }
 
