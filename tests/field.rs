@@ -221,10 +221,8 @@ fn fandisk_faces_align_with_their_feature_edges() {
 
 #[test]
 fn singularities_are_invariant_under_rigid_motion() {
-    let mut meshes: Vec<(String, SurfaceMesh)> = vec![
-        ("cube".into(), surface(&cube(3))),
-        ("torus".into(), surface(&torus(30, 12, 3.0, 1.2))),
-    ];
+    let mut meshes: Vec<(String, SurfaceMesh)> =
+        vec![("cube".into(), surface(&cube(3))), ("torus".into(), surface(&torus(30, 12, 3.0, 1.2)))];
     for name in ["fandisk.off", "bunny.off"] {
         if let Some(m) = shared_mesh(name) {
             meshes.push((name.into(), m));

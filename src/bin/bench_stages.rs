@@ -98,9 +98,7 @@ fn parse_args() -> Result<(usize, FieldOptions, Vec<String>), Error> {
     let mut meshes = Vec::new();
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
-        let mut value = |name: &str| {
-            args.next().ok_or_else(|| Error::invalid_option(name, "expects a value"))
-        };
+        let mut value = |name: &str| args.next().ok_or_else(|| Error::invalid_option(name, "expects a value"));
         match arg.as_str() {
             "--runs" => {
                 runs = value("--runs")?.parse().map_err(|_| Error::invalid_option("--runs", "expects a count"))?;

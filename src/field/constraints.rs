@@ -34,10 +34,7 @@ pub(crate) fn feature_constraints(
                 sharp.sort_by(|&a, &b| lengths[mesh.edge(b)].total_cmp(&lengths[mesh.edge(a)]).then(a.cmp(&b)));
                 let &first = sharp.first()?;
                 let a = angles[first];
-                let partner = sharp[1..]
-                    .iter()
-                    .map(|&h| angles[h])
-                    .find(|&b| is_near_orthogonal(a, b));
+                let partner = sharp[1..].iter().map(|&h| angles[h]).find(|&b| is_near_orthogonal(a, b));
                 Some(match partner {
                     // Halfway in the 4-power: a + (the quarter-wrapped difference)/2.
                     Some(b) => wrap_quarter(a + wrap_quarter(b - a) / 2.0),

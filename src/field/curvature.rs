@@ -88,7 +88,12 @@ pub(crate) fn curvature_targets(
 }
 
 /// Averages every face's value with its edge neighbours', transported into it.
-fn smooth(mesh: &SurfaceMesh, transport: &EdgeData<f64>, mut c: FaceData<Complex<f64>>, rounds: usize) -> FaceData<Complex<f64>> {
+fn smooth(
+    mesh: &SurfaceMesh,
+    transport: &EdgeData<f64>,
+    mut c: FaceData<Complex<f64>>,
+    rounds: usize,
+) -> FaceData<Complex<f64>> {
     for _ in 0..rounds {
         c = FaceData::from_vec(
             mesh.faces()

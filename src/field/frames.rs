@@ -42,7 +42,8 @@ pub fn face_frames(mesh: &SurfaceMesh) -> FaceData<[Vec3; 2]> {
         mesh.faces()
             .map(|f| {
                 let h = mesh.face_halfedge(f);
-                let e1 = (positions[mesh.head(h)] - positions[mesh.tail(h)]).try_normalize(0.0).unwrap_or_else(Vec3::zeros);
+                let e1 =
+                    (positions[mesh.head(h)] - positions[mesh.tail(h)]).try_normalize(0.0).unwrap_or_else(Vec3::zeros);
                 [e1, normals[f].cross(&e1)]
             })
             .collect(),
@@ -106,9 +107,8 @@ pub(crate) fn directed_transport(mesh: &HalfedgeMesh, transport: &EdgeData<f64>,
 /// rounding, so both come from the same positions.
 pub(crate) fn angle_defects_from_positions(mesh: &SurfaceMesh) -> VertexData<f64> {
     let positions = mesh.positions();
-    let mut defect = VertexData::from_vec(
-        mesh.vertices().map(|v| if mesh.is_boundary_vertex(v) { PI } else { 2.0 * PI }).collect(),
-    );
+    let mut defect =
+        VertexData::from_vec(mesh.vertices().map(|v| if mesh.is_boundary_vertex(v) { PI } else { 2.0 * PI }).collect());
     for h in mesh.interior_halfedges() {
         let v = mesh.tail(h);
         let u = positions[mesh.head(h)] - positions[v];

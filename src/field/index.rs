@@ -104,10 +104,7 @@ pub(crate) fn vertex_indices(
 }
 
 fn holonomy_error(v: VertexId, turns: f64) -> Error {
-    Error::Internal {
-        stage: "field",
-        message: format!("holonomy around vertex {v} is {turns} turns, not an integer"),
-    }
+    Error::Internal { stage: "field", message: format!("holonomy around vertex {v} is {turns} turns, not an integer") }
 }
 
 #[cfg(test)]

@@ -161,7 +161,11 @@ pub struct FieldSummary {
 /// [`Error::InvalidOption`] for a negative or non-finite curvature weight, zero
 /// iterations, or `features` not made for this mesh; [`Error::Linear`] if
 /// the solve fails; [`Error::Internal`] if the result breaks an invariant.
-pub fn compute_cross_field(mesh: &SurfaceMesh, features: &Features, options: &FieldOptions) -> Result<CrossField, Error> {
+pub fn compute_cross_field(
+    mesh: &SurfaceMesh,
+    features: &Features,
+    options: &FieldOptions,
+) -> Result<CrossField, Error> {
     let lambda = options.curvature_alignment;
     if !(lambda >= 0.0 && lambda.is_finite()) {
         return Err(Error::invalid_option("curvature_alignment", "must be a finite number ≥ 0"));
@@ -229,7 +233,8 @@ fn unit_energy(mesh: &SurfaceMesh, transport: &EdgeData<f64>, weights: &EdgeData
     mesh.edges()
         .filter_map(|e| match mesh.edge_faces(e) {
             (Some(f), Some(g)) => {
-                let d = Complex::from_polar(1.0, 4.0 * angle[g]) - Complex::from_polar(1.0, 4.0 * (angle[f] + transport[e]));
+                let d = Complex::from_polar(1.0, 4.0 * angle[g])
+                    - Complex::from_polar(1.0, 4.0 * (angle[f] + transport[e]));
                 Some(weights[e] * d.norm_sqr())
             }
             _ => None,
@@ -250,7 +255,9 @@ impl CrossField {
         {
             return fail("container sizes do not match the mesh".into());
         }
-        if let Some((f, t)) = self.angle.iter().find(|(_, t)| !(t.is_finite() && t.abs() <= std::f64::consts::FRAC_PI_4 + 1e-12)) {
+        if let Some((f, t)) =
+            self.angle.iter().find(|(_, t)| !(t.is_finite() && t.abs() <= std::f64::consts::FRAC_PI_4 + 1e-12))
+        {
             return fail(format!("face {f} has angle {t}, outside (−π/4, π/4]"));
         }
         for (e, &p) in self.period_jump.iter() {

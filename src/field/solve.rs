@@ -59,7 +59,9 @@ pub(crate) struct PowerProblem<'a> {
 pub(crate) fn solve_power_field(p: &PowerProblem) -> Result<FaceData<Complex<f64>>, Error> {
     let mesh = p.mesh;
     let mut z: FaceData<Complex<f64>> = FaceData::from_vec(
-        mesh.faces().map(|f| p.fixed[f].map_or(Complex::new(0.0, 0.0), |t| Complex::from_polar(1.0, 4.0 * t))).collect(),
+        mesh.faces()
+            .map(|f| p.fixed[f].map_or(Complex::new(0.0, 0.0), |t| Complex::from_polar(1.0, 4.0 * t)))
+            .collect(),
     );
     let slot = free_slots(p.fixed);
     let free: Vec<FaceId> = mesh.faces().filter(|&f| p.fixed[f].is_none()).collect();
@@ -158,9 +160,8 @@ fn inverse_iteration(
     normalize(p, free, component, driven, x, components);
     let mut previous_quotient = f64::INFINITY;
     for step in 0..p.max_iterations {
-        let b: Vec<Complex<f64>> = (0..free.len())
-            .map(|i| if undriven(i) { x[i] * p.mass[free[i]] } else { rhs[i] })
-            .collect();
+        let b: Vec<Complex<f64>> =
+            (0..free.len()).map(|i| if undriven(i) { x[i] * p.mass[free[i]] } else { rhs[i] }).collect();
         let mut y = unflat(&solver.solve(&flat(&b)));
         // Rayleigh quotient estimate: y ≈ x / (μ + ε), so μ ≈ ⟨x, Mx⟩ / ⟨x, My⟩ − ε.
         let (mut xmx, mut xmy) = (0.0, 0.0);
@@ -200,7 +201,14 @@ fn hashed_angle(id: u32) -> f64 {
 }
 
 /// Scales each undriven component to mass-weighted mean |z|² = 1.
-fn normalize(p: &PowerProblem, free: &[FaceId], component: &[usize], driven: &[bool], x: &mut [Complex<f64>], components: usize) {
+fn normalize(
+    p: &PowerProblem,
+    free: &[FaceId],
+    component: &[usize],
+    driven: &[bool],
+    x: &mut [Complex<f64>],
+    components: usize,
+) {
     let mut norm = vec![0.0; components];
     let mut mass = vec![0.0; components];
     for (i, &f) in free.iter().enumerate() {
