@@ -286,3 +286,18 @@ fn cli_prints_the_field_summary() {
         .unwrap();
     assert_eq!(bad.status.code(), Some(2));
 }
+
+#[test]
+fn bad_options_and_mismatched_features_are_rejected() {
+    let mesh = surface(&cube(2));
+    let features = detect_features(&mesh, &FeatureOptions::default()).unwrap();
+    for w in [-1.0, f64::NAN, f64::INFINITY] {
+        let e = compute_cross_field(&mesh, &features, &FieldOptions::default().with_curvature_alignment(w)).unwrap_err();
+        assert_eq!(e.code(), "invalid_option", "weight {w}");
+    }
+    let e = compute_cross_field(&mesh, &features, &FieldOptions::default().with_max_eigen_iterations(0)).unwrap_err();
+    assert_eq!(e.code(), "invalid_option");
+    let other = surface(&cube(3));
+    let e = compute_cross_field(&other, &features, &FieldOptions::default()).unwrap_err();
+    assert_eq!(e.code(), "invalid_option");
+}

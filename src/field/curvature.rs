@@ -9,7 +9,7 @@
 //! the anisotropy is |κ1 − κ2| = |w|. Both principal directions give the same
 //! 4th power e^{4iφ} = w²/|w|², so the target is w²/|w| — the anisotropy times
 //! the cross of principal directions (Knöppel et al. 2013 §6, curvature
-//! alignment), normalized by the mean anisotropy.
+//! alignment), divided by the mean curvature magnitude √(κ1² + κ2²).
 //!
 //! A per-face fit is noisy on scanned meshes, so the targets are then
 //! averaged [`SMOOTHING_ROUNDS`] times with their edge neighbours, each
@@ -24,7 +24,7 @@ use nalgebra::{Complex, Matrix3, Vector3};
 pub(crate) const SMOOTHING_ROUNDS: usize = 2;
 
 /// Per-face 4-power curvature target c_f with |c_f| = anisotropy / mean
-/// anisotropy, clamped to at most 1 (so a few very sharp faces do not dominate).
+/// curvature magnitude, clamped to at most 1 (so a few very sharp faces do not dominate).
 pub(crate) fn curvature_targets(
     mesh: &SurfaceMesh,
     frames: &FaceData<[Vec3; 2]>,
@@ -32,7 +32,8 @@ pub(crate) fn curvature_targets(
 ) -> FaceData<Complex<f64>> {
     let positions = mesh.positions();
     let vertex_normals = angle_weighted_normals(mesh);
-    let raw: Vec<Complex<f64>> = mesh
+    // Per face: (4-power target, curvature magnitude √(κ1² + κ2²)).
+    let fitted: Vec<(Complex<f64>, f64)> = mesh
         .faces()
         .map(|f| {
             let [e1, e2] = frames[f];
@@ -57,18 +58,23 @@ pub(crate) fn curvature_targets(
                     let s = inv * rhs;
                     let w = Complex::new(s[0] - s[2], 2.0 * s[1]);
                     let n = w.norm();
-                    if n > 0.0 && n.is_finite() {
-                        w * w / n
+                    let magnitude = (s[0] * s[0] + 2.0 * s[1] * s[1] + s[2] * s[2]).sqrt();
+                    if n > 0.0 && n.is_finite() && magnitude.is_finite() {
+                        (w * w / n, magnitude)
                     } else {
-                        Complex::new(0.0, 0.0)
+                        (Complex::new(0.0, 0.0), 0.0)
                     }
                 }
-                None => Complex::new(0.0, 0.0),
+                None => (Complex::new(0.0, 0.0), 0.0),
             }
         })
         .collect();
-    let raw = smooth(mesh, transport, FaceData::from_vec(raw), SMOOTHING_ROUNDS).into_vec();
-    let mean = raw.iter().map(|c| c.norm()).sum::<f64>() / raw.len().max(1) as f64;
+    // Scale by the mean curvature magnitude, not the mean anisotropy, so the
+    // targets compare with the unit crosses of constrained faces and nearly
+    // umbilic regions (where the anisotropy is fitting noise) pull weakly.
+    let mean = fitted.iter().map(|c| c.1).sum::<f64>() / fitted.len().max(1) as f64;
+    let raw = FaceData::from_vec(fitted.into_iter().map(|c| c.0).collect());
+    let raw = smooth(mesh, transport, raw, SMOOTHING_ROUNDS).into_vec();
     FaceData::from_vec(
         raw.into_iter()
             .map(|c| {
