@@ -25,5 +25,8 @@ pub fn run(raw: &[String]) -> Result<serde_json::Value, Error> {
     let ms = start.elapsed().as_secs_f64() * 1e3;
     let mut json = serde_json::to_value(field.summary()).expect("plain record");
     json["ms"] = serde_json::Value::from(ms);
+    if let Some(report) = input.repair {
+        json["repair"] = serde_json::to_value(report).expect("plain record");
+    }
     Ok(json)
 }

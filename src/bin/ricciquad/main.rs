@@ -7,6 +7,7 @@
 mod args;
 mod field;
 mod input;
+mod ricci;
 
 use args::Args;
 use ricciquad::Error;
@@ -14,10 +15,13 @@ use ricciquad::Error;
 const USAGE: &str = "usage: ricciquad <command> MESH [options]
 
 commands:
-  info MESH [--feature-angle DEG] [--features FILE [--replace-features]] [--min-curve-edges K] [--format F]
+  info MESH [--feature-angle DEG] [--features FILE [--replace-features]] [--min-curve-edges K] [--format F] [--repair]
       counts, topology and features of a mesh, as JSON
   field MESH [--curvature-alignment W] [input options as for info]
       the feature-aligned cross field: singularities with their indices, counts, energy, time
+  ricci MESH [input options] [--cones farthest | --no-cones] [--no-flips] [--tolerance T]
+           [--max-iterations N] [--gauge zero-mean|unit-area|pin:V]
+      flat metric with cones by dynamic Ricci flow (exit code 3 if it does not converge), as JSON
 
 formats: obj, off, stl, ply (by --format, else the file extension, else the content)";
 
@@ -25,7 +29,11 @@ fn info(raw: &[String]) -> Result<serde_json::Value, Error> {
     let args = Args::parse(raw, input::INPUT_SWITCHES)?;
     args.reject_unknown(input::INPUT_OPTIONS)?;
     let input = input::load(&args)?;
-    Ok(serde_json::to_value(ricciquad::summary::mesh_info(&input.mesh, &input.features)).expect("plain record"))
+    let mut json = serde_json::to_value(ricciquad::summary::mesh_info(&input.mesh, &input.features)).expect("plain record");
+    if let Some(report) = input.repair {
+        json["repair"] = serde_json::to_value(report).expect("plain record");
+    }
+    Ok(json)
 }
 
 fn main() {
@@ -38,6 +46,7 @@ fn main() {
     let result = match command.as_str() {
         "info" => info(rest),
         "field" => field::run(rest),
+        "ricci" => ricci::run(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
             return;
