@@ -39,7 +39,7 @@ fn grid(n: u32, hole: u32) -> IndexedMesh {
 const SHARED: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/meshes");
 
 /// Loads `../shared/meshes/<name>`, or `None` (with a note) when the folder is missing.
-pub fn shared_mesh(name: &str) -> Option<SurfaceMesh> {
+fn shared_mesh(name: &str) -> Option<SurfaceMesh> {
     let path = format!("{SHARED}/{name}");
     let Ok(bytes) = std::fs::read(&path) else {
         eprintln!("note: {path} not found; skipping");
@@ -69,7 +69,7 @@ fn surface(m: &IndexedMesh) -> SurfaceMesh {
     SurfaceMesh::new(m).expect("valid generated mesh")
 }
 
-pub fn field_of(mesh: &SurfaceMesh, options: &FieldOptions) -> (Features, CrossField) {
+fn field_of(mesh: &SurfaceMesh, options: &FieldOptions) -> (Features, CrossField) {
     let features = detect_features(mesh, &FeatureOptions::default()).unwrap();
     let field = compute_cross_field(mesh, &features, options).unwrap();
     (features, field)
