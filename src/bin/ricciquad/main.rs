@@ -5,6 +5,7 @@
 //! not converge) or 4 (an internal error).
 
 mod args;
+mod field;
 mod input;
 mod ricci;
 
@@ -16,6 +17,8 @@ const USAGE: &str = "usage: ricciquad <command> MESH [options]
 commands:
   info MESH [--feature-angle DEG] [--features FILE [--replace-features]] [--min-curve-edges K] [--format F] [--repair]
       counts, topology and features of a mesh, as JSON
+  field MESH [--curvature-alignment W] [input options as for info]
+      the feature-aligned cross field: singularities with their indices, counts, energy, time
   ricci MESH [input options] [--cones farthest | --no-cones] [--no-flips] [--tolerance T]
            [--max-iterations N] [--gauge zero-mean|unit-area|pin:V]
       flat metric with cones by dynamic Ricci flow (exit code 3 if it does not converge), as JSON
@@ -42,6 +45,7 @@ fn main() {
     let rest = &argv[1..];
     let result = match command.as_str() {
         "info" => info(rest),
+        "field" => field::run(rest),
         "ricci" => ricci::run(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
