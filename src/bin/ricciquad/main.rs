@@ -54,7 +54,11 @@ fn main() {
         other => Err(Error::invalid_option("command", format!("unknown command {other:?}; try `ricciquad help`"))),
     };
     match result {
-        Ok(json) => println!("{json}"),
+        // A closed pipe (`ricciquad info m.obj | head -c 10`) is the reader's choice, not an error.
+        Ok(json) => {
+            use std::io::Write;
+            let _ = writeln!(std::io::stdout().lock(), "{json}");
+        }
         Err(error) => {
             eprintln!("error [{}]: {}", error.code(), error.to_string().replace('\n', " "));
             std::process::exit(error.exit_code());
