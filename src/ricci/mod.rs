@@ -45,7 +45,6 @@
 // count as "not converged" / "invalid", unlike `x >= tol`.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-mod clock;
 mod intrinsic;
 mod linear;
 mod lobachevsky;
@@ -58,7 +57,7 @@ pub use targets::{farthest_quarter_cones, farthest_vertices, CurvatureTargets};
 
 use crate::error::Error;
 use crate::mesh::{EdgeData, HalfedgeMesh, SurfaceMesh, VertexData, VertexId};
-use clock::Stopwatch;
+use crate::clock::Stopwatch;
 use intrinsic::{triangle_angles, FlipKind, IntrinsicTriangulation};
 use linear::NewtonSolver;
 use serde::Serialize;

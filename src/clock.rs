@@ -4,7 +4,7 @@
 
 /// A started stopwatch.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Stopwatch {
+pub struct Stopwatch {
     #[cfg(not(all(target_arch = "wasm32", target_os = "unknown")))]
     start: std::time::Instant,
     #[cfg(all(target_arch = "wasm32", target_os = "unknown"))]
@@ -12,7 +12,8 @@ pub(crate) struct Stopwatch {
 }
 
 impl Stopwatch {
-    pub(crate) fn start() -> Self {
+    /// Starts now.
+    pub fn start() -> Self {
         #[cfg(not(all(target_arch = "wasm32", target_os = "unknown")))]
         {
             Stopwatch { start: std::time::Instant::now() }
@@ -24,7 +25,7 @@ impl Stopwatch {
     }
 
     /// Milliseconds since [`Stopwatch::start`].
-    pub(crate) fn elapsed_ms(&self) -> f64 {
+    pub fn elapsed_ms(&self) -> f64 {
         #[cfg(not(all(target_arch = "wasm32", target_os = "unknown")))]
         {
             self.start.elapsed().as_secs_f64() * 1e3
