@@ -16,6 +16,7 @@
 //! See `docs/ARCHITECTURE.md` for the data flowing between stages and the
 //! invariants each one guarantees.
 
+pub mod cut;
 pub mod error;
 pub mod features;
 pub mod input;
