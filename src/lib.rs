@@ -22,6 +22,7 @@ pub mod features;
 pub mod input;
 pub mod io;
 pub mod mesh;
+pub mod param;
 pub mod sparse;
 pub mod summary;
 

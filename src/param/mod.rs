@@ -1,0 +1,766 @@
+//! Stage 4b–5 — the feature-aligned seamless integer-grid parameterization
+//! (paper §3.3–§3.4, pipeline steps 2–4).
+//!
+//! ```text
+//!  cross field θ ─► period jumps, indices ─► cones ─► cut (crate::cut) ─► comb θ̃
+//!  Ricci u ──────► conformal lengths ─► immersion (layout) ─► CG start value
+//!  θ̃, e^u, scale ─► Poisson + seam/feature/gauge constraints ─► continuous uv
+//!                 ─► greedy rounding (MIQ) ─► stiffening ─► integer-grid map
+//! ```
+//!
+//! 1. **Cones and cut.** The period jumps of the field across every edge
+//!    and its index at every vertex are recomputed from the face angles
+//!    ([`comb`]), so that the cones, the cut and the combing agree by
+//!    construction. The cut ([`crate::cut`]) runs through every cone.
+//! 2. **Combing.** A rotation index per face makes the field consistent
+//!    across every uncut edge (paper: the new cross field F̃ on the
+//!    parameter domain); what remains on a seam edge is its rotation
+//!    `R^k`, with `uv_B = R^k·uv_A + t` from `face(h)`'s chart to `face(twin h)`'s.
+//! 3. **Immersion** ([`layout`]): see "Design choice" below.
+//! 4. **Poisson** ([`poisson`]): Σ_t A_t |∇(u,v) − s_t F̃_t|² (MIQ's energy,
+//!    whose normal equations are the paper's `L f = div F`) under the seam
+//!    constraints `x_B = R^k x_A + t`, the feature constraints of paper
+//!    Eq. 9 (as hard constraints: u or v constant along each feature and
+//!    boundary edge, whichever the field is aligned with there) and a gauge
+//!    point, all eliminated ([`constraints`]) to a reduced SPD system.
+//! 5. **Quantization**: the free integer variables (translations, cone
+//!    coordinates, iso-values) are rounded in batches, closest to an integer
+//!    first, re-solving between batches (Bommes, Zimmer, Kobbelt 2009, §4);
+//!    then faces that flipped are stiffened (their weight multiplied) and
+//!    the map re-solved (ibid. §5). Rounded values are substituted as
+//!    constants, so the integer constraints hold exactly in the final map.
+//!
+//! **Grid density.** The Ricci metric `e^{u}|dx|` is flat, so its developing
+//! map has `|∇φ| = e^{u}`: where `u` is large the flat picture is stretched
+//! and more grid cells land on the same surface area. The target gradient
+//! magnitude is therefore `s_t = s·e^{ū_t}/ρ` (`ū_t` the mean of `u` over
+//! the face, `ρ` the area-weighted RMS of `e^{ū}` so that the mean density is
+//! `s`), with the global `s = sqrt(target_faces / area)` or `1 / edge_length`.
+//!
+//! # Design choice: the immersion
+//!
+//! The Ricci flow's final metric lives on its own intrinsic Delaunay
+//! triangulation (same vertices, possibly flipped edges). The cut, the seams
+//! and the parameterization are all on the *input* triangulation (the quad
+//! extraction needs uv per input corner), so we do **not** lay out the
+//! intrinsic triangulation: its cut would run along intrinsic edges that are
+//! not input edges, and an input triangle could straddle it. Instead the
+//! immersion unfolds the input triangles with the conformal lengths
+//! `e^{(u_i+u_j)/2}·l̄_ij` (the vertex scaling of paper §3.2, which *is* the
+//! flat metric wherever no flip happened) breadth-first across uncut edges.
+//! Where flips happened the result is only approximately isometric; that is
+//! fine because the immersion serves as the starting value of the Poisson
+//! solve (paper §4, Fig. 9), while the Poisson solve itself — not the
+//! immersion — is what makes the map seamless and feature aligned. The
+//! conformal factors enter the Poisson energy directly through `s_t`.
+
+pub mod cg;
+pub mod clock;
+pub mod comb;
+pub mod constraints;
+pub mod layout;
+pub mod poisson;
+
+use crate::cut::{cut_to_disk, CutGraph, CutMesh};
+use crate::error::Error;
+use crate::features::Features;
+use crate::mesh::{
+    angle_defects, corner_angles, EdgeData, EdgeId, FaceData, FaceId, HalfedgeData, SurfaceMesh, VertexData, VertexId,
+};
+use cg::{conjugate_gradient, CgTrace};
+use clock::Stopwatch;
+use comb::{FaceFrames, wrap};
+use constraints::Eliminator;
+use poisson::{all_values, assemble, rotate, rotation, solve, FaceTerms};
+use serde::Serialize;
+use std::f64::consts::FRAC_PI_2;
+
+/// How the parameterization is computed.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct ParamOptions {
+    /// Target number of quads (the parameter-domain area in grid cells).
+    /// Default `None`: the input's vertex count. Must be ≥ 1.
+    pub target_faces: Option<usize>,
+    /// Target quad edge length in model units; overrides `target_faces`.
+    /// Default `None`. Must be > 0.
+    pub edge_length: Option<f64>,
+    /// Round translations, cones and iso-values to integers. Default true.
+    pub quantize: bool,
+    /// Number of rounding batches (re-solves) during quantization. Default 8; ≥ 1.
+    pub rounding_batches: usize,
+    /// Maximum stiffening iterations to remove flipped triangles. Default 10.
+    pub stiffening_iterations: usize,
+    /// Also run the CG comparison of paper Fig. 9 (Ricci start vs zero start).
+    /// Default false.
+    pub compare_cg: bool,
+    /// Relative residual at which the CG comparison stops. Default 1e-8.
+    pub cg_tolerance: f64,
+}
+
+impl ParamOptions {
+    /// The defaults listed on each field.
+    pub const DEFAULT: ParamOptions = ParamOptions {
+        target_faces: None,
+        edge_length: None,
+        quantize: true,
+        rounding_batches: 8,
+        stiffening_iterations: 10,
+        compare_cg: false,
+        cg_tolerance: 1e-8,
+    };
+    /// Sets [`Self::target_faces`].
+    pub fn with_target_faces(mut self, faces: usize) -> Self {
+        self.target_faces = Some(faces);
+        self
+    }
+    /// Sets [`Self::edge_length`].
+    pub fn with_edge_length(mut self, length: f64) -> Self {
+        self.edge_length = Some(length);
+        self
+    }
+    /// Sets [`Self::quantize`].
+    pub fn with_quantize(mut self, quantize: bool) -> Self {
+        self.quantize = quantize;
+        self
+    }
+    /// Sets [`Self::rounding_batches`].
+    pub fn with_rounding_batches(mut self, batches: usize) -> Self {
+        self.rounding_batches = batches;
+        self
+    }
+    /// Sets [`Self::stiffening_iterations`].
+    pub fn with_stiffening_iterations(mut self, iterations: usize) -> Self {
+        self.stiffening_iterations = iterations;
+        self
+    }
+    /// Sets [`Self::compare_cg`].
+    pub fn with_compare_cg(mut self, compare: bool) -> Self {
+        self.compare_cg = compare;
+        self
+    }
+}
+
+impl Default for ParamOptions {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+/// The chart transition across one edge: `uv' = R^k·uv + t`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Transition {
+    /// `k`: `R^k` is the rotation by `k·π/2` CCW.
+    pub rotation: u8,
+    /// `t`: an integer vector after quantization.
+    pub translation: [f64; 2],
+}
+
+impl Transition {
+    /// Applies the transition to `uv`.
+    pub fn apply(&self, uv: [f64; 2]) -> [f64; 2] {
+        let r = rotate(self.rotation, uv);
+        [r[0] + self.translation[0], r[1] + self.translation[1]]
+    }
+}
+
+/// A cone of the cross field (an interior vertex of non-zero index).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct Cone {
+    /// The vertex.
+    pub vertex: VertexId,
+    /// Index in quarter turns (+1: valence 3, −1: valence 5).
+    pub index_quarters: i32,
+}
+
+/// One feature (or boundary) edge seen from one of its faces: which
+/// coordinate is constant along it in that face's chart, and its value.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct IsoEdge {
+    /// Index into [`Features::curves`].
+    pub curve: usize,
+    /// The edge.
+    pub edge: EdgeId,
+    /// The face whose chart is meant.
+    pub face: FaceId,
+    /// 0: `u` is constant along the edge; 1: `v` is.
+    pub coordinate: u8,
+    /// The constant value (an integer after quantization).
+    pub value: f64,
+}
+
+/// Milliseconds per sub-step.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct ParamTimings {
+    /// Period jumps, indices, cut graph and cut mesh.
+    pub cut_ms: f64,
+    /// Combing and the immersion.
+    pub layout_ms: f64,
+    /// Building constraints and the first continuous solve.
+    pub solve_ms: f64,
+    /// Rounding batches with their re-solves.
+    pub quantize_ms: f64,
+    /// Stiffening iterations.
+    pub stiffen_ms: f64,
+    /// Everything, including the CG comparison.
+    pub total_ms: f64,
+}
+
+/// The CG comparison of paper Fig. 9 on the continuous reduced system.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct CgComparison {
+    /// Started from the Ricci-flow immersion (rotated and scaled onto the field).
+    pub ricci_start: CgTrace,
+    /// Started from zero.
+    pub zero_start: CgTrace,
+}
+
+/// What [`Parameterization::measure`] finds.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct ParamChecks {
+    /// Faces whose uv triangle has signed area ≤ 0.
+    pub flipped_triangles: usize,
+    /// Max over seam corners of |uv_B − (R^k uv_A + t)|, and over uncut edges of |uv_B − uv_A|.
+    pub seam_error: f64,
+    /// Max distance to the nearest integer of translations, cone uv and iso-values.
+    pub integer_error: f64,
+    /// Max over iso edges of |uv[c] − value| at both ends.
+    pub feature_error: f64,
+    /// Area-weighted mean of σ1/σ2 − 1 over unflipped faces (0: conformal).
+    pub angle_distortion_mean: f64,
+    /// Area-weighted mean of |ln(σ1σ2/ρ)|, ρ the mean area scale (0: equiareal).
+    pub area_distortion_mean: f64,
+}
+
+/// Everything else the solve reports.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct ParamDiagnostics {
+    /// The checks of the final map.
+    pub checks: ParamChecks,
+    /// Global grid density `s` (grid cells per model unit).
+    pub scale: f64,
+    /// Number of integer variables that were rounded.
+    pub rounded_variables: usize,
+    /// Free variables of the first reduced system.
+    pub free_variables: usize,
+    /// Stiffening iterations done.
+    pub stiffening_iterations: usize,
+    /// Total length of the cut (input metric).
+    pub cut_length: f64,
+    /// Per sub-step times.
+    pub timings: ParamTimings,
+    /// The CG comparison, when asked for.
+    pub cg: Option<CgComparison>,
+}
+
+/// A seamless integer-grid map of the input mesh; see the [module docs](self).
+#[derive(Clone, Debug)]
+pub struct Parameterization {
+    /// uv of every face corner on the input mesh: `uv[h]` for an interior
+    /// halfedge `h` is the corner at `tail(h)` in `face(h)`. Boundary halfedges: unused (0).
+    pub uv: HalfedgeData<[f64; 2]>,
+    /// Seam (cut) edges.
+    pub is_seam: EdgeData<bool>,
+    /// For every interior edge with `h = edge_halfedge(e)`: the map from
+    /// `face(h)`'s chart to `face(twin(h))`'s. Identity on non-seam edges.
+    pub transition: EdgeData<Transition>,
+    /// The cones (interior vertices of non-zero field index).
+    pub cones: Vec<Cone>,
+    /// Per feature edge and side face: the constant coordinate and its value.
+    pub iso_edges: Vec<IsoEdge>,
+    /// The cut graph.
+    pub cut: CutGraph,
+    /// The cut mesh (corner → cut vertex, seams, disk connectivity).
+    pub cut_mesh: CutMesh,
+    /// The immersion: planar position of every cut-mesh vertex under the
+    /// Ricci metric (before rotation and scaling onto the field).
+    pub layout: Vec<[f64; 2]>,
+    /// Diagnostics.
+    pub diagnostics: ParamDiagnostics,
+}
+
+/// Computes the parameterization from the parts of the upstream results it
+/// needs: the cross field's face angles `theta` (in the frame
+/// `e1 = unit(face_halfedge(f))`, `e2 = n × e1`) and the Ricci flow's
+/// conformal factors `u` (`l_ij = e^{(u_i+u_j)/2} l̄_ij`; all zeros = the
+/// input metric, which is plain MIQ).
+///
+/// # Errors
+/// [`Error::InvalidOption`] for bad options or mismatched input sizes;
+/// everything [`cut_to_disk`] and [`CutMesh::new`] report;
+/// [`Error::NotConverged`] if a linear solve fails; [`Error::Internal`] if
+/// the combed field is inconsistent on an uncut edge or the final map
+/// breaks an exact constraint (bugs).
+pub fn parameterize_with_angles(
+    mesh: &SurfaceMesh,
+    features: &Features,
+    theta: &FaceData<f64>,
+    u: &VertexData<f64>,
+    options: &ParamOptions,
+) -> Result<Parameterization, Error> {
+    let total = Stopwatch::start();
+    check_inputs(mesh, features, theta, u, options)?;
+    let mut timings = ParamTimings::default();
+
+    // 1. Period jumps, indices, cones, cut.
+    let watch = Stopwatch::start();
+    let lengths = mesh.edge_lengths();
+    let frames = FaceFrames::new(mesh, mesh.positions());
+    let transport = comb::transport_angles(mesh, mesh.positions(), &frames);
+    let (jump, residual) = comb::period_jumps(mesh, theta, &transport);
+    let defects = angle_defects(mesh, &corner_angles(mesh, &lengths));
+    let index = comb::vertex_indices(mesh, &defects, &residual);
+    let cones: Vec<Cone> =
+        mesh.vertices().filter(|&v| index[v] != 0).map(|v| Cone { vertex: v, index_quarters: index[v] }).collect();
+    let cone_ids: Vec<VertexId> = cones.iter().map(|c| c.vertex).collect();
+    let cut = cut_to_disk(mesh, &lengths, &cone_ids)?;
+    let cut_mesh = CutMesh::new(mesh, &cut)?;
+    timings.cut_ms = watch.ms();
+
+    // 2. Comb and lay out.
+    let watch = Stopwatch::start();
+    let (k_face, r_edge) = comb::comb(mesh, &jump, |e| !cut.is_cut[e] && !mesh.is_boundary_edge(e));
+    if let Some(e) = mesh.edges().find(|&e| !cut.is_cut[e] && !mesh.is_boundary_edge(e) && r_edge[e] != 0) {
+        return Err(Error::Internal { stage: "param", message: format!("combed field jumps across uncut edge {e}") });
+    }
+    let theta_combed = FaceData::from_vec(mesh.faces().map(|f| theta[f] + k_face[f] as f64 * FRAC_PI_2).collect());
+    let face_lengths = layout::conformal_face_lengths(mesh, &lengths, u);
+    let immersion = layout::immerse(&cut_mesh, &face_lengths);
+    timings.layout_ms = watch.ms();
+
+    // 3. Energy terms and constraints.
+    let watch = Stopwatch::start();
+    let (terms, scale) = face_terms(mesh, &frames, &cut_mesh, &theta_combed, u, options);
+    let seam_rotation: Vec<u8> = cut_mesh.seams.iter().map(|s| (4 - r_edge[s.edge]) % 4).collect();
+    let vertex_vars = 2 * cut_mesh.vertex_count();
+    let mut elim = Eliminator::new(vertex_vars);
+    let t_base = elim.len() as u32;
+    for _ in 0..2 * cut_mesh.seams.len() {
+        elim.add_variable(true);
+    }
+    for c in &cones {
+        for h in mesh.outgoing(c.vertex).filter(|&h| !mesh.is_boundary_halfedge(h)) {
+            let cv = cut_mesh.corner_vertex[h];
+            elim.set_integer(2 * cv);
+            elim.set_integer(2 * cv + 1);
+        }
+    }
+    let mut iso_edges = iso_assignment(mesh, features, &frames, &theta_combed);
+    let iso_vars: Vec<[u32; 2]> = iso_edges.iter().map(|iso| iso_variables(mesh, &cut_mesh, iso)).collect();
+    for vars in &iso_vars {
+        elim.set_integer(vars[0]);
+        elim.set_integer(vars[1]);
+    }
+    // Gauge: one cone corner (or cut vertex 0) at the origin.
+    let gauge = cones
+        .first()
+        .and_then(|c| mesh.outgoing(c.vertex).find(|&h| !mesh.is_boundary_halfedge(h)))
+        .map(|h| cut_mesh.corner_vertex[h])
+        .unwrap_or(0);
+    elim.add_row(&[(2 * gauge, 1.0)], 0.0)?;
+    elim.add_row(&[(2 * gauge + 1, 1.0)], 0.0)?;
+    for (s, seam) in cut_mesh.seams.iter().enumerate() {
+        let r = rotation(seam_rotation[s]);
+        for end in 0..2 {
+            let (a, b) = (seam.side_a[end], seam.side_b[end]);
+            for c in 0..2 {
+                // x_B,c − Σ_d R[c][d]·x_A,d − t_c = 0
+                let row = [
+                    (2 * b + c as u32, 1.0),
+                    (2 * a, -r[c][0]),
+                    (2 * a + 1, -r[c][1]),
+                    (t_base + 2 * s as u32 + c as u32, -1.0),
+                ];
+                elim.add_row(&row, 0.0)?;
+            }
+        }
+    }
+    for vars in &iso_vars {
+        elim.add_row(&[(vars[0], 1.0), (vars[1], -1.0)], 0.0)?;
+    }
+    let mut weights = FaceData::filled(mesh.face_count(), 1.0);
+    let reduced = assemble(&terms, &mut elim, vertex_vars, &weights);
+    let free_variables = reduced.free.len();
+    let (mut y, _) = solve(&reduced, None)?;
+    timings.solve_ms = watch.ms();
+
+    let cg = if options.compare_cg {
+        let start = immersion_start(&cut_mesh, &immersion, &terms, &reduced, &seam_rotation, t_base);
+        let max_iterations = 20 * reduced.rhs.len() + 1000;
+        let mut from_ricci = start;
+        let ricci_start = conjugate_gradient(&reduced.matrix, &reduced.rhs, &mut from_ricci, options.cg_tolerance, max_iterations);
+        let mut from_zero = vec![0.0; reduced.rhs.len()];
+        let zero_start = conjugate_gradient(&reduced.matrix, &reduced.rhs, &mut from_zero, options.cg_tolerance, max_iterations);
+        Some(CgComparison { ricci_start, zero_start })
+    } else {
+        None
+    };
+
+    // 4. Quantization: greedy rounding in batches.
+    let watch = Stopwatch::start();
+    let mut values = all_values(&mut elim, &reduced, &y);
+    let mut rounded_variables = 0;
+    if options.quantize {
+        let batches = options.rounding_batches.max(1);
+        let integer_free: Vec<u32> = (0..elim.len() as u32).filter(|&v| elim.is_free(v) && elim.is_integer(v)).collect();
+        let per_batch = integer_free.len().div_ceil(batches).max(1);
+        loop {
+            let mut pending: Vec<u32> = integer_free.iter().copied().filter(|&v| elim.is_free(v)).collect();
+            if pending.is_empty() {
+                break;
+            }
+            pending.sort_by(|&a, &b| {
+                let (da, db) = (values[a as usize], values[b as usize]);
+                (da - da.round()).abs().total_cmp(&(db - db.round()).abs())
+            });
+            for &v in pending.iter().take(per_batch) {
+                if elim.add_row(&[(v, 1.0)], values[v as usize].round())? {
+                    rounded_variables += 1;
+                }
+            }
+            let reduced = assemble(&terms, &mut elim, vertex_vars, &weights);
+            y = solve(&reduced, None)?.0;
+            values = all_values(&mut elim, &reduced, &y);
+        }
+    }
+    timings.quantize_ms = watch.ms();
+
+    // 5. Stiffening: multiply the weight of flipped faces and re-solve.
+    let watch = Stopwatch::start();
+    let mut stiffening_iterations = 0;
+    for _ in 0..options.stiffening_iterations {
+        let flipped: Vec<FaceId> = mesh.faces().filter(|&f| signed_uv_area(&terms, &values, f) <= 0.0).collect();
+        if flipped.is_empty() {
+            break;
+        }
+        for &f in &flipped {
+            weights[f] *= 10.0;
+            for h in mesh.face_halfedges(f) {
+                if let Some(g) = mesh.face(mesh.twin(h)) {
+                    weights[g] *= 2.0;
+                }
+            }
+        }
+        let reduced = assemble(&terms, &mut elim, vertex_vars, &weights);
+        y = solve(&reduced, None)?.0;
+        values = all_values(&mut elim, &reduced, &y);
+        stiffening_iterations += 1;
+    }
+    timings.stiffen_ms = watch.ms();
+
+    // 6. The result on the input mesh.
+    let mut uv = HalfedgeData::filled(mesh.halfedge_count(), [0.0, 0.0]);
+    for h in mesh.interior_halfedges() {
+        let cv = cut_mesh.corner_vertex[h] as usize;
+        uv[h] = [values[2 * cv], values[2 * cv + 1]];
+    }
+    let mut transition = EdgeData::filled(mesh.edge_count(), Transition::default());
+    for (s, seam) in cut_mesh.seams.iter().enumerate() {
+        let t = t_base as usize + 2 * s;
+        transition[seam.edge] = Transition { rotation: seam_rotation[s], translation: [values[t], values[t + 1]] };
+    }
+    for (iso, vars) in iso_edges.iter_mut().zip(&iso_vars) {
+        iso.value = values[vars[0] as usize];
+    }
+    let cut_length = cut.length(&lengths);
+    let mut result = Parameterization {
+        uv,
+        is_seam: cut.is_cut.clone(),
+        transition,
+        cones,
+        iso_edges,
+        cut,
+        cut_mesh,
+        layout: immersion,
+        diagnostics: ParamDiagnostics {
+            checks: ParamChecks::default(),
+            scale,
+            rounded_variables,
+            free_variables,
+            stiffening_iterations,
+            cut_length,
+            timings,
+            cg,
+        },
+    };
+    result.diagnostics.checks = result.measure(mesh);
+    result.diagnostics.timings.total_ms = total.ms();
+    Ok(result)
+}
+
+fn check_inputs(
+    mesh: &SurfaceMesh,
+    features: &Features,
+    theta: &FaceData<f64>,
+    u: &VertexData<f64>,
+    options: &ParamOptions,
+) -> Result<(), Error> {
+    if theta.len() != mesh.face_count() || !theta.as_slice().iter().all(|t| t.is_finite()) {
+        return Err(Error::invalid_option("field", "needs one finite angle per face"));
+    }
+    if u.len() != mesh.vertex_count() || !u.as_slice().iter().all(|x| x.is_finite()) {
+        return Err(Error::invalid_option("metric", "needs one finite conformal factor per vertex"));
+    }
+    if features.is_feature.len() != mesh.edge_count() {
+        return Err(Error::invalid_option("features", "computed for another mesh"));
+    }
+    if options.target_faces == Some(0) {
+        return Err(Error::invalid_option("faces", "must be at least 1"));
+    }
+    if let Some(l) = options.edge_length {
+        if !(l > 0.0 && l.is_finite()) {
+            return Err(Error::invalid_option("edge-length", "must be a positive length"));
+        }
+    }
+    Ok(())
+}
+
+/// Per-face gradients, areas, corner cut-vertices and target gradients; and the global scale `s`.
+fn face_terms(
+    mesh: &SurfaceMesh,
+    frames: &FaceFrames,
+    cut: &CutMesh,
+    theta: &FaceData<f64>,
+    u: &VertexData<f64>,
+    options: &ParamOptions,
+) -> (FaceTerms, f64) {
+    let mut corners = Vec::with_capacity(mesh.face_count());
+    let mut gradients = Vec::with_capacity(mesh.face_count());
+    let mut areas = Vec::with_capacity(mesh.face_count());
+    let mut density = Vec::with_capacity(mesh.face_count());
+    for f in mesh.faces() {
+        let hs = mesh.face_halfedges(f);
+        corners.push(hs.map(|h| cut.corner_vertex[h]));
+        let p = mesh.face_vertices(f).map(|v| mesh.positions()[v]);
+        let q = [[0.0, 0.0], frames.coords(f, p[1] - p[0]), frames.coords(f, p[2] - p[0])];
+        let twice_area = (q[1][0] - q[0][0]) * (q[2][1] - q[0][1]) - (q[1][1] - q[0][1]) * (q[2][0] - q[0][0]);
+        // ∇φ_i = perp(q_{i+2} − q_{i+1}) / 2A, perp(x, y) = (−y, x): points from the opposite edge to corner i.
+        let grad = |i: usize| {
+            let (a, b) = (q[(i + 1) % 3], q[(i + 2) % 3]);
+            [-(b[1] - a[1]) / twice_area, (b[0] - a[0]) / twice_area]
+        };
+        gradients.push([grad(0), grad(1), grad(2)]);
+        areas.push(0.5 * twice_area);
+        let mean_u = mesh.face_vertices(f).iter().map(|&v| u[v]).sum::<f64>() / 3.0;
+        density.push(mean_u.exp());
+    }
+    let area: f64 = areas.iter().sum();
+    let rms = (areas.iter().zip(&density).map(|(a, d)| a * d * d).sum::<f64>() / area).sqrt();
+    let scale = match (options.edge_length, options.target_faces) {
+        (Some(l), _) => 1.0 / l,
+        (None, faces) => (faces.unwrap_or(mesh.vertex_count()) as f64 / area).sqrt(),
+    };
+    let targets = mesh
+        .faces()
+        .map(|f| {
+            let s = scale * density[f.idx()] / rms;
+            let (c, si) = (theta[f].cos(), theta[f].sin());
+            [[s * c, s * si], [-s * si, s * c]]
+        })
+        .collect();
+    let terms = FaceTerms {
+        corners: FaceData::from_vec(corners),
+        gradients: FaceData::from_vec(gradients),
+        areas: FaceData::from_vec(areas),
+        targets: FaceData::from_vec(targets),
+    };
+    (terms, scale)
+}
+
+/// For every feature edge and each face beside it: which coordinate the
+/// combed field makes constant along the edge (paper Eq. 9's choice of u or v).
+fn iso_assignment(mesh: &SurfaceMesh, features: &Features, frames: &FaceFrames, theta: &FaceData<f64>) -> Vec<IsoEdge> {
+    let mut out = Vec::new();
+    for (curve, c) in features.curves.iter().enumerate() {
+        for &e in &c.edges {
+            let h = mesh.edge_halfedge(e);
+            let [a, b] = mesh.edge_vertices(e);
+            let d = mesh.positions()[b] - mesh.positions()[a];
+            for side in [h, mesh.twin(h)] {
+                let Some(f) = mesh.face(side) else { continue };
+                let delta = wrap(frames.angle_of(f, d) - theta[f]);
+                // Along the u axis (θ̃ mod π) v is constant, and vice versa.
+                let coordinate = if delta.cos().abs() >= delta.sin().abs() { 1 } else { 0 };
+                out.push(IsoEdge { curve, edge: e, face: f, coordinate, value: 0.0 });
+            }
+        }
+    }
+    out
+}
+
+/// The variables of the constant coordinate at both ends of an iso edge, in its face's chart.
+fn iso_variables(mesh: &SurfaceMesh, cut: &CutMesh, iso: &IsoEdge) -> [u32; 2] {
+    let h = mesh.edge_halfedge(iso.edge);
+    let side = if mesh.face(h) == Some(iso.face) { h } else { mesh.twin(h) };
+    let (p, q) = (cut.corner_vertex[side], cut.corner_vertex[mesh.next(side)]);
+    [2 * p + iso.coordinate as u32, 2 * q + iso.coordinate as u32]
+}
+
+/// Twice the signed uv area of face `f` under `values`.
+fn signed_uv_area(terms: &FaceTerms, values: &[f64], f: FaceId) -> f64 {
+    let p = terms.corners[f].map(|cv| [values[2 * cv as usize], values[2 * cv as usize + 1]]);
+    (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0])
+}
+
+/// The CG starting value from the immersion: the layout rotated and scaled
+/// onto the combed field (least squares over faces), translated so the gauge
+/// vertex sits at the origin, read off at the free variables.
+fn immersion_start(
+    cut: &CutMesh,
+    immersion: &[[f64; 2]],
+    terms: &FaceTerms,
+    reduced: &poisson::Reduced,
+    seam_rotation: &[u8],
+    t_base: u32,
+) -> Vec<f64> {
+    // Per face the layout's Jacobian J = Σ_i P_i ⊗ ∇φ_i; fit a similarity A (aI + bR90) with A·J ≈ target.
+    let (mut num_a, mut num_b, mut den) = (0.0, 0.0, 0.0);
+    for f in (0..terms.areas.len()).map(|i| FaceId(i as u32)) {
+        let mut j = [[0.0; 2]; 2];
+        for (i, &cv) in terms.corners[f].iter().enumerate() {
+            let p = immersion[cv as usize];
+            for r in 0..2 {
+                for c in 0..2 {
+                    j[r][c] += p[r] * terms.gradients[f][i][c];
+                }
+            }
+        }
+        let g = terms.targets[f];
+        let area = terms.areas[f];
+        // <aJ + bR90·J, G> minimized over (a, b): a = Σ<J,G>/Σ|J|², b = Σ<R90 J, G>/Σ|J|², R90 J = [−row1; row0].
+        for c in 0..2 {
+            num_a += area * (j[0][c] * g[0][c] + j[1][c] * g[1][c]);
+            num_b += area * (-j[1][c] * g[0][c] + j[0][c] * g[1][c]);
+            den += area * (j[0][c] * j[0][c] + j[1][c] * j[1][c]);
+        }
+    }
+    let (a, b) = if den > 0.0 { (num_a / den, num_b / den) } else { (0.0, 0.0) };
+    let mapped: Vec<[f64; 2]> = immersion.iter().map(|p| [a * p[0] - b * p[1], b * p[0] + a * p[1]]).collect();
+    // Translate so that the origin of the gauge matches: use the constant part of the expressions.
+    let mut values = vec![0.0; reduced.column.len()];
+    for (cv, p) in mapped.iter().enumerate() {
+        values[2 * cv] = p[0];
+        values[2 * cv + 1] = p[1];
+    }
+    let gauge = (0..cut.vertex_count()).find(|&cv| reduced.expressions[2 * cv].terms.is_empty());
+    if let Some(g) = gauge {
+        let shift = mapped[g];
+        for cv in 0..cut.vertex_count() {
+            values[2 * cv] -= shift[0];
+            values[2 * cv + 1] -= shift[1];
+        }
+    }
+    for (s, seam) in cut.seams.iter().enumerate() {
+        let (pa, pb) = (seam.side_a[0] as usize, seam.side_b[0] as usize);
+        let rotated = rotate(seam_rotation[s], [values[2 * pa], values[2 * pa + 1]]);
+        let t = t_base as usize + 2 * s;
+        values[t] = values[2 * pb] - rotated[0];
+        values[t + 1] = values[2 * pb + 1] - rotated[1];
+    }
+    reduced.free.iter().map(|&v| values[v as usize]).collect()
+}
+
+impl Parameterization {
+    /// Measures the exact constraints, flips and distortion of the map on `mesh`.
+    pub fn measure(&self, mesh: &SurfaceMesh) -> ParamChecks {
+        let mut checks = ParamChecks::default();
+        let dist = |a: [f64; 2], b: [f64; 2]| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
+        let int_err = |x: f64| (x - x.round()).abs();
+        for e in mesh.edges() {
+            let h = mesh.edge_halfedge(e);
+            let t = mesh.twin(h);
+            if mesh.is_boundary_halfedge(h) || mesh.is_boundary_halfedge(t) {
+                continue;
+            }
+            let tr = self.transition[e];
+            for (a, b) in [(self.uv[h], self.uv[mesh.next(t)]), (self.uv[mesh.next(h)], self.uv[t])] {
+                checks.seam_error = checks.seam_error.max(dist(tr.apply(a), b));
+            }
+            if self.is_seam[e] {
+                checks.integer_error = checks.integer_error.max(int_err(tr.translation[0])).max(int_err(tr.translation[1]));
+            }
+        }
+        for c in &self.cones {
+            for h in mesh.outgoing(c.vertex).filter(|&h| !mesh.is_boundary_halfedge(h)) {
+                checks.integer_error = checks.integer_error.max(int_err(self.uv[h][0])).max(int_err(self.uv[h][1]));
+            }
+        }
+        for iso in &self.iso_edges {
+            let h = mesh.edge_halfedge(iso.edge);
+            let side = if mesh.face(h) == Some(iso.face) { h } else { mesh.twin(h) };
+            checks.integer_error = checks.integer_error.max(int_err(iso.value));
+            for corner in [side, mesh.next(side)] {
+                checks.feature_error = checks.feature_error.max((self.uv[corner][iso.coordinate as usize] - iso.value).abs());
+            }
+        }
+        // Flips and distortion from the per-face Jacobian in the face frame.
+        let frames = FaceFrames::new(mesh, mesh.positions());
+        let mut jacobians = Vec::with_capacity(mesh.face_count());
+        for f in mesh.faces() {
+            let hs = mesh.face_halfedges(f);
+            let p = mesh.face_vertices(f).map(|v| mesh.positions()[v]);
+            let q1 = frames.coords(f, p[1] - p[0]);
+            let q2 = frames.coords(f, p[2] - p[0]);
+            let w = hs.map(|h| self.uv[h]);
+            let (d1, d2) = ([w[1][0] - w[0][0], w[1][1] - w[0][1]], [w[2][0] - w[0][0], w[2][1] - w[0][1]]);
+            // J·[q1 q2] = [d1 d2]  ⇒  J = [d1 d2]·[q1 q2]⁻¹.
+            let det_q = q1[0] * q2[1] - q1[1] * q2[0];
+            let inv = [[q2[1] / det_q, -q2[0] / det_q], [-q1[1] / det_q, q1[0] / det_q]];
+            let j = [
+                [d1[0] * inv[0][0] + d2[0] * inv[1][0], d1[0] * inv[0][1] + d2[0] * inv[1][1]],
+                [d1[1] * inv[0][0] + d2[1] * inv[1][0], d1[1] * inv[0][1] + d2[1] * inv[1][1]],
+            ];
+            jacobians.push((j, 0.5 * det_q));
+        }
+        let (mut area_sum, mut scaled_sum) = (0.0, 0.0);
+        for (j, area) in &jacobians {
+            let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+            if det <= 0.0 {
+                checks.flipped_triangles += 1;
+            } else {
+                area_sum += area;
+                scaled_sum += area * det;
+            }
+        }
+        let rho = if area_sum > 0.0 { scaled_sum / area_sum } else { 1.0 };
+        let (mut angle, mut area_d) = (0.0, 0.0);
+        for (j, area) in &jacobians {
+            let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+            if det <= 0.0 {
+                continue;
+            }
+            let frob = j.iter().flatten().map(|x| x * x).sum::<f64>();
+            // σ1² + σ2² = |J|², σ1σ2 = det ⇒ σ1/σ2 + σ2/σ1 = |J|²/det.
+            let ratio_sum = frob / det;
+            let s1_over_s2 = 0.5 * (ratio_sum + (ratio_sum * ratio_sum - 4.0).max(0.0).sqrt());
+            angle += area * (s1_over_s2 - 1.0);
+            area_d += area * (det / rho).ln().abs();
+        }
+        if area_sum > 0.0 {
+            checks.angle_distortion_mean = angle / area_sum;
+            checks.area_distortion_mean = area_d / area_sum;
+        }
+        checks
+    }
+
+    /// Checks the exact constraints: transitions `R^k x + t` with integer `t`,
+    /// cones on integer points and iso edges on integer iso-lines, to 1e-9.
+    /// Flipped triangles are counted (see [`Self::measure`]), not rejected.
+    ///
+    /// # Errors
+    /// [`Error::Internal`] naming the first violated constraint class.
+    pub fn validate(&self, mesh: &SurfaceMesh) -> Result<ParamChecks, Error> {
+        let checks = self.measure(mesh);
+        let fail = |what: &str, value: f64| Error::Internal { stage: "param", message: format!("{what} {value:.3e} > 1e-9") };
+        if checks.seam_error > 1e-9 {
+            return Err(fail("seam error", checks.seam_error));
+        }
+        if checks.integer_error > 1e-9 {
+            return Err(fail("integer error", checks.integer_error));
+        }
+        if checks.feature_error > 1e-9 {
+            return Err(fail("feature error", checks.feature_error));
+        }
+        Ok(checks)
+    }
+}

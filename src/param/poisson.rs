@@ -1,0 +1,141 @@
+//! The constrained Poisson problem of paper §3.4 in the form of Bommes,
+//! Zimmer, Kobbelt 2009 (MIQ, Eq. 3–5): per face `t`,
+//! `E = Σ_t w_t·A_t·(|∇u − g_u,t|² + |∇v − g_v,t|²)`, with the target
+//! gradients `g_u = s_t (cos θ̃_t, sin θ̃_t)`, `g_v = s_t (−sin θ̃_t, cos θ̃_t)`
+//! from the combed field and the grid density `s_t`, and `w_t` the
+//! stiffening weight (1 until flips are being removed). Its normal
+//! equations `L x = div F` are the paper's Poisson equation.
+//!
+//! Variables: `(u, v)` per cut-mesh vertex (indices `2c`, `2c + 1`), then a
+//! translation `t_e = (t_u, t_v)` per seam edge. Constraints (eliminated by
+//! [`Eliminator`]): `x_B = R^k x_A + t_e` at both ends of every seam edge,
+//! `u` or `v` equal at both ends of every feature edge, one gauge point at
+//! the origin. Integer variables: cone coordinates, the constant coordinate
+//! of feature-edge ends, all translations.
+
+use super::cg::{conjugate_gradient, CgTrace};
+use super::constraints::{Affine, Eliminator};
+use crate::error::Error;
+use crate::mesh::{FaceData, FaceId};
+use crate::sparse::{CsMat, TriMat};
+
+/// `R^k` as a 2×2 matrix (rotation by k·π/2 CCW).
+pub fn rotation(k: u8) -> [[f64; 2]; 2] {
+    match k % 4 {
+        0 => [[1.0, 0.0], [0.0, 1.0]],
+        1 => [[0.0, -1.0], [1.0, 0.0]],
+        2 => [[-1.0, 0.0], [0.0, -1.0]],
+        _ => [[0.0, 1.0], [-1.0, 0.0]],
+    }
+}
+
+/// Applies `R^k` to `x`.
+pub fn rotate(k: u8, x: [f64; 2]) -> [f64; 2] {
+    let r = rotation(k);
+    [r[0][0] * x[0] + r[0][1] * x[1], r[1][0] * x[0] + r[1][1] * x[1]]
+}
+
+/// Per-face data of the energy.
+#[derive(Clone, Debug)]
+pub struct FaceTerms {
+    /// Cut-mesh vertex of each corner (`face_halfedges` order).
+    pub corners: FaceData<[u32; 3]>,
+    /// Gradient of each corner's hat function in the face frame.
+    pub gradients: FaceData<[[f64; 2]; 3]>,
+    /// Face area.
+    pub areas: FaceData<f64>,
+    /// Target gradients `[g_u, g_v]` in the face frame.
+    pub targets: FaceData<[[f64; 2]; 2]>,
+}
+
+/// The free-variable least-squares system `K y = r` after elimination.
+pub struct Reduced {
+    /// Column of every free variable (`u32::MAX` for dependent ones).
+    pub column: Vec<u32>,
+    /// The free variable of every column.
+    pub free: Vec<u32>,
+    /// SPD matrix in full symmetric storage.
+    pub matrix: CsMat<f64>,
+    /// Right-hand side.
+    pub rhs: Vec<f64>,
+    /// Every cut-vertex coordinate (variables `0..2·cut vertices`) in free variables.
+    pub expressions: Vec<Affine>,
+}
+
+/// Builds the reduced system for the current eliminations and weights.
+pub fn assemble(terms: &FaceTerms, elim: &mut Eliminator, vertex_vars: usize, weights: &FaceData<f64>) -> Reduced {
+    let mut column = vec![u32::MAX; elim.len()];
+    let mut free = Vec::new();
+    for v in 0..elim.len() as u32 {
+        if elim.is_free(v) {
+            column[v as usize] = free.len() as u32;
+            free.push(v);
+        }
+    }
+    let expressions: Vec<Affine> = (0..vertex_vars as u32).map(|v| elim.resolve(v)).collect();
+    let n = free.len();
+    let mut triplets = TriMat::new((n, n));
+    let mut rhs = vec![0.0; n];
+    let mut diagonal = vec![0.0; n];
+    for f in (0..terms.areas.len()).map(|i| FaceId(i as u32)) {
+        let weight = weights[f] * terms.areas[f];
+        let grads = terms.gradients[f];
+        for c in 0..2 {
+            let target = terms.targets[f][c];
+            let exprs: [&Affine; 3] = terms.corners[f].map(|cv| &expressions[2 * cv as usize + c]);
+            for i in 0..3 {
+                // b_i = w·A·∇φ_i·g and the constant part moved to the right.
+                let mut b = weight * (grads[i][0] * target[0] + grads[i][1] * target[1]);
+                for j in 0..3 {
+                    let h = weight * (grads[i][0] * grads[j][0] + grads[i][1] * grads[j][1]);
+                    b -= h * exprs[j].constant;
+                    for &(p, cp) in &exprs[i].terms {
+                        let cp_col = column[p as usize] as usize;
+                        for &(q, cq) in &exprs[j].terms {
+                            let cq_col = column[q as usize] as usize;
+                            triplets.add_triplet(cp_col, cq_col, h * cp * cq);
+                            if cp_col == cq_col {
+                                diagonal[cp_col] += h * cp * cq;
+                            }
+                        }
+                    }
+                }
+                for &(p, cp) in &exprs[i].terms {
+                    rhs[column[p as usize] as usize] += cp * b;
+                }
+            }
+        }
+    }
+    // A free variable with no energy (it appears in no face) stays at 0.
+    for (i, &d) in diagonal.iter().enumerate() {
+        if d.abs() < 1e-300 {
+            triplets.add_triplet(i, i, 1.0);
+        }
+    }
+    Reduced { column, free, matrix: triplets.to_csc(), rhs, expressions }
+}
+
+/// Solves `K y = r`. Temporary: a tight CG until the crate's sparse LDLᵀ
+/// lands on this branch; then [`crate::sparse::solve_spd`] replaces it.
+pub fn solve(reduced: &Reduced, start: Option<&[f64]>) -> Result<(Vec<f64>, CgTrace), Error> {
+    let n = reduced.rhs.len();
+    let mut y = start.map(|s| s.to_vec()).unwrap_or_else(|| vec![0.0; n]);
+    let trace = conjugate_gradient(&reduced.matrix, &reduced.rhs, &mut y, 1e-12, 20 * n + 1000);
+    if !trace.converged && trace.residuals.last().copied().unwrap_or(1.0) > 1e-8 {
+        return Err(Error::NotConverged {
+            stage: "param",
+            iterations: trace.iterations,
+            residual: trace.residuals.last().copied().unwrap_or(f64::NAN),
+        });
+    }
+    Ok((y, trace))
+}
+
+/// Values of all variables from the free ones.
+pub fn all_values(elim: &mut Eliminator, reduced: &Reduced, y: &[f64]) -> Vec<f64> {
+    let mut free_values = vec![0.0; elim.len()];
+    for (col, &v) in reduced.free.iter().enumerate() {
+        free_values[v as usize] = y[col];
+    }
+    (0..elim.len() as u32).map(|v| elim.resolve(v).eval(&free_values)).collect()
+}

@@ -1,0 +1,200 @@
+//! Seamless integer-grid parameterization on constructed meshes whose exact
+//! answer is known (the cube: flat with eight π/2 cones and an axis-aligned
+//! field), on a torus and a cube-sphere, and on the shared meshes once the
+//! upstream stages exist.
+
+use ricciquad::features::{detect_features, FeatureOptions};
+use ricciquad::mesh::{FaceData, IndexedMesh, SurfaceMesh, Vec3, VertexData};
+use ricciquad::param::comb::FaceFrames;
+use ricciquad::param::{parameterize_with_angles, ParamOptions, Parameterization};
+use std::collections::HashMap;
+
+fn orient(positions: &[[f64; 3]], triangles: &mut [[u32; 3]], inside: impl Fn(Vec3) -> Vec3) {
+    for t in triangles.iter_mut() {
+        let p = t.map(|i| Vec3::from(positions[i as usize]));
+        let n = (p[1] - p[0]).cross(&(p[2] - p[0]));
+        let c = (p[0] + p[1] + p[2]) / 3.0;
+        if n.dot(&(c - inside(c))) < 0.0 {
+            t.swap(1, 2);
+        }
+    }
+}
+
+/// The cube [0, n]³ as an n × n grid of split squares per side, and per
+/// triangle the axis (0, 1, 2) of its side's normal.
+fn cube(n: u32) -> (IndexedMesh, Vec<usize>) {
+    let mut index: HashMap<[i64; 3], u32> = HashMap::new();
+    let mut positions = Vec::new();
+    let mut triangles = Vec::new();
+    let mut normal_axis = Vec::new();
+    for axis in 0..3 {
+        for side in [0, n as i64] {
+            for i in 0..n as i64 {
+                for j in 0..n as i64 {
+                    let mut vertex = |a: i64, b: i64| {
+                        let mut p = [0; 3];
+                        p[axis] = side;
+                        p[(axis + 1) % 3] = a;
+                        p[(axis + 2) % 3] = b;
+                        *index.entry(p).or_insert_with(|| {
+                            positions.push(p.map(|c| c as f64));
+                            (positions.len() - 1) as u32
+                        })
+                    };
+                    let q = [vertex(i, j), vertex(i + 1, j), vertex(i + 1, j + 1), vertex(i, j + 1)];
+                    // Alternate the diagonal so no vertex is special.
+                    if (i + j) % 2 == 0 {
+                        triangles.extend([[q[0], q[1], q[2]], [q[0], q[2], q[3]]]);
+                    } else {
+                        triangles.extend([[q[0], q[1], q[3]], [q[1], q[2], q[3]]]);
+                    }
+                    normal_axis.extend([axis, axis]);
+                }
+            }
+        }
+    }
+    let h = n as f64 / 2.0;
+    orient(&positions, &mut triangles, |_| Vec3::new(h, h, h));
+    (IndexedMesh { positions, triangles }, normal_axis)
+}
+
+/// Face angles of the field along world axis `(normal + 1) % 3` projected into each face.
+fn axis_field(mesh: &SurfaceMesh, normal_axis: &[usize]) -> FaceData<f64> {
+    let frames = FaceFrames::new(mesh, mesh.positions());
+    let n = frames.e1.len();
+    FaceData::from_vec(
+        (0..n)
+            .map(|f| {
+                let f = ricciquad::mesh::FaceId(f as u32);
+                let mut d = Vec3::zeros();
+                d[(normal_axis[f.idx()] + 1) % 3] = 1.0;
+                frames.angle_of(f, d)
+            })
+            .collect(),
+    )
+}
+
+fn run(mesh: &SurfaceMesh, theta: &FaceData<f64>, options: &ParamOptions) -> Parameterization {
+    let features = detect_features(mesh, &FeatureOptions::default()).unwrap();
+    let u = VertexData::filled(mesh.vertex_count(), 0.0);
+    let p = parameterize_with_angles(mesh, &features, theta, &u, options).expect("parameterization");
+    p.validate(mesh).expect("exact constraints");
+    p
+}
+
+/// Lattice points inside (or on) the uv triangles, counted per face.
+fn lattice_points(mesh: &SurfaceMesh, p: &Parameterization) -> usize {
+    let mut count = 0;
+    for f in mesh.faces() {
+        let w = mesh.face_halfedges(f).map(|h| p.uv[h]);
+        let (lo_u, hi_u) = (w.iter().map(|x| x[0]).fold(f64::INFINITY, f64::min), w.iter().map(|x| x[0]).fold(f64::NEG_INFINITY, f64::max));
+        let (lo_v, hi_v) = (w.iter().map(|x| x[1]).fold(f64::INFINITY, f64::min), w.iter().map(|x| x[1]).fold(f64::NEG_INFINITY, f64::max));
+        let area = (w[1][0] - w[0][0]) * (w[2][1] - w[0][1]) - (w[1][1] - w[0][1]) * (w[2][0] - w[0][0]);
+        for i in (lo_u - 1e-9).ceil() as i64..=(hi_u + 1e-9).floor() as i64 {
+            for j in (lo_v - 1e-9).ceil() as i64..=(hi_v + 1e-9).floor() as i64 {
+                let x = [i as f64, j as f64];
+                let inside = (0..3).all(|k| {
+                    let (a, b) = (w[k], w[(k + 1) % 3]);
+                    ((b[0] - a[0]) * (x[1] - a[1]) - (b[1] - a[1]) * (x[0] - a[0])) * area.signum() >= -1e-9
+                });
+                count += inside as usize;
+            }
+        }
+    }
+    count
+}
+
+#[test]
+fn cube_gets_the_exact_integer_grid() {
+    let (indexed, axes) = cube(4);
+    let mesh = SurfaceMesh::new(&indexed).unwrap();
+    let theta = axis_field(&mesh, &axes);
+    // Target = surface area, so one grid cell per unit square.
+    let p = run(&mesh, &theta, &ParamOptions::default().with_target_faces(6 * 16).with_compare_cg(true));
+    assert_eq!(p.cones.len(), 8);
+    assert!(p.cones.iter().all(|c| c.index_quarters == 1), "{:?}", p.cones);
+    let c = p.diagnostics.checks;
+    assert_eq!(c.flipped_triangles, 0);
+    // The cube unfolds isometrically onto unit squares: no distortion at all.
+    assert!(c.angle_distortion_mean < 1e-6, "{c:?}");
+    assert!(c.area_distortion_mean < 1e-6, "{c:?}");
+    // Every vertex of the 4×4 grids lands on a lattice point.
+    for h in mesh.interior_halfedges() {
+        let uv = p.uv[h];
+        assert!((uv[0] - uv[0].round()).abs() < 1e-6 && (uv[1] - uv[1].round()).abs() < 1e-6, "{uv:?}");
+    }
+    let cg = p.diagnostics.cg.as_ref().unwrap();
+    assert!(cg.ricci_start.converged && cg.zero_start.converged);
+    eprintln!(
+        "cube: cut {} edges, CG iterations ricci {} zero {}",
+        p.cut.edges().count(),
+        cg.ricci_start.iterations,
+        cg.zero_start.iterations
+    );
+}
+
+#[test]
+fn raising_the_face_target_refines_the_grid() {
+    let (indexed, axes) = cube(6);
+    let mesh = SurfaceMesh::new(&indexed).unwrap();
+    let theta = axis_field(&mesh, &axes);
+    let coarse = lattice_points(&mesh, &run(&mesh, &theta, &ParamOptions::default().with_target_faces(6 * 9)));
+    let fine = lattice_points(&mesh, &run(&mesh, &theta, &ParamOptions::default().with_target_faces(6 * 36)));
+    let ratio = fine as f64 / coarse as f64;
+    assert!(ratio > 2.5 && ratio < 6.0, "coarse {coarse}, fine {fine}");
+}
+
+#[test]
+fn cube_sphere_has_eight_cones_and_no_flips() {
+    let (mut indexed, axes) = cube(6);
+    for p in &mut indexed.positions {
+        let v = Vec3::new(p[0] - 3.0, p[1] - 3.0, p[2] - 3.0).normalize();
+        *p = [v.x, v.y, v.z];
+    }
+    let mesh = SurfaceMesh::new(&indexed).unwrap();
+    // The cube's axis field, pushed onto the sphere: each side's in-plane axis projected into the face.
+    let theta = axis_field(&mesh, &axes);
+    let p = run(&mesh, &theta, &ParamOptions::default().with_target_faces(200));
+    assert_eq!(p.cones.len(), 8);
+    assert_eq!(p.diagnostics.checks.flipped_triangles, 0, "{:?}", p.diagnostics.checks);
+    eprintln!("cube-sphere: {:?}", p.diagnostics.checks);
+}
+
+#[test]
+fn torus_without_cones_is_seamless_and_unflipped() {
+    let (m, k) = (36u32, 12u32);
+    let mut positions = Vec::new();
+    for i in 0..m {
+        for j in 0..k {
+            let (a, b) = (i as f64 / m as f64 * std::f64::consts::TAU, j as f64 / k as f64 * std::f64::consts::TAU);
+            positions.push([(3.0 + b.cos()) * a.cos(), (3.0 + b.cos()) * a.sin(), b.sin()]);
+        }
+    }
+    let id = |i: u32, j: u32| (i % m) * k + (j % k);
+    let mut triangles = Vec::new();
+    for i in 0..m {
+        for j in 0..k {
+            triangles.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+            triangles.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    orient(&positions, &mut triangles, |c| {
+        let r = (c.x * c.x + c.y * c.y).sqrt();
+        Vec3::new(3.0 * c.x / r, 3.0 * c.y / r, 0.0)
+    });
+    let mesh = SurfaceMesh::new(&IndexedMesh { positions, triangles }).unwrap();
+    let frames = FaceFrames::new(&mesh, mesh.positions());
+    let theta = FaceData::from_vec(
+        mesh.faces()
+            .map(|f| {
+                let c = mesh.face_vertices(f).iter().map(|&v| mesh.positions()[v]).sum::<Vec3>() / 3.0;
+                frames.angle_of(f, Vec3::new(-c.y, c.x, 0.0))
+            })
+            .collect(),
+    );
+    let p = run(&mesh, &theta, &ParamOptions::default().with_target_faces(300));
+    assert!(p.cones.is_empty(), "{:?}", p.cones);
+    assert_eq!(p.diagnostics.checks.flipped_triangles, 0, "{:?}", p.diagnostics.checks);
+    assert!(p.cut.edges().count() >= k as usize);
+    eprintln!("torus: {:?}", p.diagnostics.checks);
+}
