@@ -71,7 +71,7 @@ use cg::{conjugate_gradient, CgTrace};
 use clock::Stopwatch;
 use comb::{FaceFrames, wrap};
 use constraints::Eliminator;
-use poisson::{all_values, assemble, rotate, rotation, solve, FaceTerms};
+use poisson::{all_values, assemble, rotate, rotation, DirectSolver, FaceTerms};
 use serde::Serialize;
 use std::f64::consts::FRAC_PI_2;
 
@@ -381,12 +381,13 @@ pub fn parameterize_with_angles(
     let mut weights = FaceData::filled(mesh.face_count(), 1.0);
     let reduced = assemble(&terms, &mut elim, vertex_vars, &weights);
     let free_variables = reduced.free.len();
-    let (mut y, _) = solve(&reduced, None)?;
+    let mut solver = DirectSolver::default();
+    let mut y = solver.solve(&reduced)?;
     timings.solve_ms = watch.ms();
 
     let cg = if options.compare_cg {
         let start = immersion_start(&cut_mesh, &immersion, &terms, &reduced, &seam_rotation, t_base);
-        let max_iterations = 20 * reduced.rhs.len() + 1000;
+        let max_iterations = (20 * reduced.rhs.len() + 1000).min(20_000);
         let mut from_ricci = start;
         let ricci_start = conjugate_gradient(&reduced.matrix, &reduced.rhs, &mut from_ricci, options.cg_tolerance, max_iterations);
         let mut from_zero = vec![0.0; reduced.rhs.len()];
@@ -419,7 +420,7 @@ pub fn parameterize_with_angles(
                 }
             }
             let reduced = assemble(&terms, &mut elim, vertex_vars, &weights);
-            y = solve(&reduced, None)?.0;
+            y = solver.solve(&reduced)?;
             values = all_values(&mut elim, &reduced, &y);
         }
     }
@@ -442,7 +443,7 @@ pub fn parameterize_with_angles(
             }
         }
         let reduced = assemble(&terms, &mut elim, vertex_vars, &weights);
-        y = solve(&reduced, None)?.0;
+        y = solver.solve(&reduced)?;
         values = all_values(&mut elim, &reduced, &y);
         stiffening_iterations += 1;
     }

@@ -13,11 +13,10 @@
 //! the origin. Integer variables: cone coordinates, the constant coordinate
 //! of feature-edge ends, all translations.
 
-use super::cg::{conjugate_gradient, CgTrace};
 use super::constraints::{Affine, Eliminator};
 use crate::error::Error;
 use crate::mesh::{FaceData, FaceId};
-use crate::sparse::{CsMat, TriMat};
+use crate::sparse::{CsMat, Ldlt, PivotCheck, TriMat};
 
 /// `R^k` as a 2×2 matrix (rotation by k·π/2 CCW).
 pub fn rotation(k: u8) -> [[f64; 2]; 2] {
@@ -115,20 +114,31 @@ pub fn assemble(terms: &FaceTerms, elim: &mut Eliminator, vertex_vars: usize, we
     Reduced { column, free, matrix: triplets.to_csc(), rhs, expressions }
 }
 
-/// Solves `K y = r`. Temporary: a tight CG until the crate's sparse LDLᵀ
-/// lands on this branch; then [`crate::sparse::solve_spd`] replaces it.
-pub fn solve(reduced: &Reduced, start: Option<&[f64]>) -> Result<(Vec<f64>, CgTrace), Error> {
-    let n = reduced.rhs.len();
-    let mut y = start.map(|s| s.to_vec()).unwrap_or_else(|| vec![0.0; n]);
-    let trace = conjugate_gradient(&reduced.matrix, &reduced.rhs, &mut y, 1e-12, 20 * n + 1000);
-    if !trace.converged && trace.residuals.last().copied().unwrap_or(1.0) > 1e-8 {
-        return Err(Error::NotConverged {
-            stage: "param",
-            iterations: trace.iterations,
-            residual: trace.residuals.last().copied().unwrap_or(f64::NAN),
-        });
+/// The direct solver of the reduced systems: the crate's sparse LDLᵀ,
+/// keeping the last factorization so that a system with the same pattern
+/// (the stiffening iterations only change weights) is only refactored.
+#[derive(Default)]
+pub struct DirectSolver {
+    ldlt: Option<Ldlt>,
+}
+
+impl DirectSolver {
+    /// Solves `K y = r`.
+    ///
+    /// # Errors
+    /// [`Error::Linear`] when `K` is not positive definite.
+    pub fn solve(&mut self, reduced: &Reduced) -> Result<Vec<f64>, Error> {
+        if let Some(ldlt) = self.ldlt.as_mut() {
+            if ldlt.symbolic().matches_pattern(&reduced.matrix) {
+                ldlt.refactor(&reduced.matrix)?;
+                return Ok(ldlt.try_solve(&reduced.rhs)?);
+            }
+        }
+        let ldlt = Ldlt::factor(&reduced.matrix, PivotCheck::PositiveDefinite)?;
+        let y = ldlt.try_solve(&reduced.rhs)?;
+        self.ldlt = Some(ldlt);
+        Ok(y)
     }
-    Ok((y, trace))
 }
 
 /// Values of all variables from the free ones.

@@ -1,0 +1,112 @@
+//! `ricciquad param`: cross field → Ricci flow → cut, immersion and the
+//! seamless integer-grid parameterization (paper §3.3–§3.4), as JSON; with
+//! `--stages DIR`, the cut, the immersion and the textured input as OBJ files.
+
+use crate::args::Args;
+use crate::input;
+use ricciquad::field::{compute_cross_field, FieldOptions};
+use ricciquad::mesh::SurfaceMesh;
+use ricciquad::param::clock::Stopwatch;
+use ricciquad::param::{parameterize, ParamOptions, Parameterization};
+use ricciquad::ricci::{ricci_flow, CurvatureTargets, RicciOptions};
+use ricciquad::Error;
+use std::fmt::Write as _;
+
+/// Options of `param` on top of the input options.
+const PARAM_OPTIONS: &[&str] = &["faces", "edge-length", "stages", "curvature-alignment", "no-quantize"];
+
+/// Runs the pipeline up to the parameterization and reports its checks.
+pub fn run(raw: &[String]) -> Result<serde_json::Value, Error> {
+    let switches: Vec<&str> = input::INPUT_SWITCHES.iter().copied().chain(["no-quantize"]).collect();
+    let args = Args::parse(raw, &switches)?;
+    let known: Vec<&str> = input::INPUT_OPTIONS.iter().chain(PARAM_OPTIONS).copied().collect();
+    args.reject_unknown(&known)?;
+    let input = input::load(&args)?;
+    let mut field_options = FieldOptions::default();
+    if let Some(weight) = args.value::<f64>("curvature-alignment")? {
+        field_options = field_options.with_curvature_alignment(weight);
+    }
+    let mut options = ParamOptions::default().with_compare_cg(true).with_quantize(!args.flag("no-quantize"));
+    if let Some(n) = args.value::<usize>("faces")? {
+        options = options.with_target_faces(n);
+    }
+    if let Some(l) = args.value::<f64>("edge-length")? {
+        options = options.with_edge_length(l);
+    }
+    let watch = Stopwatch::start();
+    let field = compute_cross_field(&input.mesh, &input.features, &field_options)?;
+    let field_ms = watch.ms();
+    let targets = CurvatureTargets::from_quarter_indices(input.mesh.connectivity(), &field.vertex_index);
+    let metric = ricci_flow(&input.mesh, &targets, &RicciOptions::default())?;
+    let ricci_ms = watch.ms() - field_ms;
+    let p = parameterize(&input.mesh, &input.features, &field, &metric, &options)?;
+    let param_ms = p.diagnostics.timings.total_ms;
+    if let Some(dir) = args.text("stages") {
+        write_stages(dir, &input.mesh, &p)?;
+    }
+    let c = &p.diagnostics.checks;
+    let cg = p.diagnostics.cg.as_ref();
+    Ok(serde_json::json!({
+        "cut_edges": p.cut.edges().count(),
+        "cut_length": p.diagnostics.cut_length,
+        "disk": true,
+        "cones": p.cones.len(),
+        "seam_error": c.seam_error,
+        "integer_error": c.integer_error,
+        "feature_error": c.feature_error,
+        "flipped_triangles": c.flipped_triangles,
+        "angle_distortion_mean": c.angle_distortion_mean,
+        "area_distortion_mean": c.area_distortion_mean,
+        "cg_iterations_ricci_start": cg.map(|t| t.ricci_start.iterations),
+        "cg_iterations_zero_start": cg.map(|t| t.zero_start.iterations),
+        "cg_ms_ricci_start": cg.and_then(|t| t.ricci_start.times_ms.last().copied()),
+        "cg_ms_zero_start": cg.and_then(|t| t.zero_start.times_ms.last().copied()),
+        "scale": p.diagnostics.scale,
+        "timings": p.diagnostics.timings,
+        "field_ms": field_ms,
+        "ricci_ms": ricci_ms,
+        "ms": param_ms,
+    }))
+}
+
+fn write(dir: &str, name: &str, text: &str) -> Result<(), Error> {
+    let path = std::path::Path::new(dir).join(name);
+    std::fs::write(&path, text).map_err(|e| Error::invalid_option("--stages", format!("cannot write {}: {e}", path.display())))
+}
+
+/// `cut.obj` (the cut as lines), `layout.obj` (the immersion), `param.obj` (uv per corner).
+fn write_stages(dir: &str, mesh: &SurfaceMesh, p: &Parameterization) -> Result<(), Error> {
+    std::fs::create_dir_all(dir).map_err(|e| Error::invalid_option("--stages", format!("cannot create {dir}: {e}")))?;
+    let mut vertices = String::new();
+    for (_, x) in mesh.positions().iter() {
+        let _ = writeln!(vertices, "v {} {} {}", x.x, x.y, x.z);
+    }
+    let mut cut = vertices.clone();
+    for e in p.cut.edges() {
+        let [a, b] = mesh.edge_vertices(e);
+        let _ = writeln!(cut, "l {} {}", a.0 + 1, b.0 + 1);
+    }
+    write(dir, "cut.obj", &cut)?;
+    let mut layout = String::new();
+    for q in &p.layout {
+        let _ = writeln!(layout, "v {} {} 0", q[0], q[1]);
+    }
+    for f in mesh.faces() {
+        let c = mesh.face_halfedges(f).map(|h| p.cut_mesh.corner_vertex[h] + 1);
+        let _ = writeln!(layout, "f {} {} {}", c[0], c[1], c[2]);
+    }
+    write(dir, "layout.obj", &layout)?;
+    let mut param = vertices;
+    for h in mesh.interior_halfedges() {
+        let _ = writeln!(param, "vt {} {}", p.uv[h][0], p.uv[h][1]);
+    }
+    for f in mesh.faces() {
+        let hs = mesh.face_halfedges(f);
+        let _ = write!(param, "f");
+        for h in hs {
+            let _ = write!(param, " {}/{}", mesh.tail(h).0 + 1, h.0 + 1);
+        }
+        param.push('\n');
+    }
+    write(dir, "param.obj", &param)
+}
