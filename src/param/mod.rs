@@ -226,7 +226,7 @@ pub struct ParamChecks {
     pub integer_error: f64,
     /// Max over iso edges of |uv[c] − value| at both ends.
     pub feature_error: f64,
-    /// Area-weighted mean of σ1/σ2 − 1 over unflipped faces (0: conformal).
+    /// Area-weighted mean of σ1/σ2 − 1 (clamped at 1000 per face) over unflipped faces (0: conformal).
     pub angle_distortion_mean: f64,
     /// Area-weighted mean of |ln(σ1σ2/ρ)|, ρ the mean area scale (0: equiareal).
     pub area_distortion_mean: f64,
@@ -381,6 +381,11 @@ pub fn parameterize_with_angles(
     let mut weights = FaceData::filled(mesh.face_count(), 1.0);
     let reduced = assemble(&terms, &mut elim, vertex_vars, &weights);
     let free_variables = reduced.free.len();
+    if std::env::var_os("RICCIQUAD_DEBUG").is_some() {
+        let terms_total: usize = reduced.expressions.iter().map(|e| e.terms.len()).sum();
+        let longest = reduced.expressions.iter().map(|e| e.terms.len()).max().unwrap_or(0);
+        eprintln!("param: {} free, nnz {}, expression terms {terms_total} (longest {longest}), assembled in {:.1} ms", free_variables, reduced.matrix.nnz(), watch.ms());
+    }
     let mut solver = DirectSolver::default();
     let mut y = solver.solve(&reduced)?;
     timings.solve_ms = watch.ms();
@@ -734,7 +739,8 @@ impl Parameterization {
             // σ1² + σ2² = |J|², σ1σ2 = det ⇒ σ1/σ2 + σ2/σ1 = |J|²/det.
             let ratio_sum = frob / det;
             let s1_over_s2 = 0.5 * (ratio_sum + (ratio_sum * ratio_sum - 4.0).max(0.0).sqrt());
-            angle += area * (s1_over_s2 - 1.0);
+            // Clamped so that one nearly degenerate face cannot swamp the mean.
+            angle += area * (s1_over_s2 - 1.0).min(1e3);
             area_d += area * (det / rho).ln().abs();
         }
         if area_sum > 0.0 {

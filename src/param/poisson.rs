@@ -61,7 +61,13 @@ pub struct Reduced {
     pub expressions: Vec<Affine>,
 }
 
-/// Builds the reduced system for the current eliminations and weights.
+/// Builds the reduced system for the current eliminations and weights:
+/// `K = Mᵀ L M`, `r = Mᵀ (b − L d)` with `x = M y + d` the cut-vertex
+/// coordinates in the free variables `y`, `L` the (unreduced, block-diagonal
+/// in u and v) stiffness matrix and `b` the divergence of the target field.
+/// Sparse products rather than per-face expansion: a seam vertex whose
+/// translation depends on many cones (a deep cut tree) would otherwise emit
+/// `terms²` triplets for every face around it.
 pub fn assemble(terms: &FaceTerms, elim: &mut Eliminator, vertex_vars: usize, weights: &FaceData<f64>) -> Reduced {
     let mut column = vec![u32::MAX; elim.len()];
     let mut free = Vec::new();
@@ -73,45 +79,55 @@ pub fn assemble(terms: &FaceTerms, elim: &mut Eliminator, vertex_vars: usize, we
     }
     let expressions: Vec<Affine> = (0..vertex_vars as u32).map(|v| elim.resolve(v)).collect();
     let n = free.len();
-    let mut triplets = TriMat::new((n, n));
-    let mut rhs = vec![0.0; n];
-    let mut diagonal = vec![0.0; n];
+    // Unreduced stiffness L and linear term b over the cut-vertex coordinates.
+    let mut stiffness = TriMat::new((vertex_vars, vertex_vars));
+    let mut linear = vec![0.0; vertex_vars];
     for f in (0..terms.areas.len()).map(|i| FaceId(i as u32)) {
         let weight = weights[f] * terms.areas[f];
         let grads = terms.gradients[f];
         for c in 0..2 {
             let target = terms.targets[f][c];
-            let exprs: [&Affine; 3] = terms.corners[f].map(|cv| &expressions[2 * cv as usize + c]);
+            let vars = terms.corners[f].map(|cv| 2 * cv as usize + c);
             for i in 0..3 {
-                // b_i = w·A·∇φ_i·g and the constant part moved to the right.
-                let mut b = weight * (grads[i][0] * target[0] + grads[i][1] * target[1]);
+                linear[vars[i]] += weight * (grads[i][0] * target[0] + grads[i][1] * target[1]);
                 for j in 0..3 {
-                    let h = weight * (grads[i][0] * grads[j][0] + grads[i][1] * grads[j][1]);
-                    b -= h * exprs[j].constant;
-                    for &(p, cp) in &exprs[i].terms {
-                        let cp_col = column[p as usize] as usize;
-                        for &(q, cq) in &exprs[j].terms {
-                            let cq_col = column[q as usize] as usize;
-                            triplets.add_triplet(cp_col, cq_col, h * cp * cq);
-                            if cp_col == cq_col {
-                                diagonal[cp_col] += h * cp * cq;
-                            }
-                        }
-                    }
-                }
-                for &(p, cp) in &exprs[i].terms {
-                    rhs[column[p as usize] as usize] += cp * b;
+                    stiffness.add_triplet(vars[i], vars[j], weight * (grads[i][0] * grads[j][0] + grads[i][1] * grads[j][1]));
                 }
             }
         }
     }
-    // A free variable with no energy (it appears in no face) stays at 0.
-    for (i, &d) in diagonal.iter().enumerate() {
-        if d.abs() < 1e-300 {
-            triplets.add_triplet(i, i, 1.0);
+    let l: CsMat<f64> = stiffness.to_csr();
+    let mut m = TriMat::new((vertex_vars, n));
+    let mut constant = vec![0.0; vertex_vars];
+    for (row, e) in expressions.iter().enumerate() {
+        constant[row] = e.constant;
+        for &(v, c) in &e.terms {
+            m.add_triplet(row, column[v as usize] as usize, c);
         }
     }
-    Reduced { column, free, matrix: triplets.to_csc(), rhs, expressions }
+    let m: CsMat<f64> = m.to_csr();
+    let mt: CsMat<f64> = m.transpose_view().to_csr();
+    let lm = &l * &m;
+    let mut k: CsMat<f64> = &mt * &lm;
+    // r = Mᵀ (b − L d).
+    let mut ld = vec![0.0; vertex_vars];
+    for (i, row) in l.outer_iterator().enumerate() {
+        ld[i] = row.iter().map(|(j, &v)| v * constant[j]).sum();
+    }
+    let mut rhs = vec![0.0; n];
+    for (i, row) in mt.outer_iterator().enumerate() {
+        rhs[i] = row.iter().map(|(j, &v)| v * (linear[j] - ld[j])).sum();
+    }
+    // A free variable with no energy (it appears in no face) stays at 0.
+    let empty: Vec<usize> = (0..n).filter(|&i| k.get(i, i).is_none_or(|d| d.abs() < 1e-300)).collect();
+    if !empty.is_empty() {
+        let mut extra = TriMat::new((n, n));
+        for &i in &empty {
+            extra.add_triplet(i, i, 1.0);
+        }
+        k = &k + &extra.to_csr();
+    }
+    Reduced { column, free, matrix: k.to_csc(), rhs, expressions }
 }
 
 /// The direct solver of the reduced systems: the crate's sparse LDLᵀ,
