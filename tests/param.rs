@@ -198,3 +198,32 @@ fn torus_without_cones_is_seamless_and_unflipped() {
     assert!(p.cut.edges().count() >= k as usize);
     eprintln!("torus: {:?}", p.diagnostics.checks);
 }
+
+/// The full pipeline (features → field → Ricci → param) on the shared meshes:
+/// exact constraints everywhere; zero flips required on sphere and torus; the
+/// flip count is printed for the others.
+#[test]
+fn shared_meshes_get_exact_integer_grid_maps() {
+    use ricciquad::field::{compute_cross_field, FieldOptions};
+    use ricciquad::param::parameterize;
+    use ricciquad::ricci::{ricci_flow, CurvatureTargets, RicciOptions};
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/meshes");
+    if !std::path::Path::new(dir).exists() {
+        eprintln!("skipped: {dir} not found");
+        return;
+    }
+    for (name, must_not_flip) in [("sphere.obj", true), ("torus.off", true), ("fandisk.off", false), ("joint.off", false)] {
+        let bytes = std::fs::read(format!("{dir}/{name}")).unwrap();
+        let mesh = ricciquad::input::load_mesh(&bytes, None).unwrap();
+        let features = detect_features(&mesh, &FeatureOptions::default()).unwrap();
+        let field = compute_cross_field(&mesh, &features, &FieldOptions::default()).unwrap();
+        let targets = CurvatureTargets::from_quarter_indices(mesh.connectivity(), &field.vertex_index);
+        let metric = ricci_flow(&mesh, &targets, &RicciOptions::default()).unwrap();
+        let p = parameterize(&mesh, &features, &field, &metric, &ParamOptions::default()).unwrap();
+        let checks = p.validate(&mesh).expect("exact constraints");
+        eprintln!("{name}: {} cones, {} cut edges, {checks:?}", p.cones.len(), p.cut.edges().count());
+        if must_not_flip {
+            assert_eq!(checks.flipped_triangles, 0, "{name}");
+        }
+    }
+}

@@ -64,6 +64,8 @@ pub mod poisson;
 use crate::cut::{cut_to_disk, CutGraph, CutMesh};
 use crate::error::Error;
 use crate::features::Features;
+use crate::field::CrossField;
+use crate::ricci::ConformalMetric;
 use crate::mesh::{
     angle_defects, corner_angles, EdgeData, EdgeId, FaceData, FaceId, HalfedgeData, SurfaceMesh, VertexData, VertexId,
 };
@@ -251,6 +253,9 @@ pub struct ParamDiagnostics {
     pub timings: ParamTimings,
     /// The CG comparison, when asked for.
     pub cg: Option<CgComparison>,
+    /// Interior cones found here but not among the field's singularities, or
+    /// vice versa (0 when both agree; set by [`parameterize`]).
+    pub field_cone_mismatch: usize,
 }
 
 /// A seamless integer-grid map of the input mesh; see the [module docs](self).
@@ -277,6 +282,31 @@ pub struct Parameterization {
     pub layout: Vec<[f64; 2]>,
     /// Diagnostics.
     pub diagnostics: ParamDiagnostics,
+}
+
+/// Computes the seamless integer-grid map from the cross field and the
+/// Ricci flow's flat cone metric (the pipeline's stage 4–5); see the
+/// [module docs](self). Uses the field's face angles (its period jumps and
+/// singularities are recomputed from them with the same convention, so the
+/// cut, the combing and the constraints agree exactly) and the metric's
+/// conformal factors `u`.
+///
+/// # Errors
+/// As [`parameterize_with_angles`].
+pub fn parameterize(
+    mesh: &SurfaceMesh,
+    features: &Features,
+    field: &CrossField,
+    metric: &ConformalMetric,
+    options: &ParamOptions,
+) -> Result<Parameterization, Error> {
+    let mut p = parameterize_with_angles(mesh, features, &field.angle, &metric.u, options)?;
+    let ours: Vec<VertexId> = p.cones.iter().map(|c| c.vertex).collect();
+    let theirs: Vec<VertexId> =
+        field.singularities.iter().filter(|s| !mesh.is_boundary_vertex(s.vertex)).map(|s| s.vertex).collect();
+    p.diagnostics.field_cone_mismatch = ours.iter().filter(|v| !theirs.contains(v)).count()
+        + theirs.iter().filter(|v| !ours.contains(v)).count();
+    Ok(p)
 }
 
 /// Computes the parameterization from the parts of the upstream results it
@@ -440,10 +470,11 @@ pub fn parameterize_with_angles(
             break;
         }
         for &f in &flipped {
-            weights[f] *= 10.0;
+            // Capped: unbounded weights make the system numerically singular.
+            weights[f] = (weights[f] * 10.0).min(1e4);
             for h in mesh.face_halfedges(f) {
                 if let Some(g) = mesh.face(mesh.twin(h)) {
-                    weights[g] *= 2.0;
+                    weights[g] = (weights[g] * 2.0).min(1e4);
                 }
             }
         }
@@ -487,6 +518,7 @@ pub fn parameterize_with_angles(
             cut_length,
             timings,
             cg,
+            field_cone_mismatch: 0,
         },
     };
     result.diagnostics.checks = result.measure(mesh);

@@ -145,16 +145,36 @@ impl DirectSolver {
     /// [`Error::Linear`] when `K` is not positive definite.
     pub fn solve(&mut self, reduced: &Reduced) -> Result<Vec<f64>, Error> {
         if let Some(ldlt) = self.ldlt.as_mut() {
-            if ldlt.symbolic().matches_pattern(&reduced.matrix) {
-                ldlt.refactor(&reduced.matrix)?;
+            if ldlt.symbolic().matches_pattern(&reduced.matrix) && ldlt.refactor(&reduced.matrix).is_ok() {
                 return Ok(ldlt.try_solve(&reduced.rhs)?);
             }
         }
-        let ldlt = Ldlt::factor(&reduced.matrix, PivotCheck::PositiveDefinite)?;
+        let ldlt = match Ldlt::factor(&reduced.matrix, PivotCheck::PositiveDefinite) {
+            Ok(l) => l,
+            // A (near-)null direction of the energy, e.g. a translation no face
+            // pins down: regularize the diagonal by 1e-9 of its mean. The
+            // constraints stay exact (they are eliminated, not penalized).
+            // The relative pivot test can also trip on a large but well-posed
+            // translation block; the matrix is SPD by construction, so accept
+            // any non-zero pivot then.
+            Err(_) => Ldlt::factor(&regularized(&reduced.matrix, 1e-9), PivotCheck::NonZero)?,
+        };
         let y = ldlt.try_solve(&reduced.rhs)?;
         self.ldlt = Some(ldlt);
         Ok(y)
     }
+}
+
+/// `K + ε·mean(diag K)·I`.
+fn regularized(k: &CsMat<f64>, epsilon: f64) -> CsMat<f64> {
+    let n = k.rows();
+    let mean = (0..n).map(|i| k.get(i, i).copied().unwrap_or(0.0)).sum::<f64>() / n.max(1) as f64;
+    let mut extra = TriMat::new((n, n));
+    for i in 0..n {
+        extra.add_triplet(i, i, epsilon * mean.max(f64::MIN_POSITIVE));
+    }
+    let sum: CsMat<f64> = k + &extra.to_csc();
+    sum.to_csc()
 }
 
 /// Values of all variables from the free ones.

@@ -7,6 +7,7 @@
 mod args;
 mod field;
 mod input;
+mod param;
 mod ricci;
 
 use args::Args;
@@ -22,6 +23,9 @@ commands:
   ricci MESH [input options] [--cones farthest | --no-cones] [--no-flips] [--tolerance T]
            [--max-iterations N] [--gauge zero-mean|unit-area|pin:V]
       flat metric with cones by dynamic Ricci flow (exit code 3 if it does not converge), as JSON
+  param MESH [input options] [--faces N | --edge-length L] [--curvature-alignment W] [--no-quantize] [--stages DIR]
+      cut, immersion and seamless integer-grid parameterization: checks, distortion, CG from Ricci vs zero, as JSON;
+      --stages DIR writes cut.obj, layout.obj and param.obj (uv per corner)
 
 formats: obj, off, stl, ply (by --format, else the file extension, else the content)";
 
@@ -47,6 +51,7 @@ fn main() {
         "info" => info(rest),
         "field" => field::run(rest),
         "ricci" => ricci::run(rest),
+        "param" => param::run(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
             return;

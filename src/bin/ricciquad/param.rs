@@ -59,6 +59,8 @@ pub fn run(raw: &[String]) -> Result<serde_json::Value, Error> {
         "area_distortion_mean": c.area_distortion_mean,
         "cg_iterations_ricci_start": cg.map(|t| t.ricci_start.iterations),
         "cg_iterations_zero_start": cg.map(|t| t.zero_start.iterations),
+        "cg_initial_residual_ricci_start": cg.map(|t| t.ricci_start.residuals[0]),
+        "cg_initial_residual_zero_start": cg.map(|t| t.zero_start.residuals[0]),
         "cg_ms_ricci_start": cg.and_then(|t| t.ricci_start.times_ms.last().copied()),
         "cg_ms_zero_start": cg.and_then(|t| t.zero_start.times_ms.last().copied()),
         "scale": p.diagnostics.scale,
