@@ -25,6 +25,7 @@ pub mod input;
 pub mod io;
 pub mod mesh;
 pub mod param;
+pub mod pipeline;
 pub mod quad;
 pub mod repair;
 pub mod ricci;

@@ -499,13 +499,13 @@ fn fold_over_with_a_grid_point_is_valid_or_reported() {
         let c = check_obj(&x.mesh.to_obj());
         let valid = (c.faces, c.non_quads, c.vertices, c.bad_edges) == (n * n, 0, (n + 1) * (n + 1), 0);
         assert!(valid || d.flipped_triangles > 0, "no fold-over left, so the grid must be exact: {d:?}");
-        let structural = d.non_quad_faces + d.open_faces + d.dangling_lines + d.branching_points + d.inconsistent_lines;
+        let structural = d.non_quads + d.open_faces + d.dangling_lines + d.branching_points + d.inconsistent_lines;
         eprintln!(
             "fold with grid point: valid {valid}, faces {} non-quads {} bad edges {}, {d:?}",
             c.faces, c.non_quads, c.bad_edges
         );
         assert!(valid || structural > 0 || c.bad_edges > 0, "an invalid result must come with a defect: {d:?} {c:?}");
-        assert_eq!(d.non_quad_faces, c.non_quads, "every non-quad face is reported");
+        assert_eq!(d.non_quads, c.non_quads, "every non-quad face is reported");
     }
     assert!(tried > 0);
 }
@@ -554,7 +554,7 @@ fn report_on_the_cube() {
         .collect();
     assert_eq!(features.len(), 12 * 5, "12 cube edges of 5 mesh edges each");
     let r = ricciquad::quad::quality_report(&x.mesh, &mesh, &features);
-    assert_eq!((r.quads, r.non_quad_faces, r.flipped_quads), (6 * n * n, 0, 0));
+    assert_eq!((r.quads, r.non_quads, r.flipped_quads), (6 * n * n, 0, 0));
     assert_eq!(r.irregular_interior.get(&3), Some(&8));
     assert_eq!(r.irregular_interior.len(), 1);
     assert!(r.irregular_boundary.is_empty());

@@ -98,6 +98,42 @@ impl SurfaceMesh {
         let (lo, hi) = bounding_box(self.positions.as_slice());
         (hi - lo).norm()
     }
+    /// The connected components as separate meshes, largest (most faces)
+    /// first, each with the original id of every one of its vertices.
+    /// A one-component mesh is returned as a single clone. O(V + F).
+    pub fn split_components(&self) -> Vec<(SurfaceMesh, Vec<VertexId>)> {
+        let (label, count) = face_components(&self.connectivity);
+        let mut triangles: Vec<Vec<[u32; 3]>> = vec![Vec::new(); count];
+        for f in self.connectivity.faces() {
+            triangles[label[f] as usize].push(self.connectivity.face_vertices(f).map(|v| v.0));
+        }
+        let mut parts: Vec<(SurfaceMesh, Vec<VertexId>)> = triangles
+            .into_iter()
+            .map(|tris| {
+                let mut local = vec![u32::MAX; self.vertex_count()];
+                let mut original = Vec::new();
+                let renumbered: Vec<[u32; 3]> = tris
+                    .iter()
+                    .map(|t| {
+                        t.map(|v| {
+                            if local[v as usize] == u32::MAX {
+                                local[v as usize] = original.len() as u32;
+                                original.push(VertexId(v));
+                            }
+                            local[v as usize]
+                        })
+                    })
+                    .collect();
+                let connectivity = HalfedgeMesh::from_triangles(original.len(), &renumbered)
+                    .expect("a component of a valid mesh is valid");
+                let positions = VertexData::from_vec(original.iter().map(|&v| self.positions[v]).collect());
+                (SurfaceMesh { connectivity, positions }, original)
+            })
+            .collect();
+        parts.sort_by_key(|(m, _)| std::cmp::Reverse(m.face_count()));
+        parts
+    }
+
     /// Back to indexed form.
     pub fn to_indexed(&self) -> IndexedMesh {
         IndexedMesh {

@@ -5,7 +5,7 @@
 
 use crate::sparse::CsMat;
 use serde::Serialize;
-use super::clock::Stopwatch;
+use crate::clock::Stopwatch;
 
 /// The convergence record of one CG run.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
@@ -86,7 +86,7 @@ pub fn conjugate_gradient(a: &CsMat<f64>, b: &[f64], x: &mut [f64], tolerance: f
         }
         trace.iterations += 1;
         trace.residuals.push(dot(&r, &r).sqrt() / b_norm);
-        trace.times_ms.push(start.ms());
+        trace.times_ms.push(start.elapsed_ms());
     }
     if !trace.converged && *trace.residuals.last().expect("non-empty") <= tolerance {
         trace.converged = true;

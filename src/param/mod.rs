@@ -55,11 +55,13 @@
 //! conformal factors enter the Poisson energy directly through `s_t`.
 
 pub mod cg;
-pub mod clock;
 pub mod comb;
 pub mod constraints;
 pub mod layout;
 pub mod poisson;
+mod transition;
+
+pub use transition::Transition;
 
 use crate::cut::{cut_to_disk, CutGraph, CutMesh};
 use crate::error::Error;
@@ -70,7 +72,7 @@ use crate::mesh::{
     angle_defects, corner_angles, EdgeData, EdgeId, FaceData, FaceId, HalfedgeData, SurfaceMesh, VertexData, VertexId,
 };
 use cg::{conjugate_gradient, CgTrace};
-use clock::Stopwatch;
+use crate::clock::Stopwatch;
 use comb::{FaceFrames, wrap};
 use constraints::Eliminator;
 use poisson::{all_values, assemble, rotate, rotation, DirectSolver, FaceTerms};
@@ -146,23 +148,6 @@ impl ParamOptions {
 impl Default for ParamOptions {
     fn default() -> Self {
         Self::DEFAULT
-    }
-}
-
-/// The chart transition across one edge: `uv' = R^k·uv + t`.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
-pub struct Transition {
-    /// `k`: `R^k` is the rotation by `k·π/2` CCW.
-    pub rotation: u8,
-    /// `t`: an integer vector after quantization.
-    pub translation: [f64; 2],
-}
-
-impl Transition {
-    /// Applies the transition to `uv`.
-    pub fn apply(&self, uv: [f64; 2]) -> [f64; 2] {
-        let r = rotate(self.rotation, uv);
-        [r[0] + self.translation[0], r[1] + self.translation[1]]
     }
 }
 
@@ -345,7 +330,7 @@ pub fn parameterize_with_angles(
     let cone_ids: Vec<VertexId> = cones.iter().map(|c| c.vertex).collect();
     let cut = cut_to_disk(mesh, &lengths, &cone_ids)?;
     let cut_mesh = CutMesh::new(mesh, &cut)?;
-    timings.cut_ms = watch.ms();
+    timings.cut_ms = watch.elapsed_ms();
 
     // 2. Comb and lay out.
     let watch = Stopwatch::start();
@@ -356,7 +341,7 @@ pub fn parameterize_with_angles(
     let theta_combed = FaceData::from_vec(mesh.faces().map(|f| theta[f] + k_face[f] as f64 * FRAC_PI_2).collect());
     let face_lengths = layout::conformal_face_lengths(mesh, &lengths, u);
     let immersion = layout::immerse(&cut_mesh, &face_lengths);
-    timings.layout_ms = watch.ms();
+    timings.layout_ms = watch.elapsed_ms();
 
     // 3. Energy terms and constraints.
     let watch = Stopwatch::start();
@@ -411,14 +396,9 @@ pub fn parameterize_with_angles(
     let mut weights = FaceData::filled(mesh.face_count(), 1.0);
     let reduced = assemble(&terms, &mut elim, vertex_vars, &weights);
     let free_variables = reduced.free.len();
-    if std::env::var_os("RICCIQUAD_DEBUG").is_some() {
-        let terms_total: usize = reduced.expressions.iter().map(|e| e.terms.len()).sum();
-        let longest = reduced.expressions.iter().map(|e| e.terms.len()).max().unwrap_or(0);
-        eprintln!("param: {} free, nnz {}, expression terms {terms_total} (longest {longest}), assembled in {:.1} ms", free_variables, reduced.matrix.nnz(), watch.ms());
-    }
     let mut solver = DirectSolver::default();
     let mut y = solver.solve(&reduced)?;
-    timings.solve_ms = watch.ms();
+    timings.solve_ms = watch.elapsed_ms();
 
     let cg = if options.compare_cg {
         let start = immersion_start(&cut_mesh, &immersion, &terms, &reduced, &seam_rotation, t_base);
@@ -459,7 +439,7 @@ pub fn parameterize_with_angles(
             values = all_values(&mut elim, &reduced, &y);
         }
     }
-    timings.quantize_ms = watch.ms();
+    timings.quantize_ms = watch.elapsed_ms();
 
     // 5. Stiffening: multiply the weight of flipped faces and re-solve.
     let watch = Stopwatch::start();
@@ -483,7 +463,7 @@ pub fn parameterize_with_angles(
         values = all_values(&mut elim, &reduced, &y);
         stiffening_iterations += 1;
     }
-    timings.stiffen_ms = watch.ms();
+    timings.stiffen_ms = watch.elapsed_ms();
 
     // 6. The result on the input mesh.
     let mut uv = HalfedgeData::filled(mesh.halfedge_count(), [0.0, 0.0]);
@@ -522,7 +502,7 @@ pub fn parameterize_with_angles(
         },
     };
     result.diagnostics.checks = result.measure(mesh);
-    result.diagnostics.timings.total_ms = total.ms();
+    result.diagnostics.timings.total_ms = total.elapsed_ms();
     Ok(result)
 }
 

@@ -18,21 +18,7 @@ use crate::error::Error;
 use crate::mesh::{FaceData, FaceId};
 use crate::sparse::{CsMat, Ldlt, PivotCheck, TriMat};
 
-/// `R^k` as a 2×2 matrix (rotation by k·π/2 CCW).
-pub fn rotation(k: u8) -> [[f64; 2]; 2] {
-    match k % 4 {
-        0 => [[1.0, 0.0], [0.0, 1.0]],
-        1 => [[0.0, -1.0], [1.0, 0.0]],
-        2 => [[-1.0, 0.0], [0.0, -1.0]],
-        _ => [[0.0, 1.0], [-1.0, 0.0]],
-    }
-}
-
-/// Applies `R^k` to `x`.
-pub fn rotate(k: u8, x: [f64; 2]) -> [f64; 2] {
-    let r = rotation(k);
-    [r[0][0] * x[0] + r[0][1] * x[1], r[1][0] * x[0] + r[1][1] * x[1]]
-}
+pub use super::transition::{rotate, rotation};
 
 /// Per-face data of the energy.
 #[derive(Clone, Debug)]

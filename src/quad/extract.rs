@@ -17,7 +17,7 @@
 
 use super::QuadMesh;
 use crate::mesh::{EdgeData, EdgeId, FaceId, HalfedgeData, HalfedgeId, HalfedgeMesh, Vec3, VertexData, VertexId};
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 use std::collections::HashMap;
 use std::fmt;
 
@@ -33,47 +33,7 @@ const MAX_CROSSINGS_PER_EDGE: f64 = 1.0e6;
 /// Sweeps of [`super::untangle`] over the vertices of fold-overs.
 const UNTANGLE_ROUNDS: usize = 20;
 
-/// The map between the charts of two faces sharing an edge:
-/// `uv' = R^k·uv + t`, `R` the rotation by π/2 counter-clockwise.
-/// Field-identical to the parameterization stage's transition.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Transition {
-    /// `k`: `R^k` rotates by `k·π/2` counter-clockwise; `0..4`.
-    pub rotation: u8,
-    /// `t`: integers (to 1e-9).
-    pub translation: [f64; 2],
-}
-
-impl Transition {
-    /// `uv' = uv`.
-    pub const IDENTITY: Transition = Transition { rotation: 0, translation: [0.0, 0.0] };
-
-    /// `R^k·d` (a direction: no translation).
-    pub fn rotate(&self, d: [f64; 2]) -> [f64; 2] {
-        rotate(d, self.rotation)
-    }
-    /// `R^k·p + t`.
-    pub fn apply(&self, p: [f64; 2]) -> [f64; 2] {
-        let q = rotate(p, self.rotation);
-        [q[0] + self.translation[0], q[1] + self.translation[1]]
-    }
-    /// The map back: `uv = R^{-k}·uv' − R^{-k}·t`.
-    pub fn inverse(&self) -> Transition {
-        let k = (4 - self.rotation % 4) % 4;
-        let t = rotate(self.translation, k);
-        Transition { rotation: k, translation: [-t[0], -t[1]] }
-    }
-}
-
-/// `R^k·p`, `R` the rotation by π/2 counter-clockwise.
-fn rotate(p: [f64; 2], k: u8) -> [f64; 2] {
-    match k % 4 {
-        0 => p,
-        1 => [-p[1], p[0]],
-        2 => [-p[0], -p[1]],
-        _ => [p[1], -p[0]],
-    }
-}
+pub use crate::param::Transition;
 
 /// The integer-grid map to extract from: the extraction's view of stage 5's
 /// `Parameterization` on the input mesh.
@@ -173,7 +133,7 @@ pub struct ExtractionDefects {
     /// Face walks that ran into an unmatched edge (dropped from the output).
     pub open_faces: usize,
     /// Faces that are not quadrilaterals (kept in [`QuadMesh::polygons`]).
-    pub non_quad_faces: usize,
+    pub non_quads: usize,
 }
 
 impl ExtractionDefects {
@@ -707,7 +667,7 @@ impl<'a> Builder<'a> {
                 polygons.push(face.clone());
             }
         }
-        self.defects.non_quad_faces = polygons.len();
+        self.defects.non_quads = polygons.len();
         Extraction { mesh: QuadMesh { positions, quads, polygons }, sources, along_input_edges, defects: self.defects }
     }
 

@@ -88,7 +88,7 @@ pub struct QualityReport {
     /// Quadrilaterals.
     pub quads: usize,
     /// Faces that are not quadrilaterals.
-    pub non_quad_faces: usize,
+    pub non_quads: usize,
     /// Manifoldness, orientation, boundary loops, genus.
     pub topology: PolyTopology,
     /// Interior vertices by number of incident faces, valence 4 left out.
@@ -381,7 +381,7 @@ pub fn quality_report(quad: &QuadMesh, input: &SurfaceMesh, features: &[EdgeId])
         vertices: topology.vertices,
         faces: quad.face_count(),
         quads: quad.quads.len(),
-        non_quad_faces: quad.polygons.len(),
+        non_quads: quad.polygons.len(),
         topology,
         irregular_interior,
         irregular_boundary,

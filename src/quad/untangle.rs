@@ -16,15 +16,6 @@
 use super::extract::{GridMap, Transition};
 use crate::mesh::{HalfedgeId, VertexId};
 
-/// `a ∘ b`: first `b`, then `a`.
-fn compose(a: &Transition, b: &Transition) -> Transition {
-    let t = a.rotate(b.translation);
-    Transition {
-        rotation: (a.rotation + b.rotation) % 4,
-        translation: [t[0] + a.translation[0], t[1] + a.translation[1]],
-    }
-}
-
 fn signed_area(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
     (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
 }
@@ -47,7 +38,7 @@ fn star_charts(map: &GridMap<'_>, v: VertexId) -> Vec<(HalfedgeId, Transition)> 
             let t = map.transition[e];
             // The edge's transition maps face(edge_halfedge) → the other face.
             let h_to_p = if m.face(m.edge_halfedge(e)) == m.face(h) { t } else { t.inverse() };
-            to_reference = compose(&to_reference, &h_to_p);
+            to_reference = to_reference.compose(&h_to_p);
         } else if !out.is_empty() {
             // A boundary vertex's faces form one fan starting after the boundary.
             return out;
@@ -154,7 +145,7 @@ mod tests {
         let a = Transition { rotation: 1, translation: [1.0, 0.0] };
         let b = Transition { rotation: 2, translation: [0.0, 3.0] };
         let p = [0.25, -0.5];
-        let q = compose(&a, &b).apply(p);
+        let q = a.compose(&b).apply(p);
         let r = a.apply(b.apply(p));
         assert!((q[0] - r[0]).abs() < 1e-12 && (q[1] - r[1]).abs() < 1e-12);
     }

@@ -18,6 +18,8 @@ pub struct Input {
     pub features: Features,
     /// What `--repair` changed (`None` without it).
     pub repair: Option<RepairReport>,
+    /// The feature options the features were detected with.
+    pub feature_options: FeatureOptions,
 }
 
 /// Reads the file named by the first positional argument and detects its features.
@@ -34,8 +36,9 @@ pub fn load(args: &Args) -> Result<Input, Error> {
     } else {
         (ricciquad::input::load_mesh(&bytes, format)?, None)
     };
-    let features = detect_features(&mesh, &feature_options(args)?)?;
-    Ok(Input { mesh, features, repair })
+    let feature_options = feature_options(args)?;
+    let features = detect_features(&mesh, &feature_options)?;
+    Ok(Input { mesh, features, repair, feature_options })
 }
 
 fn feature_options(args: &Args) -> Result<FeatureOptions, Error> {

@@ -8,7 +8,9 @@ mod args;
 mod field;
 mod input;
 mod param;
+mod remesh;
 mod ricci;
+mod stages;
 
 use args::Args;
 use ricciquad::Error;
@@ -26,6 +28,11 @@ commands:
   param MESH [input options] [--faces N | --edge-length L] [--curvature-alignment W] [--no-quantize] [--stages DIR]
       cut, immersion and seamless integer-grid parameterization: checks, distortion, CG from Ricci vs zero, as JSON;
       --stages DIR writes cut.obj, layout.obj and param.obj (uv per corner)
+
+  remesh MESH -o OUT.obj [--faces N | --edge-length L] [--report REPORT.json] [--stages DIR]
+           [--curvature-alignment W] [--min-component-faces K] [--small-components drop|copy] [--no-validate]
+           [input options]
+      the whole method: an all-quad mesh following the features; prints the report as JSON
 
 formats: obj, off, stl, ply (by --format, else the file extension, else the content)";
 
@@ -52,6 +59,7 @@ fn main() {
         "field" => field::run(rest),
         "ricci" => ricci::run(rest),
         "param" => param::run(rest),
+        "remesh" => remesh::run(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
             return;

@@ -6,7 +6,7 @@ use crate::args::Args;
 use crate::input;
 use ricciquad::field::{compute_cross_field, FieldOptions};
 use ricciquad::mesh::SurfaceMesh;
-use ricciquad::param::clock::Stopwatch;
+use ricciquad::clock::Stopwatch;
 use ricciquad::param::{parameterize, ParamOptions, Parameterization};
 use ricciquad::ricci::{ricci_flow, CurvatureTargets, RicciOptions};
 use ricciquad::Error;
@@ -35,10 +35,10 @@ pub fn run(raw: &[String]) -> Result<serde_json::Value, Error> {
     }
     let watch = Stopwatch::start();
     let field = compute_cross_field(&input.mesh, &input.features, &field_options)?;
-    let field_ms = watch.ms();
+    let field_ms = watch.elapsed_ms();
     let targets = CurvatureTargets::from_quarter_indices(input.mesh.connectivity(), &field.vertex_index);
     let metric = ricci_flow(&input.mesh, &targets, &RicciOptions::default())?;
-    let ricci_ms = watch.ms() - field_ms;
+    let ricci_ms = watch.elapsed_ms() - field_ms;
     let p = parameterize(&input.mesh, &input.features, &field, &metric, &options)?;
     let param_ms = p.diagnostics.timings.total_ms;
     if let Some(dir) = args.text("stages") {

@@ -1,0 +1,70 @@
+//! `ricciquad remesh MESH -o OUT.obj`: the whole method (every stage, every
+//! component), writing the quad mesh, and optionally the report and every
+//! stage's artefacts. Prints the report as JSON.
+
+use crate::args::Args;
+use crate::input;
+use crate::stages::write_stages;
+use ricciquad::pipeline::{remesh, RemeshOptions, SmallComponents};
+use ricciquad::Error;
+
+/// Options of `remesh` on top of the input options.
+const REMESH_OPTIONS: &[&str] = &[
+    "output",
+    "faces",
+    "edge-length",
+    "report",
+    "stages",
+    "curvature-alignment",
+    "min-component-faces",
+    "small-components",
+    "no-validate",
+];
+
+/// Runs the subcommand on the raw arguments after `remesh`.
+pub fn run(raw: &[String]) -> Result<serde_json::Value, Error> {
+    let switches: Vec<&str> = input::INPUT_SWITCHES.iter().copied().chain(["no-validate"]).collect();
+    let args = Args::parse(raw, &switches)?;
+    let known: Vec<&str> = input::INPUT_OPTIONS.iter().chain(REMESH_OPTIONS).copied().collect();
+    args.reject_unknown(&known)?;
+    let output = args.text("output").ok_or_else(|| Error::invalid_option("-o", "the output file is required"))?;
+    let input = input::load(&args)?;
+
+    let mut options = RemeshOptions::default();
+    options.features = input.feature_options.clone();
+    if let Some(weight) = args.value::<f64>("curvature-alignment")? {
+        options.field = options.field.with_curvature_alignment(weight);
+    }
+    // Default target: about as many quads as the input has vertices.
+    let faces = args.value::<usize>("faces")?.unwrap_or(input.mesh.vertex_count());
+    options.param = options.param.with_target_faces(faces);
+    if let Some(length) = args.value::<f64>("edge-length")? {
+        options.param = options.param.with_edge_length(length);
+    }
+    if let Some(k) = args.value::<usize>("min-component-faces")? {
+        options.min_component_faces = k;
+    }
+    options.small_components = match args.text("small-components") {
+        None | Some("drop") => SmallComponents::Drop,
+        Some("copy") => SmallComponents::Copy,
+        Some(other) => return Err(Error::invalid_option("--small-components", format!("expected drop or copy, got {other:?}"))),
+    };
+    options.validate_output = !args.flag("no-validate");
+
+    let mut result = remesh(&input.mesh, &options, &mut |_| {})?;
+    result.report.repair = input.repair;
+    std::fs::write(output, result.quad_mesh.to_obj())
+        .map_err(|e| Error::invalid_option("-o", format!("cannot write {output}: {e}")))?;
+    let json = serde_json::to_value(&result.report).expect("plain record");
+    if let Some(path) = args.text("report") {
+        let text = serde_json::to_string_pretty(&json).expect("plain record");
+        std::fs::write(path, text).map_err(|e| Error::invalid_option("--report", format!("cannot write {path}: {e}")))?;
+    }
+    if let Some(dir) = args.text("stages") {
+        for (index, component) in result.stages.iter().enumerate() {
+            let sub = if result.stages.len() == 1 { dir.to_string() } else { format!("{dir}/component-{index}") };
+            write_stages(&sub, component)?;
+        }
+    }
+    Ok(json)
+}

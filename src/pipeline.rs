@@ -1,0 +1,431 @@
+//! The whole method in one call: [`remesh`] runs every stage on every
+//! connected component, times each stage, validates the output, and keeps
+//! each stage's result for the viewer.
+//!
+//! ```text
+//!  SurfaceMesh ─┬─ component 0 ─► features ─► field ─► ricci ─► param ─► extraction ─► report ─┐
+//!               ├─ component 1 ─► …                                                             ├─► merged QuadMesh
+//!               └─ tiny ones: dropped or copied as triangles (RemeshOptions::small_components) ─┘
+//! ```
+//!
+//! Invariants of a successful [`RemeshResult`] (checked before returning,
+//! unless [`RemeshOptions::validate_output`] is off): every face is a quad;
+//! the mesh is an oriented manifold; each component has the genus and the
+//! number of boundary loops of its input component.
+
+use crate::clock::Stopwatch;
+use crate::error::Error;
+use crate::features::{detect_features, FeatureOptions, Features};
+use crate::field::{compute_cross_field, CrossField, FieldOptions, FieldSummary};
+use crate::mesh::{topology, SurfaceMesh, VertexId};
+use crate::param::{parameterize, ParamDiagnostics, ParamOptions, Parameterization};
+use crate::quad::{
+    extract, motorcycle_graph, poly_topology, quality_report, Extraction, GridMap, MotorcycleGraph, QualityReport,
+    QuadMesh,
+};
+use crate::repair::RepairReport;
+use crate::ricci::{ricci_flow, ConformalMetric, CurvatureTargets, RicciDiagnostics, RicciOptions};
+use crate::summary::{mesh_info, MeshInfo};
+use serde::Serialize;
+
+/// What to do with components below [`RemeshOptions::min_component_faces`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SmallComponents {
+    /// Leave them out of the output (reported).
+    Drop,
+    /// Copy their triangles into the output unchanged (reported; the output
+    /// is then not all quads).
+    Copy,
+}
+
+/// Options of every stage, with the defaults of each.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct RemeshOptions {
+    /// Feature detection (stage 1).
+    pub features: FeatureOptions,
+    /// Cross field (stage 2).
+    pub field: FieldOptions,
+    /// Ricci flow (stage 3).
+    pub ricci: RicciOptions,
+    /// Cut, layout and parameterization (stages 4–5). Its `target_faces`
+    /// is for the whole mesh and is shared among components by area.
+    pub param: ParamOptions,
+    /// Components with fewer faces are not remeshed. Default 20.
+    pub min_component_faces: usize,
+    /// What happens to them. Default [`SmallComponents::Drop`].
+    pub small_components: SmallComponents,
+    /// Check the output (all quads, manifold, genus) and fail with
+    /// [`Error::Internal`] naming what is wrong. Default true.
+    pub validate_output: bool,
+}
+
+impl RemeshOptions {
+    /// The defaults of every stage.
+    pub const DEFAULT: RemeshOptions = RemeshOptions {
+        features: FeatureOptions::DEFAULT,
+        field: FieldOptions::DEFAULT,
+        ricci: RicciOptions::DEFAULT,
+        param: ParamOptions::DEFAULT,
+        min_component_faces: 20,
+        small_components: SmallComponents::Drop,
+        validate_output: true,
+    };
+}
+
+impl Default for RemeshOptions {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+/// The stages, in order, as reported to a progress observer.
+pub const STAGES: [&str; 6] = ["features", "cross_field", "ricci", "param", "extraction", "report"];
+
+/// One progress event: `stage` of component `component` (of `components`)
+/// has just finished.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Progress {
+    pub stage: &'static str,
+    pub component: usize,
+    pub components: usize,
+    /// Fraction of the whole run done, in [0, 1] (stages weighted equally).
+    pub fraction: f64,
+    /// Milliseconds since the run started.
+    pub elapsed_ms: f64,
+    /// The Ricci flow's final residual, on its event.
+    pub residual: Option<f64>,
+}
+
+/// Milliseconds per stage. Parameterization sub-steps come from its own timer.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct StageTimings {
+    pub features: f64,
+    pub cross_field: f64,
+    pub ricci: f64,
+    pub cut: f64,
+    pub layout: f64,
+    pub poisson: f64,
+    pub quantization: f64,
+    pub param: f64,
+    pub extraction: f64,
+    pub report: f64,
+    pub total: f64,
+}
+
+impl StageTimings {
+    fn add(&mut self, other: &StageTimings) {
+        self.features += other.features;
+        self.cross_field += other.cross_field;
+        self.ricci += other.ricci;
+        self.cut += other.cut;
+        self.layout += other.layout;
+        self.poisson += other.poisson;
+        self.quantization += other.quantization;
+        self.param += other.param;
+        self.extraction += other.extraction;
+        self.report += other.report;
+        self.total += other.total;
+    }
+}
+
+/// Counts of the detected features.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct FeatureSummary {
+    pub edges: usize,
+    pub curves: usize,
+    pub corners: usize,
+}
+
+impl FeatureSummary {
+    fn of(features: &Features) -> Self {
+        FeatureSummary { edges: features.edges.len(), curves: features.curves.len(), corners: features.corners.len() }
+    }
+}
+
+/// The report of one remeshed component.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ComponentReport {
+    /// Faces of the input component.
+    pub input_faces: usize,
+    pub features: FeatureSummary,
+    pub cross_field: FieldSummary,
+    pub ricci: RicciDiagnostics,
+    pub param: ParamDiagnostics,
+    pub quad: QualityReport,
+    pub timings_ms: StageTimings,
+}
+
+/// A component that was not remeshed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct SkippedComponent {
+    pub faces: usize,
+    pub action: SmallComponents,
+}
+
+/// The report of a whole run: what `--report REPORT.json` holds.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RemeshReport {
+    /// Counts and topology of the input.
+    pub input: MeshInfo,
+    /// What repair changed, when it ran.
+    pub repair: Option<RepairReport>,
+    /// Stage reports of the largest component (the only one, usually).
+    pub features: FeatureSummary,
+    pub cross_field: FieldSummary,
+    pub ricci: RicciDiagnostics,
+    pub param: ParamDiagnostics,
+    /// Quality of the whole merged output.
+    pub quad: QualityReport,
+    /// Stage times summed over components, and the total.
+    pub timings_ms: StageTimings,
+    /// One entry per remeshed component, largest first.
+    pub components: Vec<ComponentReport>,
+    /// Components too small to remesh.
+    pub skipped_components: Vec<SkippedComponent>,
+}
+
+/// Every stage's output for one component, for the viewer and for tests.
+#[derive(Clone, Debug)]
+pub struct ComponentStages {
+    /// The component as a mesh of its own.
+    pub mesh: SurfaceMesh,
+    /// Original vertex id of each of its vertices.
+    pub original_vertices: Vec<VertexId>,
+    pub features: Features,
+    pub field: CrossField,
+    pub metric: ConformalMetric,
+    pub param: Parameterization,
+    pub extraction: Extraction,
+    pub motorcycle: MotorcycleGraph,
+    /// Offset of this component's vertices in the merged quad mesh.
+    pub quad_vertex_offset: usize,
+}
+
+/// The result of [`remesh`].
+#[derive(Clone, Debug)]
+pub struct RemeshResult {
+    /// The merged quad mesh of all components.
+    pub quad_mesh: QuadMesh,
+    pub report: RemeshReport,
+    /// Per remeshed component, every stage's output.
+    pub stages: Vec<ComponentStages>,
+}
+
+/// Runs the whole method on `mesh`; `progress` is called after every stage
+/// of every component.
+///
+/// # Errors
+/// The first stage error of any component (invalid options, a field or
+/// metric that cannot be computed, a solve that fails, Ricci flow that does
+/// not converge), [`Error::InvalidOption`] when no component is large
+/// enough, and [`Error::Internal`] when the output fails validation.
+pub fn remesh(
+    mesh: &SurfaceMesh,
+    options: &RemeshOptions,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<RemeshResult, Error> {
+    let clock = Stopwatch::start();
+    let input_features = detect_features(mesh, &options.features)?;
+    let input = mesh_info(mesh, &input_features);
+    let parts = mesh.split_components();
+    let total_area: f64 = parts.iter().map(|(m, _)| surface_area(m)).sum();
+    let (large, small): (Vec<_>, Vec<_>) =
+        parts.into_iter().partition(|(m, _)| m.face_count() >= options.min_component_faces);
+    if large.is_empty() {
+        return Err(Error::invalid_option(
+            "min_component_faces",
+            format!("no component has {} faces or more; nothing to remesh", options.min_component_faces),
+        ));
+    }
+
+    let count = large.len();
+    let mut merged = QuadMesh::default();
+    let mut stages = Vec::with_capacity(count);
+    let mut reports = Vec::with_capacity(count);
+    let mut timings = StageTimings::default();
+    for (index, (part, original_vertices)) in large.into_iter().enumerate() {
+        let mut param_options = options.param.clone();
+        if let (Some(target), None) = (param_options.target_faces, param_options.edge_length) {
+            let share = surface_area(&part) / total_area;
+            param_options = param_options.with_target_faces(((target as f64 * share).round() as usize).max(1));
+        }
+        let mut report_stage = |stage: &'static str, residual: Option<f64>| {
+            let done = index * STAGES.len() + STAGES.iter().position(|s| *s == stage).unwrap_or(0) + 1;
+            progress(&Progress {
+                stage,
+                component: index,
+                components: count,
+                fraction: done as f64 / (count * STAGES.len()) as f64,
+                elapsed_ms: clock.elapsed_ms(),
+                residual,
+            });
+        };
+        let (component, report) = remesh_component(part, original_vertices, options, &param_options, &mut report_stage)?;
+        if options.validate_output {
+            validate_component(&component, &report.quad)?;
+        }
+        timings.add(&report.timings_ms);
+        let offset = append(&mut merged, &component.extraction.mesh);
+        stages.push(ComponentStages { quad_vertex_offset: offset, ..component });
+        reports.push(report);
+    }
+    let mut skipped = Vec::new();
+    for (part, _) in small {
+        if options.small_components == SmallComponents::Copy {
+            let triangles: Vec<Vec<u32>> = part.connectivity().triangles().iter().map(|t| t.to_vec()).collect();
+            let positions = part.positions().as_slice().iter().map(|p| [p.x, p.y, p.z]).collect();
+            append(&mut merged, &QuadMesh { positions, quads: Vec::new(), polygons: triangles });
+        }
+        skipped.push(SkippedComponent { faces: part.face_count(), action: options.small_components });
+    }
+
+    let report_clock = Stopwatch::start();
+    let quad = if count == 1 && skipped.is_empty() {
+        reports[0].quad.clone()
+    } else {
+        quality_report(&merged, mesh, &input_features.edges)
+    };
+    if count > 1 || !skipped.is_empty() {
+        timings.report += report_clock.elapsed_ms();
+    }
+    timings.total = clock.elapsed_ms();
+    let first = &reports[0];
+    let report = RemeshReport {
+        input,
+        repair: None,
+        features: first.features,
+        cross_field: first.cross_field.clone(),
+        ricci: first.ricci.clone(),
+        param: first.param.clone(),
+        quad,
+        timings_ms: timings,
+        components: reports,
+        skipped_components: skipped,
+    };
+    Ok(RemeshResult { quad_mesh: merged, report, stages })
+}
+
+/// Stages 1–6 on one connected component.
+fn remesh_component(
+    mesh: SurfaceMesh,
+    original_vertices: Vec<VertexId>,
+    options: &RemeshOptions,
+    param_options: &ParamOptions,
+    report_stage: &mut dyn FnMut(&'static str, Option<f64>),
+) -> Result<(ComponentStages, ComponentReport), Error> {
+    let clock = Stopwatch::start();
+    let mut timings = StageTimings::default();
+    let mut lap = Stopwatch::start();
+    let mut split = || {
+        let ms = lap.elapsed_ms();
+        lap = Stopwatch::start();
+        ms
+    };
+
+    let features = detect_features(&mesh, &options.features)?;
+    timings.features = split();
+    report_stage("features", None);
+
+    let field = compute_cross_field(&mesh, &features, &options.field)?;
+    timings.cross_field = split();
+    report_stage("cross_field", None);
+
+    // Paper §3.2: cone curvature K̄_v = q_v·π/2 from the field's quarter indices.
+    let targets = CurvatureTargets::from_quarter_indices(mesh.connectivity(), &field.vertex_index);
+    let metric = ricci_flow(&mesh, &targets, &options.ricci)?;
+    timings.ricci = split();
+    report_stage("ricci", metric.diagnostics.residuals.last().copied());
+
+    let param = parameterize(&mesh, &features, &field, &metric, param_options)?;
+    timings.param = split();
+    let sub = &param.diagnostics.timings;
+    (timings.cut, timings.layout, timings.poisson, timings.quantization) =
+        (sub.cut_ms, sub.layout_ms, sub.solve_ms, sub.quantize_ms + sub.stiffen_ms);
+    report_stage("param", None);
+
+    let map = GridMap {
+        mesh: mesh.connectivity(),
+        positions: mesh.positions(),
+        uv: &param.uv,
+        transition: &param.transition,
+    };
+    let extraction = extract(&map)?;
+    timings.extraction = split();
+    report_stage("extraction", None);
+
+    let feature_quad_edges = extraction.quad_edges_along(&features.is_feature);
+    let motorcycle = motorcycle_graph(&extraction.mesh, &feature_quad_edges);
+    let quad = quality_report(&extraction.mesh, &mesh, &features.edges);
+    timings.report = split();
+    timings.total = clock.elapsed_ms();
+    report_stage("report", None);
+
+    let report = ComponentReport {
+        input_faces: mesh.face_count(),
+        features: FeatureSummary::of(&features),
+        cross_field: field.summary(),
+        ricci: metric.diagnostics.clone(),
+        param: param.diagnostics.clone(),
+        quad,
+        timings_ms: timings,
+    };
+    let stages = ComponentStages {
+        mesh,
+        original_vertices,
+        features,
+        field,
+        metric,
+        param,
+        extraction,
+        motorcycle,
+        quad_vertex_offset: 0,
+    };
+    Ok((stages, report))
+}
+
+/// The output invariants of the [module docs](self), checked on data the
+/// extraction did not build itself (a fresh topology pass over the faces).
+fn validate_component(stages: &ComponentStages, quality: &QualityReport) -> Result<(), Error> {
+    let quad = &stages.extraction.mesh;
+    let fail = |message: String| Err(Error::Internal { stage: "extraction", message });
+    if quad.quads.is_empty() {
+        return fail("no quad was extracted".into());
+    }
+    if !quad.polygons.is_empty() {
+        return fail(format!("{} faces are not quads", quad.polygons.len()));
+    }
+    let t = poly_topology(quad.positions.len(), quad.faces());
+    if !t.is_oriented_manifold() {
+        return fail(format!(
+            "the quad mesh is not an oriented manifold ({} non-manifold edges, {} non-manifold vertices, {} misoriented edges)",
+            t.non_manifold_edges, t.non_manifold_vertices, t.misoriented_edges
+        ));
+    }
+    let expected = topology(stages.mesh.connectivity());
+    if (t.genus, t.boundary_loops) != (expected.genus, expected.boundary_loops) {
+        return fail(format!(
+            "the quad mesh has genus {} and {} boundary loops, the input {} and {}",
+            t.genus, t.boundary_loops, expected.genus, expected.boundary_loops
+        ));
+    }
+    if quality.t_junctions > 0 {
+        return fail(format!("the quad mesh has {} T-junctions", quality.t_junctions));
+    }
+    Ok(())
+}
+
+/// Appends `part` to `merged`; returns the vertex offset it got.
+fn append(merged: &mut QuadMesh, part: &QuadMesh) -> usize {
+    let offset = merged.positions.len();
+    let shift = offset as u32;
+    merged.positions.extend_from_slice(&part.positions);
+    merged.quads.extend(part.quads.iter().map(|q| q.map(|i| i + shift)));
+    merged.polygons.extend(part.polygons.iter().map(|p| p.iter().map(|i| i + shift).collect()));
+    offset
+}
+
+fn surface_area(mesh: &SurfaceMesh) -> f64 {
+    crate::mesh::face_areas(mesh.connectivity(), &mesh.edge_lengths()).as_slice().iter().sum()
+}
