@@ -19,6 +19,10 @@ pub enum Error {
     InvalidOption { name: String, message: String },
     /// A linear solve failed (for example a non-positive pivot where SPD was expected).
     Linear(SparseError),
+    /// Every component is smaller than the remeshing threshold
+    /// (`RemeshOptions::min_component_faces`): a valid surface, but too few
+    /// triangles to carry a cross field and a quad grid (a single triangle).
+    TooSmall { largest_faces: usize, min_faces: usize },
     /// A stage's iteration did not reach its tolerance.
     NotConverged { stage: &'static str, iterations: usize, residual: f64 },
     /// A stage's result broke an invariant it guarantees; a bug, please file an issue.
@@ -43,6 +47,7 @@ impl Error {
             Error::Parse(_) => "parse_error",
             Error::Mesh(e) => e.code(),
             Error::InvalidOption { .. } => "invalid_option",
+            Error::TooSmall { .. } => "too_small",
             Error::Linear(e) => e.code(),
             Error::NotConverged { .. } => "not_converged",
             Error::Internal { .. } => "internal",
@@ -52,7 +57,9 @@ impl Error {
     /// Which class this error belongs to.
     pub fn class(&self) -> ErrorClass {
         match self {
-            Error::Parse(_) | Error::Mesh(_) | Error::InvalidOption { .. } => ErrorClass::Input,
+            Error::Parse(_) | Error::Mesh(_) | Error::InvalidOption { .. } | Error::TooSmall { .. } => {
+                ErrorClass::Input
+            }
             Error::Linear(_) | Error::NotConverged { .. } => ErrorClass::Numerical,
             Error::Internal { .. } => ErrorClass::Internal,
         }
@@ -79,6 +86,10 @@ impl fmt::Display for Error {
             Error::Parse(e) => write!(f, "{e}"),
             Error::Mesh(e) => write!(f, "{e}"),
             Error::InvalidOption { name, message } => write!(f, "option {name}: {message}"),
+            Error::TooSmall { largest_faces, min_faces } => write!(
+                f,
+                "nothing to remesh: the largest component has {largest_faces} faces, fewer than the {min_faces} needed (see --min-component-faces)"
+            ),
             Error::Linear(e) => write!(f, "linear solve failed: {e}"),
             Error::NotConverged { stage, iterations, residual } => write!(
                 f,

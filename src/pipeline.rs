@@ -10,6 +10,7 @@
 //!
 //! Invariants of a successful [`RemeshResult`] (checked before returning,
 //! unless [`RemeshOptions::validate_output`] is off): every face is a quad;
+//! every coordinate is finite;
 //! the mesh is an oriented manifold; each component has the genus and the
 //! number of boundary loops of its input component.
 
@@ -79,6 +80,10 @@ impl Default for RemeshOptions {
         Self::DEFAULT
     }
 }
+
+/// Fewest target quads a remeshed component gets from the area share of
+/// [`ParamOptions::target_faces`] (unless the whole target is smaller).
+pub const MIN_COMPONENT_TARGET_FACES: usize = 48;
 
 /// The stages, in order, as reported to a progress observer.
 pub const STAGES: [&str; 6] = ["features", "cross_field", "ricci", "param", "extraction", "report"];
@@ -219,8 +224,8 @@ pub struct RemeshResult {
 /// # Errors
 /// The first stage error of any component (invalid options, a field or
 /// metric that cannot be computed, a solve that fails, Ricci flow that does
-/// not converge), [`Error::InvalidOption`] when no component is large
-/// enough, and [`Error::Internal`] when the output fails validation.
+/// not converge), [`Error::TooSmall`] when no component is large enough,
+/// and [`Error::Internal`] when the output fails validation.
 pub fn remesh(
     mesh: &SurfaceMesh,
     options: &RemeshOptions,
@@ -234,10 +239,8 @@ pub fn remesh(
     let (large, small): (Vec<_>, Vec<_>) =
         parts.into_iter().partition(|(m, _)| m.face_count() >= options.min_component_faces);
     if large.is_empty() {
-        return Err(Error::invalid_option(
-            "min_component_faces",
-            format!("no component has {} faces or more; nothing to remesh", options.min_component_faces),
-        ));
+        let largest_faces = small.iter().map(|(m, _)| m.face_count()).max().unwrap_or(0);
+        return Err(Error::TooSmall { largest_faces, min_faces: options.min_component_faces });
     }
 
     let count = large.len();
@@ -249,7 +252,10 @@ pub fn remesh(
         let mut param_options = options.param.clone();
         if let (Some(target), None) = (param_options.target_faces, param_options.edge_length) {
             let share = surface_area(&part) / total_area;
-            param_options = param_options.with_target_faces(((target as f64 * share).round() as usize).max(1));
+            // A small part next to a huge one would get a share of a few
+            // quads and extract none: give every component a floor.
+            let floor = MIN_COMPONENT_TARGET_FACES.min(target);
+            param_options = param_options.with_target_faces(((target as f64 * share).round() as usize).max(floor));
         }
         let mut report_stage = |stage: &'static str, residual: Option<f64>| {
             let done = index * STAGES.len() + STAGES.iter().position(|s| *s == stage).unwrap_or(0) + 1;
@@ -395,6 +401,10 @@ fn validate_component(stages: &ComponentStages, quality: &QualityReport) -> Resu
     }
     if !quad.polygons.is_empty() {
         return fail(format!("{} faces are not quads", quad.polygons.len()));
+    }
+    // A NaN anywhere upstream must never reach a returned mesh silently.
+    if let Some(v) = quad.positions.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
+        return fail(format!("quad vertex {v} has a NaN or infinite coordinate"));
     }
     let t = poly_topology(quad.positions.len(), quad.faces());
     if !t.is_oriented_manifold() {

@@ -2,13 +2,14 @@
 
 use crate::args::Args;
 use ricciquad::features::{detect_features, parse_feature_edges, FeatureOptions, Features};
+use ricciquad::input::InputLimits;
 use ricciquad::io::Format;
 use ricciquad::mesh::SurfaceMesh;
 use ricciquad::repair::{RepairOptions, RepairReport};
 use ricciquad::Error;
 
 /// Option names handled by [`load`].
-pub const INPUT_OPTIONS: &[&str] = &["format", "feature-angle", "features", "replace-features", "min-curve-edges", "repair"];
+pub const INPUT_OPTIONS: &[&str] = &["format", "feature-angle", "features", "replace-features", "min-curve-edges", "repair", "max-faces", "max-vertices"];
 /// Switches (options without a value) among [`INPUT_OPTIONS`].
 pub const INPUT_SWITCHES: &[&str] = &["replace-features", "repair"];
 
@@ -30,15 +31,29 @@ pub fn load(args: &Args) -> Result<Input, Error> {
         Some(name) => Some(Format::from_name(name).ok_or_else(|| Error::invalid_option("--format", format!("unknown format {name:?}")))?),
         None => Format::from_path(path),
     };
+    let limits = limits(args)?;
     let (mesh, repair) = if args.flag("repair") {
-        let (mesh, report) = ricciquad::input::load_mesh_repaired(&bytes, format, &RepairOptions::default())?;
+        let (mesh, report) =
+            ricciquad::input::load_mesh_repaired_with_limits(&bytes, format, &RepairOptions::default(), &limits)?;
         (mesh, Some(report))
     } else {
-        (ricciquad::input::load_mesh(&bytes, format)?, None)
+        (ricciquad::input::load_mesh_with_limits(&bytes, format, &limits)?, None)
     };
     let feature_options = feature_options(args)?;
     let features = detect_features(&mesh, &feature_options)?;
     Ok(Input { mesh, features, repair, feature_options })
+}
+
+/// `--max-faces N` and `--max-vertices N` over [`InputLimits::DEFAULT`].
+fn limits(args: &Args) -> Result<InputLimits, Error> {
+    let mut limits = InputLimits::DEFAULT;
+    if let Some(n) = args.value::<usize>("max-faces")? {
+        limits = limits.with_max_faces(n);
+    }
+    if let Some(n) = args.value::<usize>("max-vertices")? {
+        limits = limits.with_max_vertices(n);
+    }
+    Ok(limits)
 }
 
 fn feature_options(args: &Args) -> Result<FeatureOptions, Error> {

@@ -19,6 +19,7 @@ const USAGE: &str = "usage: ricciquad <command> MESH [options]
 
 commands:
   info MESH [--feature-angle DEG] [--features FILE [--replace-features]] [--min-curve-edges K] [--format F] [--repair]
+       [--max-faces N (default 5000000)] [--max-vertices N (default 15000000)]
       counts, topology and features of a mesh, as JSON
   field MESH [--curvature-alignment W] [input options as for info]
       the feature-aligned cross field: singularities with their indices, counts, energy, time
