@@ -11,6 +11,11 @@ use crate::io::{read_mesh, Format};
 use crate::mesh::{IndexedMesh, MeshError, SurfaceMesh};
 
 /// Size limits on an input mesh, checked right after parsing.
+///
+/// Memory: `ricciquad remesh` peaks at about 5 KB per input triangle,
+/// linear in the size (measured peak RSS on tori of 25k, 50k and 100k
+/// triangles: 120, 258 and 522 MB), so the default face limit corresponds
+/// to roughly 25 GB; lower it where memory is tight (a browser tab).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[non_exhaustive]
 pub struct InputLimits {

@@ -506,3 +506,19 @@ fn slivers_do_not_leak_nan() {
         }
     }
 }
+
+/// Coordinates near the ends of the f64 range, where squared lengths
+/// overflow or underflow: a valid quad mesh or a typed input error, never
+/// a panic and never a NaN in the output.
+#[test]
+fn coordinates_near_the_f64_limits_fail_typed_or_remesh() {
+    for s in [1e-160, 1e160, 1e300] {
+        let outcome = std::panic::catch_unwind(|| match SurfaceMesh::new(&scaled(&shapes::cube(4), s)) {
+            Ok(mesh) => remesh_checked(&mesh, &small_options(100)),
+            Err(e) => Ok(Outcome::Rejected(e.code())),
+        });
+        let outcome = outcome.unwrap_or_else(|_| panic!("scale {s}: panic"));
+        let outcome = outcome.unwrap_or_else(|e| panic!("scale {s}: {e}"));
+        eprintln!("scale {s}: {outcome:?}");
+    }
+}
