@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# `npm test`: every test, in order, each under a header with its runner's own
+# summary lines. All parts run even if one fails; the exit code is non-zero
+# if any failed.
+#   1. cargo test                      native Rust: unit, integration, doc tests
+#   2. wasm-bindgen-test in Node       tests/wasm_api.rs
+#   3. wasm-bindgen-test in Chromium   the same binary, headless (chromedriver)
+#   4. Playwright end to end           tests/e2e/ against the built page
+set -uo pipefail
+cd "$(dirname "$0")/.."
+. scripts/lib.sh
+
+failed=()
+step() {
+  local name=$1
+  shift
+  header "$name"
+  local start=$SECONDS
+  if "$@"; then
+    echo "-- $name: ok ($((SECONDS - start)) s)"
+  else
+    echo "-- $name: FAILED ($((SECONDS - start)) s)"
+    failed+=("$name")
+  fi
+}
+
+bin=$(bash scripts/ensure-tools.sh | tail -n 1) || { echo "cannot set up the wasm tools"; exit 1; }
+export CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER="$bin/wasm-bindgen-test-runner"
+
+chromedriver=${CHROMEDRIVER:-$(command -v chromedriver || true)}
+
+wasm_in_node() {
+  cargo test --target wasm32-unknown-unknown --test wasm_api
+}
+wasm_in_chromium() {
+  if [ -z "$chromedriver" ]; then
+    echo "chromedriver not found: install Debian's chromium and chromium-driver, or set CHROMEDRIVER"
+    return 1
+  fi
+  WASM_BINDGEN_USE_BROWSER=1 CHROMEDRIVER="$chromedriver" \
+    cargo test --target wasm32-unknown-unknown --test wasm_api
+}
+e2e() {
+  bash scripts/build-wasm.sh && node --test tests/e2e/
+}
+
+step "1/4 Rust (native): cargo test" cargo test
+step "2/4 wasm in Node: wasm-bindgen-test" wasm_in_node
+step "3/4 wasm in headless Chromium: wasm-bindgen-test" wasm_in_chromium
+step "4/4 browser end to end: Playwright (node --test)" e2e
+
+header "summary"
+if [ ${#failed[@]} -gt 0 ]; then
+  printf 'failed: %s\n' "${failed[@]}"
+  exit 1
+fi
+echo "all 4 test parts passed"

@@ -1,0 +1,206 @@
+//! The JavaScript boundary (wasm32 only): glue, no geometry.
+//!
+//! Exports, in camelCase:
+//!
+//! - `meshInfo(input, options?)` → the same plain object the command line's
+//!   `ricciquad info` prints as JSON.
+//! - `loadMesh(input, options?)` → a [`MeshView`]: owned typed arrays for
+//!   drawing (`positions` Float32Array, stride 3; `triangles` Uint32Array,
+//!   stride 3; `featureEdges` Uint32Array, stride 2; `corners` Uint32Array)
+//!   plus `info`. Call `free()` when done (or rely on the finalizer).
+//! - `takePanicMessage()` → the message of the last Rust panic, if any.
+//!
+//! `input` is the file's bytes (`Uint8Array` or `ArrayBuffer`) or its text
+//! (`string`). `options` is a plain object whose keys are the camelCase of
+//! the command line's flags (see [`options`]); an unknown key or a value of
+//! the wrong type is an error rather than silently ignored, so a typo never
+//! produces a plausible wrong mesh.
+//!
+//! Every error is thrown as a JS `Error` whose `message` is the crate
+//! [`Error`](crate::Error)'s human text and whose `code` property is its
+//! stable [`Error::code`](crate::Error::code). A Rust panic (a bug) traps
+//! the module with a `WebAssembly.RuntimeError`; the panic hook installed on
+//! the first call records the panic message first, so the caller can report
+//! it (`takePanicMessage()`) and start a fresh instance.
+//!
+//! Typed arrays are copied out of wasm memory on every getter call: views
+//! into wasm memory would be invalidated whenever the memory grows.
+
+mod errors;
+mod options;
+
+use crate::features::{detect_features, Features};
+use crate::mesh::SurfaceMesh;
+use crate::summary::{mesh_info, MeshInfo};
+use errors::{install_panic_hook, to_js_error};
+use js_sys::{ArrayBuffer, Uint8Array};
+use options::MeshOptions;
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
+
+pub use errors::take_panic_message;
+
+#[wasm_bindgen(typescript_custom_section)]
+const TS_TYPES: &'static str = r#"
+/** Options of `meshInfo` and `loadMesh`; the camelCase of the CLI's flags. */
+export interface MeshOptions {
+  /** File format: "obj" | "off" | "stl" | "ply". Default: sniffed from the content. */
+  format?: string;
+  /** Dihedral angle in degrees above which an edge is a feature edge (CLI `--feature-angle`). Default 35, range (0, 180). */
+  featureAngle?: number;
+  /** User feature edges as text, one `i j` pair of 0-based vertex indices per line (CLI `--features FILE`, the file's content). */
+  features?: string;
+  /** With `features`: replace the detected sharp edges instead of adding to them (CLI `--replace-features`). Default false. */
+  replaceFeatures?: boolean;
+  /** Drop detected sharp curves with fewer edges than this (CLI `--min-curve-edges K`). Default 0: keep all. */
+  minCurveEdges?: number;
+}
+
+/** Summary of a mesh; identical to the JSON that `ricciquad info` prints. */
+export interface MeshInfo {
+  vertices: number;
+  faces: number;
+  edges: number;
+  components: number;
+  genus: number;
+  boundary_loops: number;
+  feature_edges: number;
+  feature_curves: number;
+  feature_corners: number;
+  bbox_diagonal: number;
+}
+"#;
+
+/// Reads, validates and summarizes a mesh file.
+///
+/// # Errors
+/// Throws an `Error` with `code` on an unreadable file (`"parse_error"`), an
+/// invalid mesh (e.g. `"non_manifold_edge"`) or bad options (`"invalid_option"`).
+#[wasm_bindgen(js_name = meshInfo, unchecked_return_type = "MeshInfo")]
+pub fn mesh_info_js(
+    #[wasm_bindgen(unchecked_param_type = "Uint8Array | ArrayBuffer | string")] input: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "MeshOptions")] options: JsValue,
+) -> Result<JsValue, JsValue> {
+    install_panic_hook();
+    let loaded = load(&input, &options).map_err(to_js_error)?;
+    info_to_js(&loaded.info)
+}
+
+/// A loaded mesh ready to draw: owned copies of its arrays and its summary.
+#[wasm_bindgen]
+pub struct MeshView {
+    positions: Vec<f32>,
+    triangles: Vec<u32>,
+    feature_edges: Vec<u32>,
+    corners: Vec<u32>,
+    info: MeshInfo,
+}
+
+#[wasm_bindgen]
+impl MeshView {
+    /// Vertex positions, x y z per vertex (length 3·vertices).
+    #[wasm_bindgen(getter)]
+    pub fn positions(&self) -> Box<[f32]> {
+        self.positions.clone().into_boxed_slice()
+    }
+    /// Triangle corner vertex indices, 3 per face, counter-clockwise seen from outside.
+    #[wasm_bindgen(getter)]
+    pub fn triangles(&self) -> Box<[u32]> {
+        self.triangles.clone().into_boxed_slice()
+    }
+    /// Feature edges as vertex index pairs, 2 per edge (boundary edges included).
+    #[wasm_bindgen(getter, js_name = featureEdges)]
+    pub fn feature_edges(&self) -> Box<[u32]> {
+        self.feature_edges.clone().into_boxed_slice()
+    }
+    /// Feature corner vertex indices.
+    #[wasm_bindgen(getter)]
+    pub fn corners(&self) -> Box<[u32]> {
+        self.corners.clone().into_boxed_slice()
+    }
+    /// The summary, as `meshInfo` returns it.
+    #[wasm_bindgen(getter, unchecked_return_type = "MeshInfo")]
+    pub fn info(&self) -> Result<JsValue, JsValue> {
+        info_to_js(&self.info)
+    }
+}
+
+/// Reads and validates a mesh file, detects its features and returns the
+/// arrays the viewer draws.
+///
+/// # Errors
+/// As `meshInfo`.
+#[wasm_bindgen(js_name = loadMesh)]
+pub fn load_mesh_js(
+    #[wasm_bindgen(unchecked_param_type = "Uint8Array | ArrayBuffer | string")] input: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "MeshOptions")] options: JsValue,
+) -> Result<MeshView, JsValue> {
+    install_panic_hook();
+    let loaded = load(&input, &options).map_err(to_js_error)?;
+    Ok(mesh_view(loaded))
+}
+
+/// The crate version, for the page's footer and bug reports.
+#[wasm_bindgen]
+pub fn version() -> String {
+    env!("CARGO_PKG_VERSION").to_string()
+}
+
+/// A validated mesh with its features and summary.
+struct Loaded {
+    mesh: SurfaceMesh,
+    features: Features,
+    info: MeshInfo,
+}
+
+/// The shared path of both exports: bytes → mesh → features → summary.
+fn load(input: &JsValue, options: &JsValue) -> Result<Loaded, crate::Error> {
+    let options = MeshOptions::from_js(options)?;
+    let bytes = input_bytes(input)?;
+    let mesh = crate::input::load_mesh(&bytes, options.format)?;
+    let features = detect_features(&mesh, &options.features)?;
+    let info = mesh_info(&mesh, &features);
+    Ok(Loaded { mesh, features, info })
+}
+
+/// The file content as bytes, from a `Uint8Array`, an `ArrayBuffer` or a string.
+fn input_bytes(input: &JsValue) -> Result<Vec<u8>, crate::Error> {
+    if let Some(text) = input.as_string() {
+        return Ok(text.into_bytes());
+    }
+    if let Some(array) = input.dyn_ref::<Uint8Array>() {
+        return Ok(array.to_vec());
+    }
+    if let Some(buffer) = input.dyn_ref::<ArrayBuffer>() {
+        return Ok(Uint8Array::new(buffer).to_vec());
+    }
+    Err(crate::Error::invalid_option(
+        "input",
+        format!("expected a Uint8Array, an ArrayBuffer or a string, got {}", options::js_type_name(input)),
+    ))
+}
+
+/// Flattens the mesh and its features into the arrays of a [`MeshView`].
+fn mesh_view(loaded: Loaded) -> MeshView {
+    let mesh = &loaded.mesh;
+    // f32 is what WebGL draws; the viewer recenters, so precision is kept
+    // relative to the model's size.
+    let positions = mesh.positions().as_slice().iter().flat_map(|p| [p.x as f32, p.y as f32, p.z as f32]).collect();
+    let triangles = mesh.connectivity().triangles().into_iter().flatten().collect();
+    let feature_edges = loaded
+        .features
+        .edges
+        .iter()
+        .flat_map(|&e| mesh.connectivity().edge_vertices(e).map(|v| v.0))
+        .collect();
+    let corners = loaded.features.corners.iter().map(|v| v.0).collect();
+    MeshView { positions, triangles, feature_edges, corners, info: loaded.info }
+}
+
+/// The summary as a plain JS object: numbers, never BigInt or Map, exactly
+/// as `serde_json` would print it.
+fn info_to_js(info: &MeshInfo) -> Result<JsValue, JsValue> {
+    use serde::Serialize;
+    info.serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+        .map_err(|e| to_js_error(crate::Error::Internal { stage: "wasm", message: e.to_string() }))
+}
