@@ -34,4 +34,6 @@ header "wasm-bindgen"
 rm -rf www/pkg pkg
 "$bin/wasm-bindgen" --target web --out-dir www/pkg "$work/ricciquad.wasm"
 "$bin/wasm-bindgen" --target nodejs --out-dir pkg "$work/ricciquad.wasm"
+# The repository's package.json says "type": "module"; the nodejs glue is CommonJS.
+echo '{ "type": "commonjs" }' >pkg/package.json
 echo "wrote www/pkg/ and pkg/ ($(wc -c <www/pkg/ricciquad_bg.wasm) bytes of wasm)"

@@ -111,7 +111,7 @@ export class Viewer {
     this.pointProgram = program(gl, POINT_VS, POINT_FS);
     this.options = { wireframe: false, features: true, corners: true, smooth: false };
     this.mesh = null;
-    this.camera = { target: [0, 0, 0], distance: 3, yaw: 0.6, pitch: 0.35, radius: 1 };
+    this.camera = { target: [0, 0, 0], distance: 3, yaw: -0.6, pitch: 0.3, radius: 1 };
     this.dirty = true;
     this.frame = 0;
     this.#listen();
@@ -172,14 +172,15 @@ export class Viewer {
   /** Frames the current mesh: centred, fitting the view, default angles. */
   frameMesh() {
     const cam = this.camera;
-    cam.yaw = 0.6;
-    cam.pitch = 0.35;
+    cam.yaw = -0.6;
+    cam.pitch = 0.3;
     if (this.mesh) {
       const { center, radius } = bounds(this.mesh.positions);
       cam.target = center;
       cam.radius = radius;
     }
-    cam.distance = (cam.radius / Math.sin(FOV_Y / 2)) * 1.08;
+    // The bounding sphere is generous for most shapes; frame a bit tighter.
+    cam.distance = (cam.radius / Math.sin(FOV_Y / 2)) * 0.9;
     this.redraw();
   }
 
