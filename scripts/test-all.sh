@@ -24,6 +24,10 @@ step() {
   fi
 }
 
+if [ ! -d node_modules/playwright-core ]; then
+  header "npm ci (node_modules/ is missing)"
+  npm ci --no-audit --no-fund || { echo "npm ci failed"; exit 1; }
+fi
 bin=$(bash scripts/ensure-tools.sh | tail -n 1) || { echo "cannot set up the wasm tools"; exit 1; }
 export CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER="$bin/wasm-bindgen-test-runner"
 
