@@ -85,7 +85,8 @@ try {
 }
 
 let input = null; // { name, bytes } of the last file run, for re-runs with new options
-let loads = 0;
+let loads = 0; // successful runs
+let runs = 0; // finished runs, successful or not (tests wait on this)
 
 const pipeline = new Pipeline({
   ready({ version }) {
@@ -106,11 +107,13 @@ const pipeline = new Pipeline({
     document.body.dataset.model = input.name;
     document.body.dataset.loads = String(loads);
     document.body.dataset.state = 'ready';
+    document.body.dataset.runs = String(++runs);
   },
   error({ message }) {
     setBusy(false);
     showError(`Could not open ${input?.name ?? 'the file'}: ${message}`);
     document.body.dataset.state = 'error';
+    document.body.dataset.runs = String(++runs);
   },
 });
 
@@ -148,6 +151,7 @@ async function runDefault() {
   } catch (error) {
     showError(`Could not fetch the default model: ${error.message}`);
     document.body.dataset.state = 'error';
+    document.body.dataset.runs = String(++runs);
   }
 }
 

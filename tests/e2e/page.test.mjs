@@ -60,18 +60,11 @@ async function openPage() {
 }
 
 /**
- * Waits until a run ends: `loads` successful runs so far, or an error. Fails
- * with the page's own error text if the outcome is not `state`.
+ * Waits until the page has finished `runs` runs (successful or not) and
+ * checks the last one ended in `state`, failing with the page's own error text.
  */
-async function waitForRun(page, { loads = 0, state = 'ready' }) {
-  await page.waitForFunction(
-    (loads) => {
-      const { state, loads: done } = document.body.dataset;
-      return state === 'error' || (state === 'ready' && Number(done) >= loads);
-    },
-    loads,
-    { timeout: 60_000 },
-  );
+async function waitForRun(page, { runs, state = 'ready' }) {
+  await page.waitForFunction((runs) => Number(document.body.dataset.runs) >= runs, runs, { timeout: 60_000 });
   const outcome = await page.evaluate(() => ({ state: document.body.dataset.state, error: document.getElementById('error').textContent }));
   assert.equal(outcome.state, state, `run ended in state ${outcome.state}: ${outcome.error}`);
 }
@@ -117,7 +110,7 @@ test('the page shows the default model, then an uploaded mesh, and survives a br
   const { page, problems } = await openPage();
 
   // 1. The bundled default model is drawn on first load.
-  await waitForRun(page, { loads: 1 });
+  await waitForRun(page, { runs: 1 });
   assert.equal(await page.evaluate(() => document.body.dataset.model), 'spot.obj');
   const defaultInfo = await readInfo(page);
   assert.ok(defaultInfo.vertices > 0 && defaultInfo.faces > 0, `default model has counts: ${JSON.stringify(defaultInfo)}`);
@@ -126,7 +119,7 @@ test('the page shows the default model, then an uploaded mesh, and survives a br
   // 2. Upload through the file input.
   const file = meshFile();
   await page.setInputFiles('#file-input', file.path);
-  await waitForRun(page, { loads: 2 });
+  await waitForRun(page, { runs: 2 });
   assert.equal(await page.evaluate(() => document.body.dataset.model), file.name);
   const info = await readInfo(page);
   assert.equal(info.vertices, file.expect.vertices);
@@ -145,13 +138,13 @@ test('the page shows the default model, then an uploaded mesh, and survives a br
     mimeType: 'application/octet-stream',
     buffer: Buffer.from('OFF\n4 2 0\n0 0 0\n1 0 0\n'),
   });
-  await waitForRun(page, { state: 'error' });
+  await waitForRun(page, { runs: 3, state: 'error' });
   const errorText = await page.locator('#error').innerText();
   assert.match(errorText, /broken\.off/, 'the error names the file');
   assert.ok(errorText.length > 'Could not open broken.off: '.length, `the error says what is wrong: ${errorText}`);
 
   await page.click('#default-model');
-  await waitForRun(page, { loads: 3 });
+  await waitForRun(page, { runs: 4 });
   assert.equal(await page.locator('#error').isHidden(), true, 'the error is cleared by a good load');
   assert.equal((await readInfo(page)).vertices, defaultInfo.vertices);
   assert.ok((await meshCoverage(page)) > 0.05, 'still drawing after the error');
@@ -162,7 +155,7 @@ test('the page shows the default model, then an uploaded mesh, and survives a br
 
 test('display toggles change the picture', async () => {
   const { page } = await openPage();
-  await waitForRun(page, { loads: 1 });
+  await waitForRun(page, { runs: 1 });
   const before = await page.locator('#view').screenshot();
   await page.check('#show-wireframe');
   await page.waitForTimeout(100);
@@ -174,7 +167,7 @@ test('display toggles change the picture', async () => {
 test('a narrow screen still shows the view and the panel', async () => {
   const page = await browser.newPage({ viewport: { width: 390, height: 844 } });
   await page.goto(url);
-  await waitForRun(page, { loads: 1 });
+  await waitForRun(page, { runs: 1 });
   const view = await page.locator('#view').boundingBox();
   assert.ok(view.width >= 380 && view.height >= 300, `canvas is usable: ${JSON.stringify(view)}`);
   assert.ok((await meshCoverage(page)) > 0.03, 'the model is drawn on a narrow screen');
