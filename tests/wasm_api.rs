@@ -55,7 +55,11 @@ fn get(object: &JsValue, key: &str) -> JsValue {
 
 fn number(object: &JsValue, key: &str) -> f64 {
     let value = get(object, key);
-    assert_eq!(value.js_typeof().as_string().as_deref(), Some("number"), "{key} is a plain number");
+    assert_eq!(
+        value.js_typeof().as_string().as_deref(),
+        Some("number"),
+        "{key} is a plain number"
+    );
     value.as_f64().unwrap()
 }
 
@@ -69,7 +73,10 @@ fn options(pairs: &[(&str, JsValue)]) -> JsValue {
 
 /// The `code` of a thrown value, after checking it is a JS `Error` with a message.
 fn error_code(thrown: JsValue) -> String {
-    assert!(thrown.is_instance_of::<js_sys::Error>(), "thrown value is an Error: {thrown:?}");
+    assert!(
+        thrown.is_instance_of::<js_sys::Error>(),
+        "thrown value is an Error: {thrown:?}"
+    );
     let message = get(&thrown, "message").as_string().unwrap();
     assert!(!message.is_empty(), "the Error has a message");
     get(&thrown, "code").as_string().expect("the Error has a string code")
@@ -80,7 +87,9 @@ fn garbage(len: usize) -> Vec<u8> {
     let mut state = 0x2545_f491_4f6c_dd1du64;
     (0..len)
         .map(|_| {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (state >> 56) as u8
         })
         .collect()
@@ -105,11 +114,25 @@ fn mesh_info_counts_a_cube() {
 #[wasm_bindgen_test]
 fn mesh_info_is_a_plain_object_with_exactly_the_cli_keys() {
     let info = mesh_info_js(JsValue::from_str(CUBE_OBJ), JsValue::UNDEFINED).unwrap();
-    assert_eq!(Object::get_prototype_of(&info), Object::get_prototype_of(&Object::new().into()));
-    let keys: Vec<String> = Object::keys(info.unchecked_ref::<Object>()).iter().map(|k| k.as_string().unwrap()).collect();
+    assert_eq!(
+        Object::get_prototype_of(&info),
+        Object::get_prototype_of(&Object::new().into())
+    );
+    let keys: Vec<String> = Object::keys(info.unchecked_ref::<Object>())
+        .iter()
+        .map(|k| k.as_string().unwrap())
+        .collect();
     let expected = [
-        "vertices", "faces", "edges", "components", "genus", "boundary_loops",
-        "feature_edges", "feature_curves", "feature_corners", "bbox_diagonal",
+        "vertices",
+        "faces",
+        "edges",
+        "components",
+        "genus",
+        "boundary_loops",
+        "feature_edges",
+        "feature_curves",
+        "feature_corners",
+        "bbox_diagonal",
     ];
     assert_eq!(keys, expected);
 }
@@ -182,7 +205,10 @@ fn load_mesh_arrays_match_the_counts() {
     let feature_edges = view.feature_edges();
     assert_eq!(positions.len(), 3 * v);
     assert_eq!(triangles.len(), 3 * f);
-    assert!(triangles.iter().all(|&i| (i as usize) < v), "triangle indices are vertex indices");
+    assert!(
+        triangles.iter().all(|&i| (i as usize) < v),
+        "triangle indices are vertex indices"
+    );
     assert_eq!(feature_edges.len(), 2 * number(&info, "feature_edges") as usize);
     assert_eq!(view.corners().len(), number(&info, "feature_corners") as usize);
     // Every cube crease joins two vertices that differ in exactly one coordinate.

@@ -176,7 +176,10 @@ fn input_bytes(input: &JsValue) -> Result<Vec<u8>, crate::Error> {
     }
     Err(crate::Error::invalid_option(
         "input",
-        format!("expected a Uint8Array, an ArrayBuffer or a string, got {}", options::js_type_name(input)),
+        format!(
+            "expected a Uint8Array, an ArrayBuffer or a string, got {}",
+            options::js_type_name(input)
+        ),
     ))
 }
 
@@ -185,7 +188,12 @@ fn mesh_view(loaded: Loaded) -> MeshView {
     let mesh = &loaded.mesh;
     // f32 is what WebGL draws; the viewer recenters, so precision is kept
     // relative to the model's size.
-    let positions = mesh.positions().as_slice().iter().flat_map(|p| [p.x as f32, p.y as f32, p.z as f32]).collect();
+    let positions = mesh
+        .positions()
+        .as_slice()
+        .iter()
+        .flat_map(|p| [p.x as f32, p.y as f32, p.z as f32])
+        .collect();
     let triangles = mesh.connectivity().triangles().into_iter().flatten().collect();
     let feature_edges = loaded
         .features
@@ -194,7 +202,13 @@ fn mesh_view(loaded: Loaded) -> MeshView {
         .flat_map(|&e| mesh.connectivity().edge_vertices(e).map(|v| v.0))
         .collect();
     let corners = loaded.features.corners.iter().map(|v| v.0).collect();
-    MeshView { positions, triangles, feature_edges, corners, info: loaded.info }
+    MeshView {
+        positions,
+        triangles,
+        feature_edges,
+        corners,
+        info: loaded.info,
+    }
 }
 
 /// The summary as a plain JS object: numbers, never BigInt or Map, exactly
@@ -202,5 +216,10 @@ fn mesh_view(loaded: Loaded) -> MeshView {
 fn info_to_js(info: &MeshInfo) -> Result<JsValue, JsValue> {
     use serde::Serialize;
     info.serialize(&serde_wasm_bindgen::Serializer::json_compatible())
-        .map_err(|e| to_js_error(crate::Error::Internal { stage: "wasm", message: e.to_string() }))
+        .map_err(|e| {
+            to_js_error(crate::Error::Internal {
+                stage: "wasm",
+                message: e.to_string(),
+            })
+        })
 }

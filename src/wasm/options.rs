@@ -40,7 +40,10 @@ impl MeshOptions {
             return Ok(options);
         }
         if !value.is_object() || value.is_function() || js_sys::Array::is_array(value) {
-            return Err(Error::invalid_option("options", format!("expected an object, got {}", js_type_name(value))));
+            return Err(Error::invalid_option(
+                "options",
+                format!("expected an object, got {}", js_type_name(value)),
+            ));
         }
         let object: &Object = value.unchecked_ref();
         for key in Object::keys(object).iter() {
@@ -55,8 +58,8 @@ impl MeshOptions {
                 "featureAngle" => options.features.angle_degrees = parse_angle(&field)?,
                 "features" => {
                     let text = expect_string("features", &field)?;
-                    let edges = parse_feature_edges(&text)
-                        .map_err(|e| Error::invalid_option("features", e.to_string()))?;
+                    let edges =
+                        parse_feature_edges(&text).map_err(|e| Error::invalid_option("features", e.to_string()))?;
                     options.features.user_edges = Some(edges);
                 }
                 "replaceFeatures" => {
@@ -87,10 +90,16 @@ fn parse_format(value: &JsValue) -> Result<Format, Error> {
 /// `featureAngle`: degrees strictly between 0 and 180.
 fn parse_angle(value: &JsValue) -> Result<f64, Error> {
     let angle = value.as_f64().ok_or_else(|| {
-        Error::invalid_option("featureAngle", format!("expected a number, got {}", js_type_name(value)))
+        Error::invalid_option(
+            "featureAngle",
+            format!("expected a number, got {}", js_type_name(value)),
+        )
     })?;
     if !(angle > 0.0 && angle < 180.0) {
-        return Err(Error::invalid_option("featureAngle", format!("must be between 0 and 180 degrees, got {angle}")));
+        return Err(Error::invalid_option(
+            "featureAngle",
+            format!("must be between 0 and 180 degrees, got {angle}"),
+        ));
     }
     Ok(angle)
 }
@@ -101,7 +110,10 @@ fn parse_count(name: &str, value: &JsValue) -> Result<usize, Error> {
         .as_f64()
         .ok_or_else(|| Error::invalid_option(name, format!("expected a number, got {}", js_type_name(value))))?;
     if !(number >= 0.0 && number.fract() == 0.0 && number <= u32::MAX as f64) {
-        return Err(Error::invalid_option(name, format!("expected a non-negative integer, got {number}")));
+        return Err(Error::invalid_option(
+            name,
+            format!("expected a non-negative integer, got {number}"),
+        ));
     }
     Ok(number as usize)
 }
