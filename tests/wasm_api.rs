@@ -118,11 +118,11 @@ fn mesh_info_is_a_plain_object_with_exactly_the_cli_keys() {
         Object::get_prototype_of(&info),
         Object::get_prototype_of(&Object::new().into())
     );
-    let keys: Vec<String> = Object::keys(info.unchecked_ref::<Object>())
+    let mut keys: Vec<String> = Object::keys(info.unchecked_ref::<Object>())
         .iter()
         .map(|k| k.as_string().unwrap())
         .collect();
-    let expected = [
+    let mut expected = [
         "vertices",
         "faces",
         "edges",
@@ -134,6 +134,9 @@ fn mesh_info_is_a_plain_object_with_exactly_the_cli_keys() {
         "feature_corners",
         "bbox_diagonal",
     ];
+    // The CLI's JSON object order is serde_json's; compare as sets.
+    keys.sort();
+    expected.sort();
     assert_eq!(keys, expected);
 }
 
@@ -217,4 +220,20 @@ fn load_mesh_arrays_match_the_counts() {
         let differing = (0..3).filter(|&k| positions[3 * a + k] != positions[3 * b + k]).count();
         assert_eq!(differing, 1, "edge {a}–{b} is an edge of the cube, not a diagonal");
     }
+}
+
+#[wasm_bindgen_test]
+fn repair_accepts_what_plain_loading_rejects() {
+    // The cube with one face listed twice: a duplicate face.
+    let doubled = format!("{CUBE_OBJ}f 1 4 3\n");
+    let thrown = mesh_info_js(JsValue::from_str(&doubled), JsValue::UNDEFINED).unwrap_err();
+    assert!(!error_code(thrown).is_empty());
+    let info = mesh_info_js(JsValue::from_str(&doubled), options(&[("repair", true.into())])).unwrap();
+    assert_eq!(number(&info, "faces"), 12.0, "the duplicate is dropped");
+    let report = get(&info, "repair");
+    assert!(report.is_object(), "info has the repair report");
+    assert_eq!(number(&report, "dropped_duplicate_faces"), 1.0);
+    // Without the option there is no report, as in the CLI.
+    let plain = mesh_info_js(JsValue::from_str(CUBE_OBJ), JsValue::UNDEFINED).unwrap();
+    assert!(get(&plain, "repair").is_undefined());
 }

@@ -14,6 +14,7 @@ const ui = {
   fileInput: $('file-input'),
   defaultModel: $('default-model'),
   featureAngle: $('feature-angle'),
+  repair: $('repair'),
   modelName: $('model-name'),
   progress: $('progress'),
   progressText: $('progress-text'),
@@ -85,6 +86,7 @@ try {
 }
 
 let input = null; // { name, bytes } of the last file run, for re-runs with new options
+let lastRepair = null; // the repair report of the last result, if repaired
 let loads = 0; // successful runs
 let runs = 0; // finished runs, successful or not (tests wait on this)
 
@@ -99,19 +101,24 @@ const pipeline = new Pipeline({
     if (result.stage !== 'input') return;
     viewer?.setMesh(result);
     showInfo(result.info);
+    lastRepair = result.info.repair ?? null;
   },
   done({ elapsedMs }) {
     loads += 1;
     setBusy(false);
-    ui.modelName.textContent = `${input.name} · ${elapsedMs} ms`;
+    const changes = lastRepair ? Object.values(lastRepair).reduce((a, b) => a + b, 0) : 0;
+    ui.modelName.textContent = `${input.name} · ${elapsedMs} ms${lastRepair ? ` · repaired (${changes} ${changes === 1 ? "change" : "changes"})` : ''}`;
     document.body.dataset.model = input.name;
     document.body.dataset.loads = String(loads);
     document.body.dataset.state = 'ready';
     document.body.dataset.runs = String(++runs);
   },
-  error({ message }) {
+  error({ message, code }) {
     setBusy(false);
-    showError(`Could not open ${input?.name ?? 'the file'}: ${message}`);
+    // Invalid meshes (not unreadable files or bad options) may be repairable.
+    const repairable = !ui.repair.checked && !['parse_error', 'invalid_option', 'internal', 'worker'].includes(code);
+    const hint = repairable ? ' Tick “Repair input” to try fixing it.' : '';
+    showError(`Could not open ${input?.name ?? 'the file'}: ${message}.${hint}`.replace('..', '.'));
     document.body.dataset.state = 'error';
     document.body.dataset.runs = String(++runs);
   },
@@ -132,6 +139,7 @@ function currentOptions(name) {
   if (Number.isFinite(angle) && angle > 0 && angle < 180) options.featureAngle = angle;
   const extension = name.split('.').pop().toLowerCase();
   if (['obj', 'off', 'stl', 'ply'].includes(extension)) options.format = extension;
+  if (ui.repair.checked) options.repair = true;
   return options;
 }
 
@@ -185,9 +193,11 @@ ui.fileInput.addEventListener('change', () => {
   ui.fileInput.value = ''; // choosing the same file again still fires 'change'
 });
 ui.defaultModel.addEventListener('click', runDefault);
-ui.featureAngle.addEventListener('change', () => {
-  if (input) run(input.name, input.bytes);
-});
+for (const control of [ui.featureAngle, ui.repair]) {
+  control.addEventListener('change', () => {
+    if (input) run(input.name, input.bytes);
+  });
+}
 for (const [option, box] of Object.entries(ui.toggles)) {
   box.addEventListener('change', () => viewer?.setOptions({ [option]: box.checked }));
 }

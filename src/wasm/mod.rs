@@ -31,7 +31,8 @@ mod options;
 
 use crate::features::{detect_features, Features};
 use crate::mesh::SurfaceMesh;
-use crate::summary::{mesh_info, MeshInfo};
+use crate::repair::{RepairOptions, RepairReport};
+use crate::summary::mesh_info;
 use errors::{install_panic_hook, to_js_error};
 use js_sys::{ArrayBuffer, Uint8Array};
 use options::MeshOptions;
@@ -54,6 +55,8 @@ export interface MeshOptions {
   replaceFeatures?: boolean;
   /** Drop detected sharp curves with fewer edges than this (CLI `--min-curve-edges K`). Default 0: keep all. */
   minCurveEdges?: number;
+  /** Repair the input (weld duplicates, drop degenerate/duplicate/non-manifold faces, orient) instead of rejecting it (CLI `--repair`). Default false. */
+  repair?: boolean;
 }
 
 /** Summary of a mesh; identical to the JSON that `ricciquad info` prints. */
@@ -93,7 +96,7 @@ pub struct MeshView {
     triangles: Vec<u32>,
     feature_edges: Vec<u32>,
     corners: Vec<u32>,
-    info: MeshInfo,
+    info: serde_json::Value,
 }
 
 #[wasm_bindgen]
@@ -150,16 +153,21 @@ pub fn version() -> String {
 struct Loaded {
     mesh: SurfaceMesh,
     features: Features,
-    info: MeshInfo,
+    info: serde_json::Value,
 }
 
 /// The shared path of both exports: bytes → mesh → features → summary.
 fn load(input: &JsValue, options: &JsValue) -> Result<Loaded, crate::Error> {
     let options = MeshOptions::from_js(options)?;
     let bytes = input_bytes(input)?;
-    let mesh = crate::input::load_mesh(&bytes, options.format)?;
+    let (mesh, repair) = if options.repair {
+        let (mesh, report) = crate::input::load_mesh_repaired(&bytes, options.format, &RepairOptions::default())?;
+        (mesh, Some(report))
+    } else {
+        (crate::input::load_mesh(&bytes, options.format)?, None)
+    };
     let features = detect_features(&mesh, &options.features)?;
-    let info = mesh_info(&mesh, &features);
+    let info = info_json(&mesh, &features, repair)?;
     Ok(Loaded { mesh, features, info })
 }
 
@@ -211,9 +219,27 @@ fn mesh_view(loaded: Loaded) -> MeshView {
     }
 }
 
+/// The summary exactly as `ricciquad info` prints it: the mesh info, plus
+/// `repair` when the input was repaired.
+fn info_json(
+    mesh: &SurfaceMesh,
+    features: &Features,
+    repair: Option<RepairReport>,
+) -> Result<serde_json::Value, crate::Error> {
+    let internal = |e: serde_json::Error| crate::Error::Internal {
+        stage: "wasm",
+        message: e.to_string(),
+    };
+    let mut json = serde_json::to_value(mesh_info(mesh, features)).map_err(internal)?;
+    if let Some(report) = repair {
+        json["repair"] = serde_json::to_value(report).map_err(internal)?;
+    }
+    Ok(json)
+}
+
 /// The summary as a plain JS object: numbers, never BigInt or Map, exactly
 /// as `serde_json` would print it.
-fn info_to_js(info: &MeshInfo) -> Result<JsValue, JsValue> {
+fn info_to_js(info: &serde_json::Value) -> Result<JsValue, JsValue> {
     use serde::Serialize;
     info.serialize(&serde_wasm_bindgen::Serializer::json_compatible())
         .map_err(|e| {

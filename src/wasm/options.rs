@@ -7,6 +7,7 @@
 //! | `features`     | string | `--features FILE` | none (the file's text) |
 //! | `replaceFeatures` | boolean | `--replace-features` | false: user edges add to detected ones |
 //! | `minCurveEdges` | integer ≥ 0 | `--min-curve-edges K` | 0: keep every curve |
+//! | `repair`       | boolean | `--repair`        | false: invalid input is an error |
 //!
 //! `undefined` and `null` (for the whole object or for a key) mean "default",
 //! as in JS. Anything else that does not fit is an `invalid_option` error.
@@ -18,13 +19,22 @@ use js_sys::{Object, Reflect};
 use wasm_bindgen::{JsCast, JsValue};
 
 /// The keys `MeshOptions::from_js` accepts, for the "unknown option" message.
-const KNOWN_KEYS: [&str; 5] = ["format", "featureAngle", "features", "replaceFeatures", "minCurveEdges"];
+const KNOWN_KEYS: [&str; 6] = [
+    "format",
+    "featureAngle",
+    "features",
+    "replaceFeatures",
+    "minCurveEdges",
+    "repair",
+];
 
 /// Options of `meshInfo` and `loadMesh`.
 #[derive(Debug, Default)]
 pub(super) struct MeshOptions {
     pub format: Option<Format>,
     pub features: FeatureOptions,
+    /// Repair the input (weld, drop bad faces, orient) instead of rejecting it.
+    pub repair: bool,
 }
 
 impl MeshOptions {
@@ -62,11 +72,8 @@ impl MeshOptions {
                         parse_feature_edges(&text).map_err(|e| Error::invalid_option("features", e.to_string()))?;
                     options.features.user_edges = Some(edges);
                 }
-                "replaceFeatures" => {
-                    options.features.replace_detected = field.as_bool().ok_or_else(|| {
-                        Error::invalid_option(key.clone(), format!("expected a boolean, got {}", js_type_name(&field)))
-                    })?
-                }
+                "replaceFeatures" => options.features.replace_detected = expect_bool("replaceFeatures", &field)?,
+                "repair" => options.repair = expect_bool("repair", &field)?,
                 "minCurveEdges" => options.features.min_curve_edges = parse_count("minCurveEdges", &field)?,
                 _ => {
                     return Err(Error::invalid_option(
@@ -116,6 +123,12 @@ fn parse_count(name: &str, value: &JsValue) -> Result<usize, Error> {
         ));
     }
     Ok(number as usize)
+}
+
+fn expect_bool(name: &str, value: &JsValue) -> Result<bool, Error> {
+    value
+        .as_bool()
+        .ok_or_else(|| Error::invalid_option(name, format!("expected a boolean, got {}", js_type_name(value))))
 }
 
 fn expect_string(name: &str, value: &JsValue) -> Result<String, Error> {

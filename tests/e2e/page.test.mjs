@@ -174,3 +174,24 @@ test('a narrow screen still shows the view and the panel', async () => {
   await page.screenshot({ path: join(ARTIFACTS, 'e2e-narrow.png'), fullPage: true });
   await page.close();
 });
+
+test('an invalid mesh is explained, and the repair option loads it', async () => {
+  const { page } = await openPage();
+  await waitForRun(page, { runs: 1 });
+  // A unit cube (OFF) with one face listed twice.
+  const cube = [
+    'OFF', '8 13 0',
+    '0 0 0', '1 0 0', '1 1 0', '0 1 0', '0 0 1', '1 0 1', '1 1 1', '0 1 1',
+    '3 0 3 2', '3 0 2 1', '3 4 5 6', '3 4 6 7', '3 0 1 5', '3 0 5 4', '3 1 2 6',
+    '3 1 6 5', '3 2 3 7', '3 2 7 6', '3 3 0 4', '3 3 4 7', '3 0 3 2', '',
+  ].join('\n');
+  await page.setInputFiles('#file-input', { name: 'doubled.off', mimeType: 'text/plain', buffer: Buffer.from(cube) });
+  await waitForRun(page, { runs: 2, state: 'error' });
+  assert.match(await page.locator('#error').innerText(), /Repair input/, 'the error suggests the repair option');
+  await page.check('#repair');
+  await waitForRun(page, { runs: 3 });
+  const info = await readInfo(page);
+  assert.equal(info.faces, 12, 'the duplicate face is dropped');
+  assert.match(await page.locator('#model-name').innerText(), /repaired \(1 change\)/);
+  await page.close();
+});
