@@ -55,6 +55,12 @@ class Pipeline {
     return id;
   }
 
+  /** Stops the current job at once (the worker is replaced); for a Cancel button. */
+  cancel() {
+    this.current += 1;
+    this.#respawn();
+  }
+
   #spawn() {
     this.worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
     this.worker.onmessage = ({ data }) => {
