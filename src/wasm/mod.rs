@@ -8,6 +8,15 @@
 //!   drawing (`positions` Float32Array, stride 3; `triangles` Uint32Array,
 //!   stride 3; `featureEdges` Uint32Array, stride 2; `corners` Uint32Array)
 //!   plus `info`. Call `free()` when done (or rely on the finalizer).
+//! - `remesh(input, options?, onProgress?)` → a [`RemeshOutput`]: the quad
+//!   mesh (`positions` Float64Array, stride 3; `quads` Uint32Array, stride
+//!   4), `report` (the CLI's REPORT.json), `toOBJ()`, and every stage's
+//!   arrays for the viewer (listed with strides in [`artefacts`]).
+//!   `onProgress({stage, component, components, fraction, elapsedMs,
+//!   residual?})` is called after every stage.
+//! - `crossField(input, options?)`, `ricciFlow(input, options?)` → a
+//!   [`StageOutput`]: the first two or three stages alone, their JSON
+//!   `summary` and the same arrays (later stages' empty).
 //! - `takePanicMessage()` → the message of the last Rust panic, if any.
 //!
 //! `input` is the file's bytes (`Uint8Array` or `ArrayBuffer`) or its text
@@ -26,8 +35,10 @@
 //! Typed arrays are copied out of wasm memory on every getter call: views
 //! into wasm memory would be invalidated whenever the memory grows.
 
+mod artefacts;
 mod errors;
 mod options;
+mod remesh;
 
 use crate::features::{detect_features, Features};
 use crate::mesh::SurfaceMesh;
@@ -40,6 +51,7 @@ use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 
 pub use errors::take_panic_message;
+pub use remesh::{cross_field_js, remesh_js, ricci_flow_js, RemeshOutput, StageOutput};
 
 #[wasm_bindgen(typescript_custom_section)]
 const TS_TYPES: &'static str = r#"
@@ -85,7 +97,7 @@ pub fn mesh_info_js(
     #[wasm_bindgen(unchecked_param_type = "MeshOptions")] options: JsValue,
 ) -> Result<JsValue, JsValue> {
     install_panic_hook();
-    let loaded = load(&input, &options).map_err(to_js_error)?;
+    let loaded = MeshOptions::from_js(&options).and_then(|o| load(&input, &o)).map_err(to_js_error)?;
     info_to_js(&loaded.info)
 }
 
@@ -139,7 +151,7 @@ pub fn load_mesh_js(
     #[wasm_bindgen(unchecked_param_type = "MeshOptions")] options: JsValue,
 ) -> Result<MeshView, JsValue> {
     install_panic_hook();
-    let loaded = load(&input, &options).map_err(to_js_error)?;
+    let loaded = MeshOptions::from_js(&options).and_then(|o| load(&input, &o)).map_err(to_js_error)?;
     Ok(mesh_view(loaded))
 }
 
@@ -154,11 +166,12 @@ struct Loaded {
     mesh: SurfaceMesh,
     features: Features,
     info: serde_json::Value,
+    /// What repair changed, when the `repair` option was set.
+    repair: Option<RepairReport>,
 }
 
-/// The shared path of both exports: bytes → mesh → features → summary.
-fn load(input: &JsValue, options: &JsValue) -> Result<Loaded, crate::Error> {
-    let options = MeshOptions::from_js(options)?;
+/// The shared path of every export: bytes → mesh → features → summary.
+fn load(input: &JsValue, options: &MeshOptions) -> Result<Loaded, crate::Error> {
     let bytes = input_bytes(input)?;
     let (mesh, repair) = if options.repair {
         let (mesh, report) = crate::input::load_mesh_repaired(&bytes, options.format, &RepairOptions::default())?;
@@ -167,8 +180,8 @@ fn load(input: &JsValue, options: &JsValue) -> Result<Loaded, crate::Error> {
         (crate::input::load_mesh(&bytes, options.format)?, None)
     };
     let features = detect_features(&mesh, &options.features)?;
-    let info = info_json(&mesh, &features, repair)?;
-    Ok(Loaded { mesh, features, info })
+    let info = info_json(&mesh, &features, repair.clone())?;
+    Ok(Loaded { mesh, features, info, repair })
 }
 
 /// The file content as bytes, from a `Uint8Array`, an `ArrayBuffer` or a string.
@@ -240,8 +253,13 @@ fn info_json(
 /// The summary as a plain JS object: numbers, never BigInt or Map, exactly
 /// as `serde_json` would print it.
 fn info_to_js(info: &serde_json::Value) -> Result<JsValue, JsValue> {
+    json_to_js(info)
+}
+
+/// Any JSON value as a plain JS value (objects, never `Map`s).
+fn json_to_js(value: &serde_json::Value) -> Result<JsValue, JsValue> {
     use serde::Serialize;
-    info.serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+    value.serialize(&serde_wasm_bindgen::Serializer::json_compatible())
         .map_err(|e| {
             to_js_error(crate::Error::Internal {
                 stage: "wasm",

@@ -9,23 +9,48 @@
 //! | `minCurveEdges` | integer ≥ 0 | `--min-curve-edges K` | 0: keep every curve |
 //! | `repair`       | boolean | `--repair`        | false: invalid input is an error |
 //!
+//!
+//! `remesh` also takes (the CLI's `remesh` flags):
+//!
+//! | key            | type   | CLI flag          | default            |
+//! |----------------|--------|-------------------|--------------------|
+//! | `faces`        | integer ≥ 1 | `--faces N`  | the input's vertex count |
+//! | `edgeLength`   | number > 0 | `--edge-length L` | none; overrides `faces` |
+//! | `curvatureAlignment` | number ≥ 0 | `--curvature-alignment W` | the field's default |
+//! | `minComponentFaces` | integer ≥ 0 | `--min-component-faces K` | 20 |
+//! | `smallComponents` | "drop" \| "copy" | `--small-components` | "drop" |
+//! | `validate`     | boolean | `--no-validate` (negated) | true |
+//! | `compareCg`    | boolean | (none)            | false: no CG comparison (paper Fig. 9) |
+//!
 //! `undefined` and `null` (for the whole object or for a key) mean "default",
 //! as in JS. Anything else that does not fit is an `invalid_option` error.
 
 use crate::features::{parse_feature_edges, FeatureOptions};
 use crate::io::Format;
+use crate::pipeline::SmallComponents;
 use crate::Error;
 use js_sys::{Object, Reflect};
 use wasm_bindgen::{JsCast, JsValue};
 
 /// The keys `MeshOptions::from_js` accepts, for the "unknown option" message.
-const KNOWN_KEYS: [&str; 6] = [
+const MESH_KEYS: [&str; 6] = [
     "format",
     "featureAngle",
     "features",
     "replaceFeatures",
     "minCurveEdges",
     "repair",
+];
+
+/// The keys `remesh` accepts on top of [`MESH_KEYS`].
+const REMESH_KEYS: [&str; 7] = [
+    "faces",
+    "edgeLength",
+    "curvatureAlignment",
+    "minComponentFaces",
+    "smallComponents",
+    "validate",
+    "compareCg",
 ];
 
 /// Options of `meshInfo` and `loadMesh`.
@@ -46,45 +71,145 @@ impl MeshOptions {
     /// feature edges.
     pub fn from_js(value: &JsValue) -> Result<Self, Error> {
         let mut options = MeshOptions::default();
-        if value.is_undefined() || value.is_null() {
-            return Ok(options);
-        }
-        if !value.is_object() || value.is_function() || js_sys::Array::is_array(value) {
-            return Err(Error::invalid_option(
-                "options",
-                format!("expected an object, got {}", js_type_name(value)),
-            ));
-        }
-        let object: &Object = value.unchecked_ref();
-        for key in Object::keys(object).iter() {
-            let key = key.as_string().unwrap_or_default();
-            let field = Reflect::get(object, &JsValue::from_str(&key)).unwrap_or(JsValue::UNDEFINED);
-            let absent = field.is_undefined() || field.is_null();
-            if absent && KNOWN_KEYS.contains(&key.as_str()) {
-                continue;
-            }
-            match key.as_str() {
-                "format" => options.format = Some(parse_format(&field)?),
-                "featureAngle" => options.features.angle_degrees = parse_angle(&field)?,
-                "features" => {
-                    let text = expect_string("features", &field)?;
-                    let edges =
-                        parse_feature_edges(&text).map_err(|e| Error::invalid_option("features", e.to_string()))?;
-                    options.features.user_edges = Some(edges);
-                }
-                "replaceFeatures" => options.features.replace_detected = expect_bool("replaceFeatures", &field)?,
-                "repair" => options.repair = expect_bool("repair", &field)?,
-                "minCurveEdges" => options.features.min_curve_edges = parse_count("minCurveEdges", &field)?,
-                _ => {
-                    return Err(Error::invalid_option(
-                        key.clone(),
-                        format!("unknown option (known: {})", KNOWN_KEYS.join(", ")),
-                    ))
-                }
-            }
-        }
+        for_each_option(value, &MESH_KEYS, |key, field| options.set(key, field))?;
         Ok(options)
     }
+
+    /// Sets one option; `Ok(false)` when `key` is not a mesh option.
+    fn set(&mut self, key: &str, field: &JsValue) -> Result<bool, Error> {
+        match key {
+            "format" => self.format = Some(parse_format(field)?),
+            "featureAngle" => self.features.angle_degrees = parse_angle(field)?,
+            "features" => {
+                let text = expect_string("features", field)?;
+                let edges = parse_feature_edges(&text).map_err(|e| Error::invalid_option("features", e.to_string()))?;
+                self.features.user_edges = Some(edges);
+            }
+            "replaceFeatures" => self.features.replace_detected = expect_bool("replaceFeatures", field)?,
+            "repair" => self.repair = expect_bool("repair", field)?,
+            "minCurveEdges" => self.features.min_curve_edges = parse_count("minCurveEdges", field)?,
+            _ => return Ok(false),
+        }
+        Ok(true)
+    }
+}
+
+/// Options of `remesh`: the mesh options plus the CLI's `remesh` flags.
+#[derive(Debug, Default)]
+pub(super) struct RemeshJsOptions {
+    pub mesh: MeshOptions,
+    /// `--faces N`; `None`: about the input's vertex count, as the CLI.
+    pub faces: Option<usize>,
+    /// `--edge-length L`; overrides `faces`.
+    pub edge_length: Option<f64>,
+    /// `--curvature-alignment W`.
+    pub curvature_alignment: Option<f64>,
+    /// `--min-component-faces K`.
+    pub min_component_faces: Option<usize>,
+    /// `--small-components drop|copy`.
+    pub small_components: Option<SmallComponents>,
+    /// `!--no-validate`; `None`: validate (the default).
+    pub validate: Option<bool>,
+    /// Run the CG comparison of paper Fig. 9 (no CLI flag). Default false.
+    pub compare_cg: bool,
+}
+
+impl RemeshJsOptions {
+    /// Reads and checks a JS options value.
+    ///
+    /// # Errors
+    /// As [`MeshOptions::from_js`], and for `faces` not a positive integer,
+    /// `edgeLength` not positive, `smallComponents` not "drop" or "copy".
+    pub fn from_js(value: &JsValue) -> Result<Self, Error> {
+        Self::parse(value, &REMESH_KEYS)
+    }
+
+    /// The options of `crossField` and `ricciFlow`: the mesh options and
+    /// `curvatureAlignment` only.
+    ///
+    /// # Errors
+    /// As [`Self::from_js`]; any other `remesh` key is unknown here.
+    pub fn from_js_field_only(value: &JsValue) -> Result<Self, Error> {
+        Self::parse(value, &["curvatureAlignment"])
+    }
+
+    /// The mesh keys plus `extra` (a subset of [`REMESH_KEYS`]).
+    fn parse(value: &JsValue, extra: &[&str]) -> Result<Self, Error> {
+        let mut options = RemeshJsOptions::default();
+        let known: Vec<&str> = MESH_KEYS.iter().chain(extra).copied().collect();
+        for_each_option(value, &known, |key, field| {
+            if options.mesh.set(key, field)? {
+                return Ok(true);
+            }
+            if !extra.contains(&key) {
+                return Ok(false);
+            }
+            match key {
+                "faces" => {
+                    let faces = parse_count("faces", field)?;
+                    if faces == 0 {
+                        return Err(Error::invalid_option("faces", "must be at least 1"));
+                    }
+                    options.faces = Some(faces);
+                }
+                "edgeLength" => options.edge_length = Some(parse_positive("edgeLength", field)?),
+                "curvatureAlignment" => options.curvature_alignment = Some(parse_non_negative("curvatureAlignment", field)?),
+                "minComponentFaces" => options.min_component_faces = Some(parse_count("minComponentFaces", field)?),
+                "smallComponents" => {
+                    options.small_components = Some(match expect_string("smallComponents", field)?.as_str() {
+                        "drop" => SmallComponents::Drop,
+                        "copy" => SmallComponents::Copy,
+                        other => {
+                            return Err(Error::invalid_option(
+                                "smallComponents",
+                                format!("expected \"drop\" or \"copy\", got {other:?}"),
+                            ))
+                        }
+                    })
+                }
+                "validate" => options.validate = Some(expect_bool("validate", field)?),
+                "compareCg" => options.compare_cg = expect_bool("compareCg", field)?,
+                _ => return Ok(false),
+            }
+            Ok(true)
+        })?;
+        Ok(options)
+    }
+}
+
+/// Calls `set` for every present key of the options object `value`
+/// (`undefined`/`null` values mean "default" and are skipped); `set`
+/// returns `Ok(false)` for a key it does not know, which is an error.
+fn for_each_option(
+    value: &JsValue,
+    known: &[&str],
+    mut set: impl FnMut(&str, &JsValue) -> Result<bool, Error>,
+) -> Result<(), Error> {
+    if value.is_undefined() || value.is_null() {
+        return Ok(());
+    }
+    if !value.is_object() || value.is_function() || js_sys::Array::is_array(value) {
+        return Err(Error::invalid_option(
+            "options",
+            format!("expected an object, got {}", js_type_name(value)),
+        ));
+    }
+    let object: &Object = value.unchecked_ref();
+    for key in Object::keys(object).iter() {
+        let key = key.as_string().unwrap_or_default();
+        let field = Reflect::get(object, &JsValue::from_str(&key)).unwrap_or(JsValue::UNDEFINED);
+        let absent = field.is_undefined() || field.is_null();
+        if absent && known.contains(&key.as_str()) {
+            continue;
+        }
+        if !set(&key, &field)? {
+            return Err(Error::invalid_option(
+                key.clone(),
+                format!("unknown option (known: {})", known.join(", ")),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// `format`: one of the reader names.
@@ -123,6 +248,30 @@ fn parse_count(name: &str, value: &JsValue) -> Result<usize, Error> {
         ));
     }
     Ok(number as usize)
+}
+
+/// A finite number > 0.
+fn parse_positive(name: &str, value: &JsValue) -> Result<f64, Error> {
+    let number = expect_number(name, value)?;
+    if !(number > 0.0 && number.is_finite()) {
+        return Err(Error::invalid_option(name, format!("must be a positive number, got {number}")));
+    }
+    Ok(number)
+}
+
+/// A finite number ≥ 0.
+fn parse_non_negative(name: &str, value: &JsValue) -> Result<f64, Error> {
+    let number = expect_number(name, value)?;
+    if !(number >= 0.0 && number.is_finite()) {
+        return Err(Error::invalid_option(name, format!("must be a non-negative number, got {number}")));
+    }
+    Ok(number)
+}
+
+fn expect_number(name: &str, value: &JsValue) -> Result<f64, Error> {
+    value
+        .as_f64()
+        .ok_or_else(|| Error::invalid_option(name, format!("expected a number, got {}", js_type_name(value))))
 }
 
 fn expect_bool(name: &str, value: &JsValue) -> Result<bool, Error> {
