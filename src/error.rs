@@ -19,6 +19,11 @@ pub enum Error {
     InvalidOption { name: String, message: String },
     /// A linear solve failed (for example a non-positive pivot where SPD was expected).
     Linear(SparseError),
+    /// A target cone angle is not positive (K̄_v ≥ 2π inside, ≥ π on the
+    /// boundary), so no flat metric has it: e.g. a cross field of index +1
+    /// at the centre of a fan whose every face is fixed to a feature edge,
+    /// or a boundary spike sharper than 45° (no quad corner there).
+    ImpossibleCone { vertex: u32, target: f64, boundary: bool },
     /// A stage's iteration did not reach its tolerance.
     NotConverged { stage: &'static str, iterations: usize, residual: f64 },
     /// A stage's result broke an invariant it guarantees; a bug, please file an issue.
@@ -43,6 +48,7 @@ impl Error {
             Error::Parse(_) => "parse_error",
             Error::Mesh(e) => e.code(),
             Error::InvalidOption { .. } => "invalid_option",
+            Error::ImpossibleCone { .. } => "impossible_cone",
             Error::Linear(e) => e.code(),
             Error::NotConverged { .. } => "not_converged",
             Error::Internal { .. } => "internal",
@@ -52,7 +58,9 @@ impl Error {
     /// Which class this error belongs to.
     pub fn class(&self) -> ErrorClass {
         match self {
-            Error::Parse(_) | Error::Mesh(_) | Error::InvalidOption { .. } => ErrorClass::Input,
+            Error::Parse(_) | Error::Mesh(_) | Error::InvalidOption { .. } | Error::ImpossibleCone { .. } => {
+                ErrorClass::Input
+            }
             Error::Linear(_) | Error::NotConverged { .. } => ErrorClass::Numerical,
             Error::Internal { .. } => ErrorClass::Internal,
         }
@@ -79,6 +87,14 @@ impl fmt::Display for Error {
             Error::Parse(e) => write!(f, "{e}"),
             Error::Mesh(e) => write!(f, "{e}"),
             Error::InvalidOption { name, message } => write!(f, "option {name}: {message}"),
+            Error::ImpossibleCone { vertex, target, boundary } => {
+                let (place, total) = if *boundary { ("boundary vertex", 1.0) } else { ("vertex", 2.0) };
+                write!(
+                    f,
+                    "target curvature {target:.6} at {place} {vertex} leaves a cone angle of {:.3}π ≤ 0, which no flat metric has",
+                    total - target / std::f64::consts::PI
+                )
+            }
             Error::Linear(e) => write!(f, "linear solve failed: {e}"),
             Error::NotConverged { stage, iterations, residual } => write!(
                 f,

@@ -1,9 +1,11 @@
 //! Stage 3, dynamic discrete Ricci flow: convergence, exact cases (flat torus,
-//! cube and square already flat with their corner cones), invariances, and
-//! the shared meshes.
+//! cube and square already flat with their corner cones), invariances,
+//! impossible cones, and the shared meshes with the cross field's cones.
 
 mod common;
 
+use ricciquad::features::{detect_features, FeatureOptions};
+use ricciquad::field::{compute_cross_field, FieldOptions};
 use ricciquad::mesh::{shapes, IndexedMesh, SurfaceMesh, VertexData, VertexId};
 use ricciquad::ricci::{farthest_quarter_cones, ricci_flow, ConformalMetric, CurvatureTargets, Gauge, RicciOptions};
 use ricciquad::Error;
@@ -15,6 +17,18 @@ fn build(input: &IndexedMesh) -> SurfaceMesh {
 
 fn quarter_cones(mesh: &SurfaceMesh) -> CurvatureTargets {
     CurvatureTargets::from_quarter_indices(mesh, &farthest_quarter_cones(mesh, &mesh.edge_lengths()))
+}
+
+/// The cross field's quarter indices with default features (what `ricciquad ricci` uses).
+fn field_quarters(mesh: &SurfaceMesh, options: &FieldOptions) -> VertexData<i32> {
+    let features = detect_features(mesh, &FeatureOptions::default()).unwrap();
+    compute_cross_field(mesh, &features, options).unwrap().vertex_index
+}
+
+/// Whether a quarter index leaves no positive cone angle: π/2·(4 − q) inside,
+/// π/2·(2 − q) on the boundary.
+fn impossible(mesh: &SurfaceMesh, v: VertexId, q: i32) -> bool {
+    q >= if mesh.is_boundary_vertex(v) { 2 } else { 4 }
 }
 
 /// Runs the flow and checks the stage's guarantees on the result.
@@ -127,14 +141,6 @@ fn targets_violating_gauss_bonnet_are_rejected_before_solving() {
         }
         other => panic!("expected a Gauss–Bonnet error, got {other:?}"),
     }
-    // A cone angle of zero (K̄ = 2π) has no solution either.
-    let sphere = build(&shapes::sphere(1));
-    let mut quarters = VertexData::filled(sphere.vertex_count(), 0);
-    quarters.as_mut_slice()[0] = 4;
-    quarters.as_mut_slice()[1] = 4;
-    let degenerate = CurvatureTargets::from_quarter_indices(&sphere, &quarters);
-    assert!(degenerate.gauss_bonnet_error(&sphere) < 1e-12);
-    assert!(matches!(ricci_flow(&sphere, &degenerate, &RicciOptions::DEFAULT), Err(Error::InvalidOption { .. })));
 }
 
 #[test]
@@ -174,38 +180,59 @@ fn newton_converges_quadratically_on_a_smooth_problem() {
     assert_eq!(metric.diagnostics.times_ms.len(), r.len());
 }
 
-/// Every shared mesh, with stand-in cones shaped like a cross field's
-/// (Σ q = 4χ, each ±1, farthest apart).
+/// Every shared mesh with the cross field's singularities as cones: indices
+/// ±1 and ±2 quarters inside (feature corners, noisy organic scans) and ±1
+/// on boundaries (camelhead, beetle).
 #[test]
-fn converges_on_every_shared_mesh() {
+fn converges_on_every_shared_mesh_with_the_field_cones() {
     let Some(_) = common::shared_meshes() else { return };
     for &(name, ..) in common::SHARED_MESHES {
         let mesh = common::load_shared(name).unwrap();
-        let targets = quarter_cones(&mesh);
-        assert!(targets.gauss_bonnet_error(&mesh) < 1e-12, "{name}");
+        let quarters = field_quarters(&mesh, &FieldOptions::DEFAULT);
+        assert!(mesh.vertices().all(|v| !impossible(&mesh, v, quarters[v])), "{name}: the field asks for a cone angle ≤ 0");
+        let targets = CurvatureTargets::from_quarter_indices(&mesh, &quarters);
+        let gauss_bonnet = targets.gauss_bonnet_error(&mesh);
+        assert!(gauss_bonnet < 1e-12, "{name}: Gauss–Bonnet error {gauss_bonnet:e}");
+        let cones = quarters.as_slice().iter().filter(|&&q| q != 0).count();
+        assert!(cones > 0, "{name}: every shared mesh has singularities");
         let metric = converge(&mesh, &targets, &RicciOptions::DEFAULT);
         let d = &metric.diagnostics;
+        assert_eq!(d.gauss_bonnet_error, gauss_bonnet);
         // The symbolic analysis is redone only after steps that flipped.
         assert!(d.symbolic_analyses >= 1 && d.symbolic_analyses <= d.iterations.max(1), "{name}");
         if d.flow_flips == 0 {
             assert_eq!(d.symbolic_analyses, 1, "{name}: pattern never changed");
         }
+        assert!(d.u_min <= d.u_max && d.area_scale_ratio >= 1.0, "{name}");
         eprintln!(
-            "{name}: {} iterations, residual {:.1e}, {} flips, u in [{:.2}, {:.2}], {:.0} ms",
+            "{name}: {cones} cones, {} iterations, residual {:.1e}, {} flips, u in [{:.2}, {:.2}], area ratio {:.1}, {:.0} ms",
             d.iterations,
             d.residuals.last().unwrap(),
             d.flips,
             d.u_min,
             d.u_max,
+            d.area_scale_ratio,
             d.ms
         );
+    }
+}
+
+/// The stand-in cones (Σ q = 4χ, each ±1, farthest apart) on the meshes
+/// with boundary or genus, where they differ most from the field's.
+#[test]
+fn converges_with_stand_in_cones() {
+    for name in ["camelhead.off", "fertility.off", "block.obj"] {
+        let Some(mesh) = common::load_shared(name) else { return };
+        let targets = quarter_cones(&mesh);
+        assert!(targets.gauss_bonnet_error(&mesh) < 1e-12, "{name}");
+        converge(&mesh, &targets, &RicciOptions::DEFAULT);
     }
 }
 
 #[test]
 fn block_needs_the_flips() {
     let Some(mesh) = common::load_shared("block.obj") else { return };
-    let targets = quarter_cones(&mesh);
+    let targets = CurvatureTargets::from_quarter_indices(&mesh, &field_quarters(&mesh, &FieldOptions::DEFAULT));
     let metric = converge(&mesh, &targets, &RicciOptions::DEFAULT);
     assert!(metric.diagnostics.flips > 0);
     let fixed = RicciOptions::DEFAULT.with_flips(false).with_max_iterations(60);
@@ -213,6 +240,64 @@ fn block_needs_the_flips() {
         Err(Error::NotConverged { .. }) | Err(Error::Linear(_)) => {}
         Err(other) => panic!("unexpected error {other}"),
         Ok(m) => panic!("converged without flips in {} iterations", m.diagnostics.iterations),
+    }
+}
+
+#[test]
+fn cone_angles_of_zero_are_a_typed_error_before_solving() {
+    // Interior: q = 4 quarters (index +1) is a cone angle 2π − 2π = 0.
+    let sphere = build(&shapes::sphere(1));
+    let mut quarters = VertexData::filled(sphere.vertex_count(), 0);
+    quarters.as_mut_slice()[0] = 4;
+    quarters.as_mut_slice()[1] = 4;
+    let degenerate = CurvatureTargets::from_quarter_indices(&sphere, &quarters);
+    assert!(degenerate.gauss_bonnet_error(&sphere) < 1e-12);
+    match ricci_flow(&sphere, &degenerate, &RicciOptions::DEFAULT) {
+        Err(Error::ImpossibleCone { vertex: 0, boundary: false, .. }) => {}
+        other => panic!("expected an impossible cone at vertex 0, got {other:?}"),
+    }
+    // Boundary: q = 2 (no quad corner at a spike) is a boundary angle π − π = 0.
+    let input = shapes::square_grid(4);
+    let square = build(&input);
+    let corners: Vec<usize> = (0..input.positions.len())
+        .filter(|&i| input.positions[i][..2].iter().all(|&c| c == 0.0 || c == 1.0))
+        .collect();
+    assert_eq!(corners.len(), 4);
+    let mut quarters = VertexData::filled(square.vertex_count(), 0);
+    for (&i, q) in corners.iter().zip([2, 1, 1, 0]) {
+        quarters.as_mut_slice()[i] = q;
+    }
+    let targets = CurvatureTargets::from_quarter_indices(&square, &quarters);
+    assert!(targets.gauss_bonnet_error(&square) < 1e-12);
+    match ricci_flow(&square, &targets, &RicciOptions::DEFAULT) {
+        Err(e @ Error::ImpossibleCone { boundary: true, .. }) => {
+            assert!(matches!(e, Error::ImpossibleCone { vertex, .. } if vertex as usize == corners[0]));
+            assert_eq!((e.code(), e.exit_code()), ("impossible_cone", 2));
+        }
+        other => panic!("expected an impossible boundary cone, got {other:?}"),
+    }
+}
+
+/// A fan-triangulated polar cap with the field following the latitudes has
+/// an index +1 singularity at the pole (the curvature-aligned field on
+/// sphere.obj): the flow must refuse it at once, naming such a vertex, not
+/// iterate towards a degenerate metric.
+#[test]
+fn field_cones_of_index_one_are_refused() {
+    let Some(mesh) = common::load_shared("sphere.obj") else { return };
+    let quarters = field_quarters(&mesh, &FieldOptions::DEFAULT.with_curvature_alignment(1.0));
+    let targets = CurvatureTargets::from_quarter_indices(&mesh, &quarters);
+    match ricci_flow(&mesh, &targets, &RicciOptions::DEFAULT) {
+        Err(Error::ImpossibleCone { vertex, boundary, .. }) => {
+            let v = VertexId(vertex);
+            assert!(impossible(&mesh, v, quarters[v]) && boundary == mesh.is_boundary_vertex(v));
+        }
+        Ok(metric) => {
+            // The field may change to avoid such indices; then the flow must converge.
+            assert!(mesh.vertices().all(|v| !impossible(&mesh, v, quarters[v])));
+            metric.validate(1e-9).unwrap();
+        }
+        Err(other) => panic!("{other}"),
     }
 }
 
@@ -241,6 +326,20 @@ fn cli_prints_the_documented_json_and_exits_3_without_convergence() {
     let residuals = json["residuals"].as_array().unwrap();
     assert_eq!(residuals.len(), json["iterations"].as_u64().unwrap() as usize + 1);
     assert!(json["u_min"].as_f64().unwrap() <= json["u_max"].as_f64().unwrap());
+    // Default cones: the cross field's singularities (8 corners of a cube-like field on a sphere).
+    assert_eq!(json["cone_source"], "field");
+    let mesh = common::load_shared("sphere.obj").unwrap();
+    let singular = field_quarters(&mesh, &FieldOptions::DEFAULT).as_slice().iter().filter(|&&q| q != 0).count();
+    assert_eq!(json["cones"].as_u64().unwrap() as usize, singular);
+    let farthest = ricciquad_cli(&["ricci", sphere.to_str().unwrap(), "--cones", "farthest"]);
+    let farthest: serde_json::Value = serde_json::from_slice(&farthest.stdout).unwrap();
+    assert_eq!((farthest["cone_source"].as_str(), farthest["cones"].as_u64()), (Some("farthest"), Some(8)));
+    // The field options are those of `ricciquad field`; an index +1 cone exits with 2.
+    let aligned = ricciquad_cli(&["ricci", sphere.to_str().unwrap(), "--curvature-alignment", "1"]);
+    if !aligned.status.success() {
+        assert_eq!(aligned.status.code(), Some(2));
+        assert!(String::from_utf8_lossy(&aligned.stderr).contains("impossible_cone"));
+    }
     for key in ["flips", "ms"] {
         assert!(json[key].is_number(), "{key}");
     }

@@ -21,8 +21,7 @@
 //! a triangle inequality fails (Delaunay then restores them, ibid. §3.3).
 
 use super::lobachevsky::lobachevsky;
-use crate::mesh::{EdgeData, EdgeId, HalfedgeId, HalfedgeMesh, VertexData, VertexId};
-use crate::sparse::TriMat;
+use crate::mesh::{EdgeData, EdgeId, HalfedgeId, HalfedgeMesh, VertexData};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 /// Flip when cos α + cos β < −this: a strict margin so that cocircular
@@ -53,7 +52,7 @@ pub(crate) struct IntrinsicTriangulation {
 /// violated triangle inequality gives the degenerate limit (0, 0, π) and zero
 /// cotangents, the continuous extension of Bobenko, Pinkall, Springborn 2015.
 pub(crate) fn triangle_angles(l: [f64; 3]) -> ([f64; 3], [f64; 3]) {
-    let area = crate::mesh::triangle_area_from_lengths(l[0], l[1], l[2]);
+    let area = triangle_area(l);
     let mut angles = [0.0; 3];
     let mut cot2 = [0.0; 3];
     for k in 0..3 {
@@ -67,6 +66,43 @@ pub(crate) fn triangle_angles(l: [f64; 3]) -> ([f64; 3], [f64; 3]) {
         }
     }
     (angles, cot2)
+}
+
+/// Twice the cotangents of [`triangle_angles`] alone (no atan2: the Hessian
+/// needs only these).
+fn triangle_cotangents(l: [f64; 3]) -> [f64; 3] {
+    let area = triangle_area(l);
+    if !(area > 0.0) {
+        return [0.0; 3];
+    }
+    let inverse = 0.5 / area;
+    [0, 1, 2].map(|k| {
+        let (a, b, c) = (l[(k + 1) % 3], l[(k + 2) % 3], l[k]);
+        (a * a + b * b - c * c) * inverse
+    })
+}
+
+/// Kahan's Heron area, as `mesh::triangle_area_from_lengths`, with the three
+/// lengths ordered by compare-and-swap: this runs 3–6 times per face in every
+/// evaluation of the flow, where a general sort call is measurably slower.
+fn triangle_area(l: [f64; 3]) -> f64 {
+    let [mut a, mut b, mut c] = l;
+    if a < b {
+        std::mem::swap(&mut a, &mut b);
+    }
+    if b < c {
+        std::mem::swap(&mut b, &mut c);
+    }
+    if a < b {
+        std::mem::swap(&mut a, &mut b);
+    }
+    // a ≥ b ≥ c: the parenthesization that keeps full relative accuracy.
+    let product = (a + (b + c)) * (c - (a - b)) * (c + (a - b)) * (a + (b - c));
+    if product <= 0.0 || !product.is_finite() {
+        0.0
+    } else {
+        0.25 * product.sqrt()
+    }
 }
 
 /// Energy, gradient and residual of the flow at one `u`; see [`evaluate`].
@@ -211,7 +247,7 @@ impl IntrinsicTriangulation {
     ///
     /// with c_v = 2π inside, π on the boundary, has ∂E/∂u_v = c_v − Σθ − K̄_v
     /// = K_v − K̄_v (paper Eq. 2), and it is convex with Hessian the cotangent
-    /// Laplacian ([`Self::hessian`]). It equals the paper's Eq. 6 up to sign
+    /// Laplacian with the weights of [`Self::cotan_weights`]. It equals the paper's Eq. 6 up to sign
     /// and a constant: we minimize, so the Newton step solves H δu = K̄ − K.
     pub(crate) fn evaluate(&self, u: &VertexData<f64>, targets: &VertexData<f64>) -> Evaluation {
         let m = &self.mesh;
@@ -246,43 +282,21 @@ impl IntrinsicTriangulation {
         Evaluation { energy, magnitude, gradient, residual, degenerate_faces }
     }
 
-    /// Triplets of the Hessian of E (paper Eq. 7): the cotangent Laplacian
-    /// with off-diagonal −w_ij, w_ij = ½(cot α + cot β) (one term on the
-    /// boundary), and diagonal Σ_j w_ij. Rows and columns are vertex indices
-    /// mapped by `index` (None drops the vertex: the pinned gauge vertex).
-    /// Self-loop edges of the intrinsic triangulation contribute nothing
-    /// (their w(δu_i − δu_i)² vanishes).
-    pub(crate) fn hessian(&self, u: &VertexData<f64>, size: usize, index: impl Fn(VertexId) -> Option<usize>) -> TriMat<f64> {
+    /// The edge weights of the Hessian of E (paper Eq. 7): the cotangent
+    /// Laplacian has off-diagonal −w_ij with w_ij = ½(cot α + cot β) (one
+    /// term on the boundary) and diagonal Σ_j w_ij; see `linear::HessianPattern`.
+    pub(crate) fn cotan_weights(&self, u: &VertexData<f64>) -> EdgeData<f64> {
         let m = &self.mesh;
         let mut weights = EdgeData::filled(m.edge_count(), 0.0);
         for f in m.faces() {
             let hs = m.face_halfedges(f);
-            let (_, cot2) = triangle_angles(self.face_lengths(u, hs));
+            let cot2 = triangle_cotangents(self.face_lengths(u, hs));
             for k in 0..3 {
                 // ½ cot α_k belongs to the edge opposite α_k; cot2 holds 2 cot.
                 weights[m.edge(hs[k])] += 0.25 * cot2[k];
             }
         }
-        let mut triplets = TriMat::with_capacity((size, size), 4 * m.edge_count() + size);
-        for e in m.edges() {
-            let [a, b] = m.edge_vertices(e);
-            if a == b {
-                continue;
-            }
-            let w = weights[e];
-            let (ia, ib) = (index(a), index(b));
-            if let Some(i) = ia {
-                triplets.add_triplet(i, i, w);
-            }
-            if let Some(j) = ib {
-                triplets.add_triplet(j, j, w);
-            }
-            if let (Some(i), Some(j)) = (ia, ib) {
-                triplets.add_triplet(i, j, -w);
-                triplets.add_triplet(j, i, -w);
-            }
-        }
-        triplets
+        weights
     }
 
     /// Total area of the metric of `u`.
@@ -290,8 +304,7 @@ impl IntrinsicTriangulation {
         self.mesh
             .faces()
             .map(|f| {
-                let [a, b, c] = self.face_lengths(u, self.mesh.face_halfedges(f));
-                crate::mesh::triangle_area_from_lengths(a, b, c)
+                triangle_area(self.face_lengths(u, self.mesh.face_halfedges(f)))
             })
             .sum()
     }
@@ -300,7 +313,7 @@ impl IntrinsicTriangulation {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mesh::{IndexedMesh, SurfaceMesh};
+    use crate::mesh::{IndexedMesh, SurfaceMesh, VertexId};
 
     /// A coarse, irregular torus of revolution: every vertex interior, angles non-degenerate.
     fn torus(n: usize, m: usize) -> SurfaceMesh {
@@ -354,16 +367,18 @@ mod tests {
         let n = mesh.vertex_count();
         let u = perturbation(n, 0.05);
         let targets = VertexData::filled(n, 0.0);
-        let hessian = tri.hessian(&u, n, |v| Some(v.idx())).to_csc::<usize>();
+        // Pin the last vertex: the other rows keep their numbers.
+        let pattern = crate::ricci::linear::HessianPattern::new(&tri.mesh, VertexId((n - 1) as u32));
+        let hessian = pattern.assemble(&tri.cotan_weights(&u));
         let h = 1e-6;
         let mut checked_off_diagonal = 0;
-        for j in [0, 7, n - 1] {
+        for j in [0, 7, n - 2] {
             let mut up = u.clone();
             up.as_mut_slice()[j] += h;
             let mut down = u.clone();
             down.as_mut_slice()[j] -= h;
             let (gp, gm) = (tri.evaluate(&up, &targets).gradient, tri.evaluate(&down, &targets).gradient);
-            for i in 0..n {
+            for i in 0..n - 1 {
                 let fd = (gp.as_slice()[i] - gm.as_slice()[i]) / (2.0 * h);
                 let exact = hessian.get(i, j).copied().unwrap_or(0.0);
                 assert!((fd - exact).abs() < 1e-6, "H[{i},{j}]: fd {fd} vs {exact}");

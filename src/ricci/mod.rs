@@ -59,7 +59,7 @@ use crate::error::Error;
 use crate::mesh::{EdgeData, HalfedgeMesh, SurfaceMesh, VertexData, VertexId};
 use crate::clock::Stopwatch;
 use intrinsic::{triangle_angles, FlipKind, IntrinsicTriangulation};
-use linear::NewtonSolver;
+use linear::{HessianPattern, NewtonSolver};
 use serde::Serialize;
 use std::f64::consts::PI;
 
@@ -187,22 +187,15 @@ impl ConformalMetric {
     }
 }
 
-/// Index of each vertex in the gauge-reduced Newton system (the pinned vertex dropped).
-fn reduced_index(pinned: VertexId) -> impl Fn(VertexId) -> Option<usize> {
-    move |v: VertexId| match v.cmp(&pinned) {
-        std::cmp::Ordering::Less => Some(v.idx()),
-        std::cmp::Ordering::Equal => None,
-        std::cmp::Ordering::Greater => Some(v.idx() - 1),
-    }
-}
-
 /// Runs the dynamic discrete Ricci flow from the input metric of `mesh` to
 /// the flat metric with curvature `targets`; see the [module docs](self).
 ///
 /// # Errors
 /// - [`Error::InvalidOption`] for targets that fail [`CurvatureTargets::check`]
-///   (Gauss–Bonnet, cone angles) or bad options (tolerance ≤ 0, pinned vertex
-///   out of range);
+///   (count, Gauss–Bonnet) or bad options (tolerance ≤ 0, pinned vertex out
+///   of range);
+/// - [`Error::ImpossibleCone`] for a target cone angle ≤ 0, checked before
+///   any solve (no flat metric has it; the flow would diverge);
 /// - [`Error::NotConverged`] when `max_iterations` pass, the line search
 ///   stalls, or the metric stops being finite (e.g. with flips disabled on a
 ///   mesh with slivers);
@@ -240,8 +233,9 @@ pub fn ricci_flow(mesh: &SurfaceMesh, targets: &CurvatureTargets, options: &Ricc
     let mut times_ms = vec![clock.elapsed_ms()];
     let (mut flow_flips, mut halvings, mut iterations) = (0, 0, 0);
     let mut solver = NewtonSolver::new();
+    // Rebuilt only after steps whose flips changed the connectivity.
+    let mut pattern: Option<HessianPattern> = None;
     let mut pattern_changed = true;
-    let index = reduced_index(pinned);
 
     while !(current.residual < options.tolerance) {
         if iterations >= options.max_iterations || !current.residual.is_finite() {
@@ -249,15 +243,15 @@ pub fn ricci_flow(mesh: &SurfaceMesh, targets: &CurvatureTargets, options: &Ricc
         }
         iterations += 1;
         // Newton step: H δu = −(K − K̄) on the vertices other than `pinned`.
-        let hessian = state.hessian(&u, n - 1, &index).to_csc::<usize>();
+        if pattern_changed {
+            pattern = None;
+        }
+        let pattern = pattern.get_or_insert_with(|| HessianPattern::new(&state.mesh, pinned));
+        let hessian = pattern.assemble(&state.cotan_weights(&u));
         let rhs: Vec<f64> = connectivity.vertices().filter(|&v| v != pinned).map(|v| -current.gradient[v]).collect();
         let reduced = solver.solve(&hessian, &rhs, pattern_changed)?;
-        let mut direction = VertexData::filled(n, 0.0);
-        for v in connectivity.vertices() {
-            if let Some(i) = index(v) {
-                direction[v] = reduced[i];
-            }
-        }
+        // The pinned vertex has no row (index out of range): δu = 0 there.
+        let direction = pattern.index.map(|&i| reduced.get(i).copied().unwrap_or(0.0));
         let slope: f64 = direction.as_slice().iter().zip(current.gradient.as_slice()).map(|(d, g)| d * g).sum();
         if !(slope < 0.0) {
             return Err(not_converged(iterations, current.residual));

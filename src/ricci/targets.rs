@@ -115,7 +115,10 @@ impl CurvatureTargets {
     /// Gauss–Bonnet to `tolerance`.
     ///
     /// # Errors
-    /// [`Error::InvalidOption`] named `targets` with the failed condition.
+    /// - [`Error::InvalidOption`] named `targets` for a wrong count, a
+    ///   non-finite value or Gauss–Bonnet;
+    /// - [`Error::ImpossibleCone`] for the first vertex whose cone angle is
+    ///   ≤ 0 (a cross field of index ≥ 1 inside or ≥ ½ on the boundary).
     pub fn check(&self, mesh: &HalfedgeMesh, tolerance: f64) -> Result<(), Error> {
         if self.target.len() != mesh.vertex_count() {
             return Err(Error::invalid_option(
@@ -124,12 +127,13 @@ impl CurvatureTargets {
             ));
         }
         for (v, &k) in self.target.iter() {
-            let limit = if mesh.is_boundary_vertex(v) { PI } else { 2.0 * PI };
-            if !(k.is_finite() && k < limit) {
-                return Err(Error::invalid_option(
-                    "targets",
-                    format!("vertex {v}: K̄ = {k} leaves no positive cone angle (must be < {limit})"),
-                ));
+            if !k.is_finite() {
+                return Err(Error::invalid_option("targets", format!("vertex {v}: K̄ = {k} is not finite")));
+            }
+            let boundary = mesh.is_boundary_vertex(v);
+            let limit = if boundary { PI } else { 2.0 * PI };
+            if !(k < limit) {
+                return Err(Error::ImpossibleCone { vertex: v.0, target: k, boundary });
             }
         }
         let error = self.gauss_bonnet_error(mesh);

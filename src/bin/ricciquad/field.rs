@@ -6,8 +6,18 @@ use ricciquad::field::{compute_cross_field, FieldOptions};
 use ricciquad::Error;
 use std::time::Instant;
 
-/// Options of `field` on top of the input options.
-const FIELD_OPTIONS: &[&str] = &["curvature-alignment"];
+/// Options of the cross field on top of the input options; shared by every
+/// subcommand that computes a field (`field`, `ricci`).
+pub const FIELD_OPTIONS: &[&str] = &["curvature-alignment"];
+
+/// The [`FieldOptions`] given by [`FIELD_OPTIONS`] in `args`.
+pub fn field_options(args: &Args) -> Result<FieldOptions, Error> {
+    let mut options = FieldOptions::default();
+    if let Some(weight) = args.value::<f64>("curvature-alignment")? {
+        options = options.with_curvature_alignment(weight);
+    }
+    Ok(options)
+}
 
 /// Loads the mesh, detects features, computes the cross field and returns its
 /// summary plus `ms`, the time of the field computation alone (milliseconds).
@@ -16,10 +26,7 @@ pub fn run(raw: &[String]) -> Result<serde_json::Value, Error> {
     let known: Vec<&str> = input::INPUT_OPTIONS.iter().chain(FIELD_OPTIONS).copied().collect();
     args.reject_unknown(&known)?;
     let input = input::load(&args)?;
-    let mut options = FieldOptions::default();
-    if let Some(weight) = args.value::<f64>("curvature-alignment")? {
-        options = options.with_curvature_alignment(weight);
-    }
+    let options = field_options(&args)?;
     let start = Instant::now();
     let field = compute_cross_field(&input.mesh, &input.features, &options)?;
     let ms = start.elapsed().as_secs_f64() * 1e3;

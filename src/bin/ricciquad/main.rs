@@ -19,7 +19,7 @@ commands:
       counts, topology and features of a mesh, as JSON
   field MESH [--curvature-alignment W] [input options as for info]
       the feature-aligned cross field: singularities with their indices, counts, energy, time
-  ricci MESH [input options] [--cones farthest | --no-cones] [--no-flips] [--tolerance T]
+  ricci MESH [input options] [--curvature-alignment W] [--cones field|farthest | --no-cones] [--no-flips] [--tolerance T]
            [--max-iterations N] [--gauge zero-mean|unit-area|pin:V]
       flat metric with cones by dynamic Ricci flow (exit code 3 if it does not converge), as JSON
 

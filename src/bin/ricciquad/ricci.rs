@@ -1,13 +1,18 @@
 //! `ricciquad ricci MESH`: the dynamic Ricci flow stage on its own, printing
 //! convergence diagnostics as JSON (paper §3.2; Fig. 9 plots `residuals`).
 //!
-//! Cone sources: `--cones farthest` (default until the cross field is
-//! wired in) puts 4|χ| cones of ±π/2 farthest apart, the shape of a cross
-//! field's singularities; `--no-cones` uses the least curvature
-//! concentration Gauss–Bonnet allows (paper Fig. 1 comparison).
+//! Cone sources: `--cones field` (the default) takes the cross field's
+//! singularities, K̄_v = q_v·π/2 (paper §3.2), with the field options of
+//! `ricciquad field`; `--cones farthest` puts 4|χ| cones of ±π/2 farthest
+//! apart (a stand-in with the shape of a field's output); `--no-cones` uses
+//! the least curvature concentration Gauss–Bonnet allows (paper Fig. 1
+//! comparison).
 
 use crate::args::Args;
+use crate::field::{field_options, FIELD_OPTIONS};
 use crate::input;
+use ricciquad::clock::Stopwatch;
+use ricciquad::field::compute_cross_field;
 use ricciquad::mesh::VertexId;
 use ricciquad::ricci::{farthest_quarter_cones, ricci_flow, CurvatureTargets, Gauge, RicciOptions};
 use ricciquad::Error;
@@ -34,7 +39,7 @@ fn parse_gauge(text: &str) -> Result<Gauge, Error> {
 pub fn run(raw: &[String]) -> Result<serde_json::Value, Error> {
     let switches: Vec<&str> = input::INPUT_SWITCHES.iter().chain(SWITCHES).copied().collect();
     let args = Args::parse(raw, &switches)?;
-    let known: Vec<&str> = input::INPUT_OPTIONS.iter().chain(OPTIONS).copied().collect();
+    let known: Vec<&str> = input::INPUT_OPTIONS.iter().chain(FIELD_OPTIONS).chain(OPTIONS).copied().collect();
     args.reject_unknown(&known)?;
     let input = input::load(&args)?;
     let mesh = &input.mesh;
@@ -50,15 +55,23 @@ pub fn run(raw: &[String]) -> Result<serde_json::Value, Error> {
         options = options.with_gauge(parse_gauge(g)?);
     }
 
+    let field_options = field_options(&args)?;
     let lengths = mesh.edge_lengths();
+    let mut field_ms = None;
     let (source, targets) = match (args.flag("no-cones"), args.text("cones")) {
         (true, Some(_)) => return Err(Error::invalid_option("--no-cones", "cannot be combined with --cones")),
         (true, None) => ("none", CurvatureTargets::no_cones(mesh, &lengths)),
-        (false, None | Some("farthest")) => {
+        (false, None | Some("field")) => {
+            let clock = Stopwatch::start();
+            let field = compute_cross_field(mesh, &input.features, &field_options)?;
+            field_ms = Some(clock.elapsed_ms());
+            ("field", CurvatureTargets::from_quarter_indices(mesh, &field.vertex_index))
+        }
+        (false, Some("farthest")) => {
             ("farthest", CurvatureTargets::from_quarter_indices(mesh, &farthest_quarter_cones(mesh, &lengths)))
         }
         (false, Some(other)) => {
-            return Err(Error::invalid_option("--cones", format!("unknown cone source {other:?} (expected farthest)")))
+            return Err(Error::invalid_option("--cones", format!("unknown cone source {other:?} (expected field or farthest)")))
         }
     };
     let cones = targets.target.as_slice().iter().filter(|k| **k != 0.0).count();
@@ -83,5 +96,6 @@ pub fn run(raw: &[String]) -> Result<serde_json::Value, Error> {
         "symbolic_analyses": d.symbolic_analyses,
         "cones": cones,
         "cone_source": source,
+        "field_ms": field_ms,
     }))
 }
