@@ -198,15 +198,18 @@ fn converges_on_every_shared_mesh_with_the_field_cones() {
         let metric = converge(&mesh, &targets, &RicciOptions::DEFAULT);
         let d = &metric.diagnostics;
         assert_eq!(d.gauss_bonnet_error, gauss_bonnet);
-        // The symbolic analysis is redone only after steps that flipped.
-        assert!(d.symbolic_analyses >= 1 && d.symbolic_analyses <= d.iterations.max(1), "{name}");
+        // The symbolic analysis is redone only after steps that flipped, and
+        // the factorization only when CG with the previous factors is slow.
+        assert!(d.symbolic_analyses >= 1 && d.symbolic_analyses <= d.factorizations, "{name}");
+        assert!(d.factorizations <= d.iterations.max(1), "{name}");
         if d.flow_flips == 0 {
             assert_eq!(d.symbolic_analyses, 1, "{name}: pattern never changed");
         }
         assert!(d.u_min <= d.u_max && d.area_scale_ratio >= 1.0, "{name}");
         eprintln!(
-            "{name}: {cones} cones, {} iterations, residual {:.1e}, {} flips, u in [{:.2}, {:.2}], area ratio {:.1}, {:.0} ms",
+            "{name}: {cones} cones, {} iterations ({} factored), residual {:.1e}, {} flips, u in [{:.2}, {:.2}], area ratio {:.1}, {:.0} ms",
             d.iterations,
+            d.factorizations,
             d.residuals.last().unwrap(),
             d.flips,
             d.u_min,

@@ -12,6 +12,9 @@
 //! `intrinsic.rs`) and whose Hessian is the cotangent Laplacian with weights
 //! ½(cot α + cot β) (paper Eq. 7): solve H δu = K̄ − K with one vertex
 //! pinned, backtrack on E (Armijo), stop when max_v |K̄_v − K_v| < tolerance.
+//! Once a Hessian has been factored, later steps first try conjugate
+//! gradients preconditioned with those factors (an inexact Newton step),
+//! and factor anew only when that does not converge quickly (`linear.rs`).
 //!
 //! **Dynamic part.** The input is first made intrinsically Delaunay by
 //! metric-preserving flips; then after every trial step the triangulation is
@@ -88,6 +91,11 @@ pub struct RicciDiagnostics {
     /// Symbolic analyses of the Newton matrix (a new one only after flips
     /// changed the connectivity; otherwise the analysis is reused).
     pub symbolic_analyses: usize,
+    /// Numeric factorizations of the Newton matrix (the others of the
+    /// `iterations` were solved by CG preconditioned with earlier factors).
+    pub factorizations: usize,
+    /// Conjugate gradient iterations, over all attempts.
+    pub cg_iterations: usize,
     /// Backtracking halvings over all iterations.
     pub line_search_halvings: usize,
     /// min_v u_v (after the gauge).
@@ -249,7 +257,12 @@ pub fn ricci_flow(mesh: &SurfaceMesh, targets: &CurvatureTargets, options: &Ricc
         let pattern = pattern.get_or_insert_with(|| HessianPattern::new(&state.mesh, pinned));
         let hessian = pattern.assemble(&state.cotan_weights(&u));
         let rhs: Vec<f64> = connectivity.vertices().filter(|&v| v != pinned).map(|v| -current.gradient[v]).collect();
-        let reduced = solver.solve(&hessian, &rhs, pattern_changed)?;
+        // Forcing term of the inexact Newton step (see `linear`): a linear
+        // residual of at most 0.1·‖g‖∞·‖g‖₂, below the quadratic term it
+        // competes with, but never asked below a hundredth of the tolerance.
+        let norm = rhs.iter().map(|g| g * g).sum::<f64>().sqrt();
+        let eta = (1e-2_f64).min(0.1 * current.residual).max(1e-2 * options.tolerance / norm);
+        let reduced = solver.solve(&hessian, &rhs, pattern_changed, eta)?;
         // The pinned vertex has no row (index out of range): δu = 0 there.
         let direction = pattern.index.map(|&i| reduced.get(i).copied().unwrap_or(0.0));
         let slope: f64 = direction.as_slice().iter().zip(current.gradient.as_slice()).map(|(d, g)| d * g).sum();
@@ -308,6 +321,8 @@ pub fn ricci_flow(mesh: &SurfaceMesh, targets: &CurvatureTargets, options: &Ricc
         flow_flips,
         flips: initial_flips + flow_flips,
         symbolic_analyses: solver.analyses,
+        factorizations: solver.factorizations,
+        cg_iterations: solver.cg_iterations,
         line_search_halvings: halvings,
         u_min,
         u_max,
