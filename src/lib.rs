@@ -17,12 +17,15 @@
 //! invariants each one guarantees.
 
 pub mod clock;
+pub mod cut;
 pub mod error;
 pub mod features;
 pub mod field;
 pub mod input;
 pub mod io;
 pub mod mesh;
+pub mod param;
+pub mod pipeline;
 pub mod quad;
 pub mod repair;
 pub mod ricci;

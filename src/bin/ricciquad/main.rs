@@ -7,7 +7,10 @@
 mod args;
 mod field;
 mod input;
+mod param;
+mod remesh;
 mod ricci;
+mod stages;
 
 use args::Args;
 use ricciquad::Error;
@@ -22,6 +25,14 @@ commands:
   ricci MESH [input options] [--curvature-alignment W] [--cones field|farthest | --no-cones] [--no-flips] [--tolerance T]
            [--max-iterations N] [--gauge zero-mean|unit-area|pin:V]
       flat metric with cones by dynamic Ricci flow (exit code 3 if it does not converge), as JSON
+  param MESH [input options] [--faces N | --edge-length L] [--curvature-alignment W] [--no-quantize] [--stages DIR]
+      cut, immersion and seamless integer-grid parameterization: checks, distortion, CG from Ricci vs zero, as JSON;
+      --stages DIR writes cut.obj, layout.obj and param.obj (uv per corner)
+
+  remesh MESH -o OUT.obj [--faces N | --edge-length L] [--report REPORT.json] [--stages DIR]
+           [--curvature-alignment W] [--min-component-faces K] [--small-components drop|copy] [--no-validate]
+           [input options]
+      the whole method: an all-quad mesh following the features; prints the report as JSON
 
 formats: obj, off, stl, ply (by --format, else the file extension, else the content)";
 
@@ -47,6 +58,8 @@ fn main() {
         "info" => info(rest),
         "field" => field::run(rest),
         "ricci" => ricci::run(rest),
+        "param" => param::run(rest),
+        "remesh" => remesh::run(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
             return;
