@@ -23,6 +23,11 @@ pub enum Error {
     /// (`RemeshOptions::min_component_faces`): a valid surface, but too few
     /// triangles to carry a cross field and a quad grid (a single triangle).
     TooSmall { largest_faces: usize, min_faces: usize },
+    /// A target cone angle is not positive (K̄_v ≥ 2π inside, ≥ π on the
+    /// boundary), so no flat metric has it: e.g. a cross field of index +1
+    /// at the centre of a fan whose every face is fixed to a feature edge,
+    /// or a boundary spike sharper than 45° (no quad corner there).
+    ImpossibleCone { vertex: u32, target: f64, boundary: bool },
     /// A stage's iteration did not reach its tolerance.
     NotConverged { stage: &'static str, iterations: usize, residual: f64 },
     /// A stage's result broke an invariant it guarantees; a bug, please file an issue.
@@ -48,6 +53,7 @@ impl Error {
             Error::Mesh(e) => e.code(),
             Error::InvalidOption { .. } => "invalid_option",
             Error::TooSmall { .. } => "too_small",
+            Error::ImpossibleCone { .. } => "impossible_cone",
             Error::Linear(e) => e.code(),
             Error::NotConverged { .. } => "not_converged",
             Error::Internal { .. } => "internal",
@@ -57,7 +63,7 @@ impl Error {
     /// Which class this error belongs to.
     pub fn class(&self) -> ErrorClass {
         match self {
-            Error::Parse(_) | Error::Mesh(_) | Error::InvalidOption { .. } | Error::TooSmall { .. } => {
+            Error::Parse(_) | Error::Mesh(_) | Error::InvalidOption { .. } | Error::TooSmall { .. } | Error::ImpossibleCone { .. } => {
                 ErrorClass::Input
             }
             Error::Linear(_) | Error::NotConverged { .. } => ErrorClass::Numerical,
@@ -90,6 +96,14 @@ impl fmt::Display for Error {
                 f,
                 "nothing to remesh: the largest component has {largest_faces} faces, fewer than the {min_faces} needed (see --min-component-faces)"
             ),
+            Error::ImpossibleCone { vertex, target, boundary } => {
+                let (place, total) = if *boundary { ("boundary vertex", 1.0) } else { ("vertex", 2.0) };
+                write!(
+                    f,
+                    "target curvature {target:.6} at {place} {vertex} leaves a cone angle of {:.3}π ≤ 0, which no flat metric has",
+                    total - target / std::f64::consts::PI
+                )
+            }
             Error::Linear(e) => write!(f, "linear solve failed: {e}"),
             Error::NotConverged { stage, iterations, residual } => write!(
                 f,
