@@ -1,0 +1,303 @@
+// The environment-independent part of the package: option checking, input
+// conversion and the result wrapper. `node.js` and `browser.js` bind it to
+// the wasm-bindgen glue (`../dist/ricciquad.js`, built with `--target web`,
+// which runs unchanged in Node once given the module's bytes).
+//
+// Why check options here when the wasm checks them too: the JS checks name
+// the option, its expected type and range in the same words as index.d.ts,
+// and they run before any input is copied into wasm memory.
+
+/** Known formats, as the wasm readers name them. */
+const FORMATS = ['obj', 'off', 'stl', 'ply'];
+
+/**
+ * Every option of `remesh`: its check and whether the wasm build passed in
+ * takes it. Keys are the camelCase of the command line's flags.
+ */
+const OPTION_CHECKS = {
+  format: oneOf(FORMATS),
+  featureAngle: number({ min: 0, max: 180, exclusive: true, unit: 'degrees' }),
+  features: string(),
+  replaceFeatures: boolean(),
+  minCurveEdges: integer({ min: 0 }),
+  repair: boolean(),
+  faces: integer({ min: 1 }),
+  edgeLength: number({ min: 0, exclusiveMin: true, unit: 'model units' }),
+  curvatureAlignment: number({ min: 0 }),
+  minComponentFaces: integer({ min: 0 }),
+  smallComponents: oneOf(['drop', 'copy']),
+  validate: boolean(),
+};
+
+/** The keys of `meshInfo` options (a subset of the remesh ones). */
+const INFO_KEYS = ['format', 'featureAngle', 'features', 'replaceFeatures', 'minCurveEdges', 'repair'];
+
+/**
+ * An `Error` of the same shape as the wasm's: `code` "invalid_option" and
+ * `option` naming the key. `Kind` is TypeError for a wrong type, RangeError
+ * for a value out of range, Error otherwise.
+ */
+export function optionError(option, message, Kind = Error) {
+  const error = new Kind(`ricciquad: invalid option ${option}: ${message}`);
+  error.code = 'invalid_option';
+  error.option = option;
+  return error;
+}
+
+/** A short description of a value's type, for messages. */
+function typeName(value) {
+  if (value === null) return 'null';
+  if (Array.isArray(value)) return 'an array';
+  if (ArrayBuffer.isView(value)) return value.constructor.name;
+  return typeof value;
+}
+
+function oneOf(values) {
+  return (key, value) => {
+    if (typeof value !== 'string') throw optionError(key, `expected a string, got ${typeName(value)}`, TypeError);
+    if (!values.includes(value)) throw optionError(key, `expected one of ${values.join(', ')}, got ${JSON.stringify(value)}`, RangeError);
+  };
+}
+
+function string() {
+  return (key, value) => {
+    if (typeof value !== 'string') throw optionError(key, `expected a string, got ${typeName(value)}`, TypeError);
+  };
+}
+
+function boolean() {
+  return (key, value) => {
+    if (typeof value !== 'boolean') throw optionError(key, `expected a boolean, got ${typeName(value)}`, TypeError);
+  };
+}
+
+function number({ min = -Infinity, max = Infinity, exclusive = false, exclusiveMin = exclusive, unit = '' } = {}) {
+  return (key, value) => {
+    if (typeof value !== 'number') throw optionError(key, `expected a number, got ${typeName(value)}`, TypeError);
+    const low = exclusiveMin ? value > min : value >= min;
+    const high = exclusive ? value < max : value <= max;
+    if (!Number.isFinite(value) || !low || !high) {
+      const range = `${exclusiveMin ? '(' : '['}${min}, ${max === Infinity ? '∞)' : `${max}${exclusive ? ')' : ']'}`}`;
+      throw optionError(key, `must be in ${range}${unit ? ` ${unit}` : ''}, got ${value}`, RangeError);
+    }
+  };
+}
+
+function integer({ min }) {
+  return (key, value) => {
+    if (typeof value !== 'number') throw optionError(key, `expected a number, got ${typeName(value)}`, TypeError);
+    if (!Number.isInteger(value) || value < min || value > 0xffffffff) {
+      throw optionError(key, `expected an integer ≥ ${min}, got ${value}`, RangeError);
+    }
+  };
+}
+
+/**
+ * Checks an options object against `keys` and returns a clean copy without
+ * `undefined`/`null` entries (which mean "default", as in the wasm).
+ */
+export function checkOptions(options, keys = Object.keys(OPTION_CHECKS)) {
+  if (options === undefined || options === null) return {};
+  if (typeof options !== 'object' || Array.isArray(options) || ArrayBuffer.isView(options)) {
+    throw optionError('options', `expected an object, got ${typeName(options)}`, TypeError);
+  }
+  const clean = {};
+  for (const [key, value] of Object.entries(options)) {
+    if (!keys.includes(key)) {
+      throw optionError(key, `unknown option (known: ${keys.join(', ')})`);
+    }
+    if (value === undefined || value === null) continue;
+    OPTION_CHECKS[key](key, value);
+    clean[key] = value;
+  }
+  return clean;
+}
+
+/** Checks `meshInfo` options. */
+export function checkInfoOptions(options) {
+  return checkOptions(options, INFO_KEYS);
+}
+
+/**
+ * Turns any accepted input into what the wasm takes (a string or a
+ * Uint8Array) and the options to use with it. `{positions, indices}` is
+ * written as OFF text here rather than passed as arrays: the wasm surface
+ * stays one entry point per operation, and the OFF reader validates the
+ * mesh exactly as it validates a file.
+ */
+export function normalizeInput(input, options) {
+  if (typeof input === 'string') return { data: input, options };
+  if (input instanceof Uint8Array) return { data: input, options };
+  if (input instanceof ArrayBuffer || (typeof SharedArrayBuffer !== 'undefined' && input instanceof SharedArrayBuffer)) {
+    return { data: new Uint8Array(input), options };
+  }
+  if (ArrayBuffer.isView(input)) {
+    return { data: new Uint8Array(input.buffer, input.byteOffset, input.byteLength), options };
+  }
+  if (input !== null && typeof input === 'object' && 'positions' in input) {
+    if (options.format !== undefined && options.format !== 'off') {
+      throw optionError('format', `a {positions, indices} input is triangles, not ${JSON.stringify(options.format)}; leave format out`);
+    }
+    return { data: arraysToOFF(input), options: { ...options, format: 'off' } };
+  }
+  throw optionError(
+    'input',
+    `expected OBJ text (string), file bytes (Uint8Array or ArrayBuffer) or {positions, indices} typed arrays, got ${typeName(input)}`,
+    TypeError,
+  );
+}
+
+/** True for an array-like of numbers: a typed array or a plain array. */
+function isNumberArray(value) {
+  return (ArrayBuffer.isView(value) && !(value instanceof DataView)) || Array.isArray(value);
+}
+
+/**
+ * `{positions, indices}` (3 coordinates per vertex, 3 vertex indices per
+ * triangle, 0-based) as OFF text. Coordinates are written with
+ * `String(x)`, the shortest text that reads back to the same double, so no
+ * precision is lost (a Float32Array's values are exact doubles too).
+ */
+export function arraysToOFF({ positions, indices }) {
+  if (!isNumberArray(positions)) throw optionError('input.positions', `expected a Float32Array, Float64Array or number array, got ${typeName(positions)}`, TypeError);
+  if (!isNumberArray(indices)) throw optionError('input.indices', `expected a Uint32Array or number array, got ${typeName(indices)}`, TypeError);
+  if (positions.length % 3 !== 0) throw optionError('input.positions', `length ${positions.length} is not a multiple of 3 (x y z per vertex)`, RangeError);
+  if (indices.length % 3 !== 0) throw optionError('input.indices', `length ${indices.length} is not a multiple of 3 (3 vertices per triangle)`, RangeError);
+  const vertices = positions.length / 3;
+  const triangles = indices.length / 3;
+  const lines = new Array(2 + vertices + triangles);
+  lines[0] = 'OFF';
+  lines[1] = `${vertices} ${triangles} 0`;
+  for (let v = 0; v < vertices; v++) {
+    const x = positions[3 * v], y = positions[3 * v + 1], z = positions[3 * v + 2];
+    if (!Number.isFinite(x) || !Number.isFinite(y) || !Number.isFinite(z)) {
+      throw optionError('input.positions', `vertex ${v} has a non-finite coordinate`, RangeError);
+    }
+    lines[2 + v] = `${x} ${y} ${z}`;
+  }
+  for (let t = 0; t < triangles; t++) {
+    const a = indices[3 * t], b = indices[3 * t + 1], c = indices[3 * t + 2];
+    for (const i of [a, b, c]) {
+      if (!Number.isInteger(i) || i < 0 || i >= vertices) {
+        throw optionError('input.indices', `triangle ${t} refers to vertex ${i}, but there are ${vertices} vertices`, RangeError);
+      }
+    }
+    lines[2 + vertices + t] = `3 ${a} ${b} ${c}`;
+  }
+  return lines.join('\n') + '\n';
+}
+
+/**
+ * Wavefront OBJ text of a quad mesh: one `v` line per vertex, one 1-based
+ * `f` line per quad. Used where only the arrays exist (a result that came
+ * back from a worker).
+ */
+export function quadsToOBJ(positions, quads) {
+  const lines = [];
+  for (let v = 0; v < positions.length; v += 3) lines.push(`v ${positions[v]} ${positions[v + 1]} ${positions[v + 2]}`);
+  for (let q = 0; q < quads.length; q += 4) lines.push(`f ${quads[q] + 1} ${quads[q + 1] + 1} ${quads[q + 2] + 1} ${quads[q + 3] + 1}`);
+  return lines.join('\n') + '\n';
+}
+
+/** `Symbol.dispose` where the runtime has it (Node ≥ 20, recent browsers). */
+const DISPOSE = typeof Symbol.dispose === 'symbol' ? Symbol.dispose : Symbol.for('Symbol.dispose');
+
+/**
+ * The result of `remesh`. `positions`, `quads` and `report` are plain JS
+ * copies, read once, so they stay valid after `free()`; `toOBJ()` asks the
+ * wasm object while it is alive. `raw` may be null (a worker result): then
+ * `toOBJ()` writes the text from the arrays.
+ */
+export class RemeshResult {
+  #raw;
+  constructor(raw, { positions, quads, report }) {
+    this.#raw = raw;
+    /** @type {Float64Array} */
+    this.positions = positions;
+    /** @type {Uint32Array} */
+    this.quads = quads;
+    this.report = report;
+  }
+
+  /** Vertices of the quad mesh. */
+  get vertexCount() {
+    return this.positions.length / 3;
+  }
+
+  /** Quads of the quad mesh. */
+  get quadCount() {
+    return this.quads.length / 4;
+  }
+
+  toOBJ() {
+    if (this.#raw && typeof this.#raw.toOBJ === 'function') return this.#raw.toOBJ();
+    return quadsToOBJ(this.positions, this.quads);
+  }
+
+  /** Releases the wasm memory of the result; the JS arrays stay usable. Idempotent. */
+  free() {
+    const raw = this.#raw;
+    this.#raw = null;
+    raw?.free();
+  }
+
+  [DISPOSE]() {
+    this.free();
+  }
+}
+
+/**
+ * The progress event handed to `onProgress`, from the wasm's: camelCase
+ * keys whichever spelling the wasm used.
+ */
+export function progressEvent(event) {
+  const get = (camel, snake) => (event?.[camel] !== undefined ? event[camel] : event?.[snake]);
+  return {
+    stage: get('stage'),
+    fraction: get('fraction'),
+    residual: get('residual') ?? null,
+    component: get('component'),
+    components: get('components'),
+    elapsedMs: get('elapsedMs', 'elapsed_ms'),
+  };
+}
+
+/**
+ * Binds the API to a wasm-bindgen glue module whose instance `ensure()`
+ * makes ready (or throws a clear error when it is not).
+ */
+export function bindApi(glue, ensure) {
+  function remesh(input, options, onProgress) {
+    if (onProgress !== undefined && typeof onProgress !== 'function') {
+      throw optionError('onProgress', `expected a function, got ${typeName(onProgress)}`, TypeError);
+    }
+    const checked = normalizeInput(input, checkOptions(options));
+    ensure();
+    if (typeof glue.remesh !== 'function') {
+      const error = new Error('ricciquad: this build of the wasm module has no remesh export');
+      error.code = 'internal';
+      throw error;
+    }
+    const callback = onProgress ? (event) => onProgress(progressEvent(event)) : undefined;
+    const raw = glue.remesh(checked.data, checked.options, callback);
+    try {
+      return new RemeshResult(raw, { positions: raw.positions, quads: raw.quads, report: raw.report });
+    } catch (error) {
+      raw.free();
+      throw error;
+    }
+  }
+
+  function meshInfo(input, options) {
+    const checked = normalizeInput(input, checkInfoOptions(options));
+    ensure();
+    return glue.meshInfo(checked.data, checked.options);
+  }
+
+  function version() {
+    ensure();
+    return glue.version();
+  }
+
+  return { remesh, meshInfo, version };
+}

@@ -1,0 +1,345 @@
+// Consumer tests of the npm package, as a user gets it: `npm pack`, install
+// the tarball into a scratch project in a temporary folder (with pinned
+// typescript and esbuild from the registry), then
+//   (a) Node: the README/issue contract on fandisk, as an ESM script;
+//   (b) TypeScript: `tsc --noEmit` of a strict file using the declarations;
+//   (c) browser: a tiny page bundled by esbuild, run in headless Chromium
+//       through playwright-core (the system's Chromium; never a download).
+//
+// Run: node --test tests/npm/   (npm test runs it after building the wasm)
+// RICCIQUAD_REUSE_WASM=1 makes `npm pack` reuse www/pkg/ instead of rebuilding.
+
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import { copyFileSync, existsSync, mkdtempSync, readFileSync, rmSync, writeFileSync, mkdirSync } from 'node:fs';
+import { createServer } from 'node:http';
+import { tmpdir } from 'node:os';
+import { dirname, extname, join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+
+const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
+const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
+// Pinned so a registry release cannot change what this test checks.
+const DEV_DEPENDENCIES = { typescript: '5.9.3', esbuild: '0.25.9' };
+
+// The issue's mesh; the bundled model when the shared meshes are absent.
+const SHARED_FANDISK = join(ROOT, '..', 'shared', 'meshes', 'fandisk.off');
+const MESH = existsSync(SHARED_FANDISK)
+  ? { path: SHARED_FANDISK, file: 'fandisk.off', format: 'off', faces: 7000 }
+  : { path: join(ROOT, 'www', 'models', 'spot.obj'), file: 'spot.obj', format: 'obj', faces: 3000 };
+if (MESH.file !== 'fandisk.off') console.log('note: ../shared/meshes is missing; using www/models/spot.obj');
+
+let scratch;
+let tarball;
+
+/** Runs a command, returning stdout; on failure the error carries stdout and stderr. */
+function run(command, args, cwd, extraEnv = {}) {
+  try {
+    return execFileSync(command, args, { cwd, encoding: 'utf8', env: { ...process.env, ...extraEnv }, stdio: ['ignore', 'pipe', 'pipe'], maxBuffer: 64 << 20 });
+  } catch (error) {
+    throw new Error(`${command} ${args.join(' ')} failed:\n${error.stdout ?? ''}\n${error.stderr ?? ''}`);
+  }
+}
+
+before(() => {
+  scratch = mkdtempSync(join(tmpdir(), 'ricciquad-consumer-'));
+  const packed = JSON.parse(run('npm', ['pack', '--json', '--pack-destination', scratch], ROOT));
+  tarball = { ...packed[0], path: join(scratch, packed[0].filename) };
+  const project = join(scratch, 'app');
+  mkdirSync(project);
+  writeFileSync(
+    join(project, 'package.json'),
+    JSON.stringify({ name: 'consumer', private: true, type: 'module', dependencies: { ricciquad: `file:${tarball.path}` }, devDependencies: DEV_DEPENDENCIES }, null, 2),
+  );
+  run('npm', ['install', '--no-audit', '--no-fund', '--loglevel=error'], project);
+  copyFileSync(MESH.path, join(project, MESH.file));
+  scratch = project;
+});
+
+after(() => {
+  if (scratch && !process.env.KEEP_SCRATCH) rmSync(dirname(scratch), { recursive: true, force: true });
+});
+
+test('the tarball holds only runtime files', () => {
+  const files = tarball.files.map((f) => f.path).sort();
+  console.log(`tarball ${tarball.filename}: ${tarball.size} bytes packed, ${tarball.unpackedSize} unpacked`);
+  for (const f of tarball.files) console.log(`  ${String(f.size).padStart(9)}  ${f.path}`);
+  const wasm = join(scratch, 'node_modules', 'ricciquad', 'dist', 'ricciquad_bg.wasm');
+  const gzipped = run('bash', ['-c', 'gzip -9 -c "$0" | wc -c', wasm], scratch).trim();
+  console.log(`  ricciquad_bg.wasm gzipped: ${gzipped} bytes`);
+  for (const required of ['package.json', 'README.md', 'CHANGELOG.md', 'js/index.d.ts', 'js/node.js', 'js/browser.js', 'js/worker.js', 'dist/ricciquad.js', 'dist/ricciquad_bg.wasm']) {
+    assert.ok(files.includes(required), `${required} is in the tarball`);
+  }
+  const allowed = /^(package\.json|README\.md|CHANGELOG\.md|LICENSE[-\w.]*|js\/[\w-]+\.(js|d\.ts)|dist\/ricciquad(\.js|_bg\.wasm))$/;
+  assert.deepEqual(files.filter((f) => !allowed.test(f)), [], 'no dev files (sources, tests, scripts, www) in the tarball');
+});
+
+test('(a) Node ESM: the contract of the issue, all quads', () => {
+  // The issue's contract verbatim, with the mesh's name and format filled in.
+  const script = `
+import { readFileSync } from 'node:fs';
+import { init, remesh } from 'ricciquad';
+await init();                                   // no-op where nothing needs loading
+const result = remesh(readFileSync(${JSON.stringify(MESH.file)}), { format: ${JSON.stringify(MESH.format)}, faces: ${MESH.faces} });
+result.positions;                 // Float32Array or Float64Array, 3 per vertex
+result.quads;                     // Uint32Array, 4 per quad
+result.report.quad.non_quads;     // 0
+const obj = result.toOBJ();       // string
+const summary = {
+  positionsType: result.positions.constructor.name,
+  positionsLength: result.positions.length,
+  quadsType: result.quads.constructor.name,
+  quadsLength: result.quads.length,
+  maxIndex: result.quads.reduce((m, i) => Math.max(m, i), 0),
+  finite: result.positions.every(Number.isFinite),
+  report: { nonQuads: result.report.quad.non_quads, quads: result.report.quad.quads, vertices: result.report.quad.vertices, inputFaces: result.report.input.faces },
+  objType: typeof obj,
+  objVertices: obj.split('\\n').filter((l) => l.startsWith('v ')).length,
+  objQuads: obj.split('\\n').filter((l) => /^f( \\d+){4}$/.test(l)).length,
+  objFaces: obj.split('\\n').filter((l) => l.startsWith('f ')).length,
+};
+result.free();
+result.free(); // idempotent
+summary.afterFree = result.quads.length === summary.quadsLength;
+console.log(JSON.stringify(summary));
+`;
+  writeFileSync(join(scratch, 'contract.mjs'), script);
+  const summary = JSON.parse(run('node', ['contract.mjs'], scratch).trim().split('\n').pop());
+  assert.ok(['Float32Array', 'Float64Array'].includes(summary.positionsType), `positions is a float array, not ${summary.positionsType}`);
+  assert.equal(summary.quadsType, 'Uint32Array');
+  assert.equal(summary.positionsLength % 3, 0);
+  assert.equal(summary.quadsLength % 4, 0);
+  const vertices = summary.positionsLength / 3;
+  const quads = summary.quadsLength / 4;
+  assert.ok(quads > 0.5 * MESH.faces && quads < 2 * MESH.faces, `${quads} quads, near the ${MESH.faces} asked for`);
+  assert.ok(summary.maxIndex < vertices, 'every quad index names a vertex');
+  assert.ok(summary.finite, 'finite positions');
+  assert.equal(summary.report.nonQuads, 0, 'all quads');
+  assert.equal(summary.report.quads, quads, 'the report counts the returned quads');
+  assert.equal(summary.objType, 'string');
+  assert.equal(summary.objVertices, vertices, 'toOBJ writes every vertex');
+  assert.equal(summary.objFaces, quads, 'toOBJ writes every face');
+  assert.equal(summary.objQuads, quads, 'every OBJ face has 4 corners');
+  assert.ok(summary.afterFree, 'the JS arrays survive free()');
+});
+
+test('(a) Node: inputs, option errors and the worker helper', () => {
+  const script = `
+import { readFileSync } from 'node:fs';
+import { init, remesh, remeshInWorker, meshInfo, version } from 'ricciquad';
+await init();
+const out = {};
+out.version = version();
+// A tetrahedron as typed arrays, and as OFF text: the same mesh.
+const positions = new Float64Array([0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1]);
+const indices = new Uint32Array([0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3]);
+const off = 'OFF\\n4 4 0\\n0 0 0\\n1 0 0\\n0 1 0\\n0 0 1\\n3 0 2 1\\n3 0 1 3\\n3 0 3 2\\n3 1 2 3\\n';
+out.arrays = meshInfo({ positions, indices });
+out.text = meshInfo(off, { format: 'off' });
+out.bytes = meshInfo(new TextEncoder().encode(off).buffer);
+function failure(f) {
+  try { f(); return null; } catch (e) { return { name: e.name, code: e.code, option: e.option, message: e.message }; }
+}
+const file = readFileSync(${JSON.stringify(MESH.file)});
+out.unknown = failure(() => remesh(file, { facez: 10 }));
+out.wrongType = failure(() => remesh(file, { faces: '7000' }));
+out.range = failure(() => remesh(file, { featureAngle: 200 }));
+out.badIndex = failure(() => meshInfo({ positions, indices: new Uint32Array([0, 1, 9]) }));
+out.badInput = failure(() => remesh(42));
+out.parse = failure(() => meshInfo('this is not a mesh', { format: 'off' }));
+// The worker helper: aborted before it starts, then a full run whose progress is reported.
+const controller = new AbortController();
+controller.abort();
+out.aborted = await remeshInWorker(file, { format: ${JSON.stringify(MESH.format)} }, { signal: controller.signal }).then(() => null, (e) => e.name);
+const late = new AbortController();
+const pending = remeshInWorker(file, { format: ${JSON.stringify(MESH.format)}, faces: ${MESH.faces} }, { signal: late.signal, onProgress: () => late.abort() });
+out.abortedDuringRun = await pending.then(() => null, (e) => e.name);
+const events = [];
+const viaWorker = await remeshInWorker(file, { format: ${JSON.stringify(MESH.format)}, faces: ${MESH.faces} }, { onProgress: (e) => events.push(e) });
+const direct = remesh(file, { format: ${JSON.stringify(MESH.format)}, faces: ${MESH.faces} });
+out.worker = { quads: viaWorker.quads.length / 4, nonQuads: viaWorker.report.quad.non_quads, sameAsDirect: viaWorker.quads.length === direct.quads.length && viaWorker.positions.every((x, i) => x === direct.positions[i]), objFaces: viaWorker.toOBJ().split('\\n').filter((l) => l.startsWith('f ')).length };
+out.events = events;
+direct.free();
+{
+  using disposable = remesh(file, { format: ${JSON.stringify(MESH.format)}, faces: 500 });
+  out.disposableQuads = disposable.quads.length / 4;
+}
+console.log(JSON.stringify(out));
+`;
+  writeFileSync(join(scratch, 'details.mjs'), script);
+  // `using` is behind a flag in Node 20 and 22.
+  const out = JSON.parse(run('node', ['--harmony-explicit-resource-management', 'details.mjs'], scratch).trim().split('\n').pop());
+  const pkg = JSON.parse(readFileSync(join(ROOT, 'package.json'), 'utf8'));
+  assert.equal(out.version, pkg.version, 'the wasm version is the package version');
+  for (const info of [out.arrays, out.text, out.bytes]) {
+    assert.equal(info.vertices, 4);
+    assert.equal(info.faces, 4);
+    assert.equal(info.genus, 0);
+    assert.equal(info.boundary_loops, 0);
+  }
+  assert.equal(out.unknown?.code, 'invalid_option');
+  assert.equal(out.unknown.option, 'facez');
+  assert.match(out.unknown.message, /unknown option/);
+  assert.equal(out.wrongType?.name, 'TypeError');
+  assert.equal(out.wrongType.option, 'faces');
+  assert.equal(out.range?.name, 'RangeError');
+  assert.equal(out.range.option, 'featureAngle');
+  assert.equal(out.badIndex?.option, 'input.indices');
+  assert.equal(out.badInput?.name, 'TypeError');
+  assert.equal(out.parse?.code, 'parse_error', `an unreadable file is a parse_error, got ${JSON.stringify(out.parse)}`);
+  assert.equal(out.aborted, 'AbortError');
+  assert.equal(out.abortedDuringRun, 'AbortError');
+  assert.equal(out.worker.nonQuads, 0);
+  assert.ok(out.worker.sameAsDirect, 'the worker computes the same mesh as a direct call');
+  assert.equal(out.worker.objFaces, out.worker.quads);
+  assert.ok(out.events.length >= 6, `a progress event per stage, got ${out.events.length}`);
+  const fractions = out.events.map((e) => e.fraction);
+  assert.ok(fractions.every((f, i) => f >= 0 && f <= 1 && (i === 0 || f >= fractions[i - 1])), `fractions rise within [0, 1]: ${fractions}`);
+  assert.equal(fractions.at(-1), 1, 'the last event completes the run');
+  assert.ok(out.events.some((e) => e.stage === 'ricci' && typeof e.residual === 'number'), 'the ricci event carries its residual');
+  assert.ok(out.disposableQuads > 0);
+});
+
+test('(b) TypeScript: the declarations type-check a strict consumer', () => {
+  writeFileSync(
+    join(scratch, 'tsconfig.json'),
+    JSON.stringify({
+      compilerOptions: { strict: true, noEmit: true, target: 'ES2022', module: 'NodeNext', moduleResolution: 'NodeNext', lib: ['ES2022', 'DOM'], types: [], skipLibCheck: false, exactOptionalPropertyTypes: true, noUncheckedIndexedAccess: true },
+      files: ['consumer.ts'],
+    }),
+  );
+  writeFileSync(
+    join(scratch, 'consumer.ts'),
+    `import { init, remesh, remeshInWorker, meshInfo, version } from 'ricciquad';
+import type { RemeshOptions, RemeshResult, RemeshReport, ProgressEvent, MeshInfo, RicciquadError } from 'ricciquad';
+
+declare const bytes: Uint8Array;
+await init();
+const options: RemeshOptions = { format: 'off', faces: 7000, featureAngle: 35, repair: false, smallComponents: 'copy', validate: true };
+const result: RemeshResult = remesh(bytes, options, (event: ProgressEvent) => {
+  const fraction: number = event.fraction;
+  const residual: number | null = event.residual;
+  void fraction; void residual;
+});
+const positions: Float64Array = result.positions;
+const quads: Uint32Array = result.quads;
+const nonQuads: number = result.report.quad.non_quads;
+const report: RemeshReport = result.report;
+const hausdorff: number = report.quad.hausdorff.relative;
+const residuals: number[] = report.ricci.residuals;
+const skipped: 'drop' | 'copy' | undefined = report.skipped_components[0]?.action;
+const obj: string = result.toOBJ();
+result.free();
+{
+  using disposable = remesh({ positions: new Float32Array(9), indices: new Uint32Array([0, 1, 2]) });
+  void disposable.quadCount;
+}
+const info: MeshInfo = meshInfo('OFF', { featureAngle: 30 });
+const v: string = version();
+const controller = new AbortController();
+const later: Promise<RemeshResult> = remeshInWorker(bytes, { faces: 100 }, { signal: controller.signal, onProgress: (e) => void e.stage });
+later.catch((error: RicciquadError) => error.code);
+
+// Each of these must be a type error; an unused @ts-expect-error fails the check.
+// @ts-expect-error unknown option
+remesh(bytes, { facez: 10 });
+// @ts-expect-error wrong type
+remesh(bytes, { faces: '7000' });
+// @ts-expect-error unknown format
+remesh(bytes, { format: 'fbx' });
+// @ts-expect-error meshInfo takes the input options only
+meshInfo(bytes, { faces: 10 });
+// @ts-expect-error the report is read-only
+result.report = report;
+// @ts-expect-error not an input
+remesh(42);
+
+void [positions, quads, nonQuads, hausdorff, residuals, skipped, obj, info, v];
+`,
+  );
+  run(join(scratch, 'node_modules', '.bin', 'tsc'), ['--noEmit', '-p', 'tsconfig.json'], scratch);
+});
+
+test('(c) browser: an esbuild bundle remeshes in headless Chromium', async () => {
+  assert.ok(existsSync(CHROMIUM), `Chromium at ${CHROMIUM} (Debian package chromium, or set CHROMIUM)`);
+  const web = join(scratch, 'web');
+  mkdirSync(web);
+  copyFileSync(join(scratch, MESH.file), join(web, MESH.file));
+  writeFileSync(
+    join(web, 'index.html'),
+    '<!doctype html><meta charset="utf-8"><title>ricciquad consumer</title><script type="module" src="./out/page.js"></script>\n',
+  );
+  writeFileSync(
+    join(scratch, 'page.js'),
+    `import { init, remesh, remeshInWorker } from 'ricciquad';
+// esbuild copies the module into out/ and gives its URL (--loader:.wasm=file).
+import wasmUrl from 'ricciquad/ricciquad_bg.wasm';
+
+const MESH = ${JSON.stringify({ file: MESH.file, format: MESH.format, faces: MESH.faces })};
+async function main() {
+  const text = await (await fetch(MESH.file)).text();
+  await init(wasmUrl);
+  const result = remesh(text, { format: MESH.format, faces: MESH.faces });
+  const direct = { vertices: result.positions.length / 3, quads: result.quads.length / 4, nonQuads: result.report.quad.non_quads, maxIndex: result.quads.reduce((m, i) => Math.max(m, i), 0), objFaces: result.toOBJ().split('\\n').filter((l) => l.startsWith('f ')).length, positionsType: result.positions.constructor.name };
+  result.free();
+  const events = [];
+  // The worker script is out/worker.js, next to this bundle (the second entry point).
+  const viaWorker = await remeshInWorker(text, { format: MESH.format, faces: MESH.faces }, { onProgress: (e) => events.push(e.fraction) });
+  const worker = { quads: viaWorker.quads.length / 4, nonQuads: viaWorker.report.quad.non_quads, events };
+  const controller = new AbortController();
+  const aborted = await remeshInWorker(text, { format: MESH.format }, { signal: controller.signal, onProgress: () => controller.abort() }).then(() => 'resolved', (e) => e.name);
+  return { direct, worker, aborted };
+}
+main().then((value) => { window.__outcome = { value }; }, (error) => { window.__outcome = { error: String(error?.stack ?? error), code: error?.code }; });
+`,
+  );
+  run(
+    join(scratch, 'node_modules', '.bin', 'esbuild'),
+    ['page.js', 'worker=ricciquad/worker', '--bundle', '--format=esm', '--outdir=web/out', '--loader:.wasm=file', '--log-level=warning'],
+    scratch,
+  );
+  const { server, url } = await serve(web);
+  const browser = await chromium.launch({
+    executablePath: CHROMIUM,
+    args: ['--no-sandbox', '--enable-unsafe-swiftshader', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run'],
+  });
+  try {
+    const page = await browser.newPage();
+    const problems = [];
+    page.on('pageerror', (e) => problems.push(`pageerror: ${e.message}`));
+    page.on('console', (m) => m.type() === 'error' && problems.push(`console: ${m.text()}`));
+    await page.goto(url);
+    await page.waitForFunction(() => window.__outcome !== undefined, null, { timeout: 300_000 });
+    const outcome = await page.evaluate(() => window.__outcome);
+    assert.equal(outcome.error, undefined, `the page failed: ${outcome.error} (${problems.join('; ')})`);
+    const { direct, worker, aborted } = outcome.value;
+    assert.equal(direct.nonQuads, 0, 'all quads in the page');
+    assert.ok(direct.quads > 0.5 * MESH.faces && direct.quads < 2 * MESH.faces, `${direct.quads} quads`);
+    assert.ok(direct.maxIndex < direct.vertices);
+    assert.equal(direct.objFaces, direct.quads);
+    assert.equal(worker.quads, direct.quads, 'the worker computes the same mesh');
+    assert.equal(worker.nonQuads, 0);
+    assert.equal(worker.events.at(-1), 1, 'progress reaches 1');
+    assert.equal(aborted, 'AbortError');
+    assert.deepEqual(problems, []);
+  } finally {
+    await browser.close();
+    server.close();
+  }
+});
+
+/** A static server of `dir` on 127.0.0.1 with the wasm MIME type. */
+function serve(dir) {
+  const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.off': 'text/plain', '.obj': 'text/plain' };
+  const server = createServer((request, response) => {
+    const path = join(dir, decodeURIComponent(new URL(request.url, 'http://x').pathname).replace(/^\/+/, '') || 'index.html');
+    if (!path.startsWith(dir) || !existsSync(path)) {
+      response.writeHead(404).end();
+      return;
+    }
+    response.writeHead(200, { 'content-type': types[extname(path)] ?? 'application/octet-stream' }).end(readFileSync(path));
+  });
+  return new Promise((resolve) => server.listen(0, '127.0.0.1', () => resolve({ server, url: `http://127.0.0.1:${server.address().port}/index.html` })));
+}
