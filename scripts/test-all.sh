@@ -6,6 +6,8 @@
 #   2. wasm-bindgen-test in Node       tests/wasm_api.rs
 #   3. wasm-bindgen-test in Chromium   the same binary, headless (chromedriver)
 #   4. Playwright end to end           tests/e2e/ against the built page
+#   5. npm package consumer tests      tests/npm/: npm pack, install the tarball
+#                                      in a scratch project, Node + tsc + esbuild/Chromium
 set -uo pipefail
 cd "$(dirname "$0")/.."
 . scripts/lib.sh
@@ -47,15 +49,20 @@ wasm_in_chromium() {
 e2e() {
   bash scripts/build-wasm.sh && node --test tests/e2e/
 }
+npm_package() {
+  # Reuses the wasm that step 4 built (build-package.sh builds it if missing).
+  RICCIQUAD_REUSE_WASM=1 node --test tests/npm/
+}
 
-step "1/4 Rust (native): cargo test" cargo test
-step "2/4 wasm in Node: wasm-bindgen-test" wasm_in_node
-step "3/4 wasm in headless Chromium: wasm-bindgen-test" wasm_in_chromium
-step "4/4 browser end to end: Playwright (node --test)" e2e
+step "1/5 Rust (native): cargo test" cargo test
+step "2/5 wasm in Node: wasm-bindgen-test" wasm_in_node
+step "3/5 wasm in headless Chromium: wasm-bindgen-test" wasm_in_chromium
+step "4/5 browser end to end: Playwright (node --test)" e2e
+step "5/5 npm package: consumer tests (node --test)" npm_package
 
 header "summary"
 if [ ${#failed[@]} -gt 0 ]; then
   printf 'failed: %s\n' "${failed[@]}"
   exit 1
 fi
-echo "all 4 test parts passed"
+echo "all 5 test parts passed"

@@ -45,7 +45,9 @@ function run(command, args, cwd, extraEnv = {}) {
 
 before(() => {
   scratch = mkdtempSync(join(tmpdir(), 'ricciquad-consumer-'));
-  const packed = JSON.parse(run('npm', ['pack', '--json', '--pack-destination', scratch], ROOT));
+  // The build runs here rather than as npm's prepack, whose output would mix with --json.
+  run('bash', ['scripts/build-package.sh'], ROOT);
+  const packed = JSON.parse(run('npm', ['pack', '--json', '--ignore-scripts', '--pack-destination', scratch], ROOT));
   tarball = { ...packed[0], path: join(scratch, packed[0].filename) };
   const project = join(scratch, 'app');
   mkdirSync(project);
