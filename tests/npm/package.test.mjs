@@ -271,18 +271,19 @@ test('(c) browser: an esbuild bundle remeshes in headless Chromium', async () =>
   copyFileSync(join(scratch, MESH.file), join(web, MESH.file));
   writeFileSync(
     join(web, 'index.html'),
-    '<!doctype html><meta charset="utf-8"><title>ricciquad consumer</title><script type="module" src="./out/page.js"></script>\n',
+    '<!doctype html><meta charset="utf-8"><link rel="icon" href="data:,"><title>ricciquad consumer</title><script type="module" src="./out/page.js"></script>\n',
   );
   writeFileSync(
     join(scratch, 'page.js'),
     `import { init, remesh, remeshInWorker } from 'ricciquad';
-// esbuild copies the module into out/ and gives its URL (--loader:.wasm=file).
+// esbuild copies the module into out/ and gives its path relative to the
+// bundle (--loader:.wasm=file), hence the URL against import.meta.url.
 import wasmUrl from 'ricciquad/ricciquad_bg.wasm';
 
 const MESH = ${JSON.stringify({ file: MESH.file, format: MESH.format, faces: MESH.faces })};
 async function main() {
   const text = await (await fetch(MESH.file)).text();
-  await init(wasmUrl);
+  await init(new URL(wasmUrl, import.meta.url));
   const result = remesh(text, { format: MESH.format, faces: MESH.faces });
   const direct = { vertices: result.positions.length / 3, quads: result.quads.length / 4, nonQuads: result.report.quad.non_quads, maxIndex: result.quads.reduce((m, i) => Math.max(m, i), 0), objFaces: result.toOBJ().split('\\n').filter((l) => l.startsWith('f ')).length, positionsType: result.positions.constructor.name };
   result.free();
