@@ -489,7 +489,11 @@ export declare class RemeshResult implements Disposable {
   readonly vertexCount: number;
   /** `quads.length / 4`. */
   readonly quadCount: number;
-  /** The quad mesh as Wavefront OBJ text (`v` and 1-based `f` lines). */
+  /**
+   * The quad mesh as Wavefront OBJ text (`v` lines, then 1-based `f` lines),
+   * as `ricciquad remesh -o` writes it. After `free()` (and for a worker
+   * result) the same lines are written from the arrays.
+   */
   toOBJ(): string;
   /** Releases the wasm memory; the arrays and report stay usable. Safe to call twice. */
   free(): void;

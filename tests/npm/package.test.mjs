@@ -164,15 +164,16 @@ const direct = remesh(file, { format: ${JSON.stringify(MESH.format)}, faces: ${M
 out.worker = { quads: viaWorker.quads.length / 4, nonQuads: viaWorker.report.quad.non_quads, sameAsDirect: viaWorker.quads.length === direct.quads.length && viaWorker.positions.every((x, i) => x === direct.positions[i]), objFaces: viaWorker.toOBJ().split('\\n').filter((l) => l.startsWith('f ')).length };
 out.events = events;
 direct.free();
-{
-  using disposable = remesh(file, { format: ${JSON.stringify(MESH.format)}, faces: 500 });
-  out.disposableQuads = disposable.quads.length / 4;
-}
+// Node 20 has Symbol.dispose but not the \`using\` syntax: call it directly.
+const disposable = remesh(file, { format: ${JSON.stringify(MESH.format)}, faces: 500 });
+disposable[Symbol.dispose]();
+disposable.free();
+out.disposableQuads = disposable.quads.length / 4;
+out.disposedOBJFaces = disposable.toOBJ().split('\\n').filter((l) => l.startsWith('f ')).length;
 console.log(JSON.stringify(out));
 `;
   writeFileSync(join(scratch, 'details.mjs'), script);
-  // `using` is behind a flag in Node 20 and 22.
-  const out = JSON.parse(run('node', ['--harmony-explicit-resource-management', 'details.mjs'], scratch).trim().split('\n').pop());
+  const out = JSON.parse(run('node', ['details.mjs'], scratch).trim().split('\n').pop());
   const pkg = JSON.parse(readFileSync(join(ROOT, 'package.json'), 'utf8'));
   assert.equal(out.version, pkg.version, 'the wasm version is the package version');
   for (const info of [out.arrays, out.text, out.bytes]) {
@@ -202,6 +203,7 @@ console.log(JSON.stringify(out));
   assert.equal(fractions.at(-1), 1, 'the last event completes the run');
   assert.ok(out.events.some((e) => e.stage === 'ricci' && typeof e.residual === 'number'), 'the ricci event carries its residual');
   assert.ok(out.disposableQuads > 0);
+  assert.equal(out.disposedOBJFaces, out.disposableQuads, 'toOBJ still works from the arrays after dispose');
 });
 
 test('(b) TypeScript: the declarations type-check a strict consumer', () => {
