@@ -111,6 +111,12 @@ export interface RemeshOptions extends InputOptions {
    * `--no-validate` is `validate: false`). Default true.
    */
   validate?: boolean;
+  /**
+   * Also run the conjugate-gradient comparison of paper Fig. 9 (CG on the
+   * parameterization system started from the Ricci-flow layout vs from
+   * zero); fills `report.param.cg`. Costs two extra solves. Default false.
+   */
+  compareCg?: boolean;
 }
 
 /** One progress event: a stage of one component has just finished. */
@@ -299,7 +305,7 @@ export interface ParamDiagnostics {
   cut_length: number;
   /** Per sub-step times. */
   timings: ParamTimings;
-  /** The CG comparison (Ricci start vs zero start); null unless asked for (not exposed to JS yet). */
+  /** The CG comparison (Ricci start vs zero start); null unless `compareCg: true`. */
   cg: { ricci_start: CgTrace; zero_start: CgTrace } | null;
   /** Interior cones found by the parameterization but not among the field's singularities, or vice versa (0 when they agree). */
   field_cone_mismatch: number;
@@ -385,7 +391,7 @@ export interface QualityReport {
   faces: number;
   /** Quadrilaterals. */
   quads: number;
-  /** Faces that are not quadrilaterals: 0 unless `smallComponents: "copy"` kept triangles. */
+  /** Faces that are not quadrilaterals: 0 unless `smallComponents: "copy"` kept triangles (or `validate: false`); they are in `RemeshResult.polygons`. */
   non_quads: number;
   /** Manifoldness, orientation, boundary loops, genus. */
   topology: PolyTopology;
@@ -483,6 +489,13 @@ export declare class RemeshResult implements Disposable {
   readonly positions: Float64Array;
   /** Quad corners, 4 vertex indices per quad (0-based), counter-clockwise seen from outside. */
   readonly quads: Uint32Array;
+  /**
+   * Faces that are not quads, flattened (empty unless `smallComponents:
+   * "copy"` kept triangles or `validate: false` let a bad face through).
+   */
+  readonly polygons: Uint32Array;
+  /** Polygon k is `polygons.subarray(polygonOffsets[k], polygonOffsets[k + 1])`; length: polygons + 1 (or 0). */
+  readonly polygonOffsets: Uint32Array;
   /** What every stage did and the output's quality. */
   readonly report: RemeshReport;
   /** `positions.length / 3`. */

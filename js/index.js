@@ -27,6 +27,7 @@ const OPTION_CHECKS = {
   minComponentFaces: integer({ min: 0 }),
   smallComponents: oneOf(['drop', 'copy']),
   validate: boolean(),
+  compareCg: boolean(),
 };
 
 /** The keys of `meshInfo` options (a subset of the remesh ones). */
@@ -189,14 +190,32 @@ export function arraysToOFF({ positions, indices }) {
 
 /**
  * Wavefront OBJ text of a quad mesh: one `v` line per vertex, one 1-based
- * `f` line per quad. Used where only the arrays exist (a result that came
- * back from a worker).
+ * `f` line per quad, then one per other polygon (`polygons` split by
+ * `polygonOffsets`), as the wasm's `toOBJ` orders them. Used where only the
+ * arrays exist (a result that came back from a worker, or after `free()`).
  */
-export function quadsToOBJ(positions, quads) {
+export function quadsToOBJ(positions, quads, polygons = EMPTY, polygonOffsets = EMPTY) {
   const lines = [];
   for (let v = 0; v < positions.length; v += 3) lines.push(`v ${positions[v]} ${positions[v + 1]} ${positions[v + 2]}`);
   for (let q = 0; q < quads.length; q += 4) lines.push(`f ${quads[q] + 1} ${quads[q + 1] + 1} ${quads[q + 2] + 1} ${quads[q + 3] + 1}`);
+  for (let k = 0; k + 1 < polygonOffsets.length; k++) {
+    const corners = Array.from(polygons.subarray(polygonOffsets[k], polygonOffsets[k + 1]), (i) => i + 1);
+    lines.push(`f ${corners.join(' ')}`);
+  }
   return lines.join('\n') + '\n';
+}
+
+const EMPTY = new Uint32Array(0);
+
+/** The arrays and report of a wasm `RemeshOutput`, copied out of wasm memory once. */
+export function readOutput(raw) {
+  return {
+    positions: raw.positions,
+    quads: raw.quads,
+    polygons: raw.polygons ?? EMPTY,
+    polygonOffsets: raw.polygonOffsets ?? EMPTY,
+    report: raw.report,
+  };
 }
 
 /** `Symbol.dispose` where the runtime has it (Node ≥ 20, recent browsers). */
@@ -210,12 +229,16 @@ const DISPOSE = typeof Symbol.dispose === 'symbol' ? Symbol.dispose : Symbol.for
  */
 export class RemeshResult {
   #raw;
-  constructor(raw, { positions, quads, report }) {
+  constructor(raw, { positions, quads, polygons = EMPTY, polygonOffsets = EMPTY, report }) {
     this.#raw = raw;
     /** @type {Float64Array} */
     this.positions = positions;
     /** @type {Uint32Array} */
     this.quads = quads;
+    /** @type {Uint32Array} faces that are not quads, flattened */
+    this.polygons = polygons;
+    /** @type {Uint32Array} polygon k is polygons[offsets[k] .. offsets[k + 1]] */
+    this.polygonOffsets = polygonOffsets;
     this.report = report;
   }
 
@@ -231,7 +254,7 @@ export class RemeshResult {
 
   toOBJ() {
     if (this.#raw && typeof this.#raw.toOBJ === 'function') return this.#raw.toOBJ();
-    return quadsToOBJ(this.positions, this.quads);
+    return quadsToOBJ(this.positions, this.quads, this.polygons, this.polygonOffsets);
   }
 
   /** Releases the wasm memory of the result; the JS arrays stay usable. Idempotent. */
@@ -281,7 +304,7 @@ export function bindApi(glue, ensure) {
     const callback = onProgress ? (event) => onProgress(progressEvent(event)) : undefined;
     const raw = glue.remesh(checked.data, checked.options, callback);
     try {
-      return new RemeshResult(raw, { positions: raw.positions, quads: raw.quads, report: raw.report });
+      return new RemeshResult(raw, readOutput(raw));
     } catch (error) {
       raw.free();
       throw error;

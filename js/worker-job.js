@@ -4,7 +4,7 @@
 // Protocol, one job per worker:
 //   main → worker  { type: 'run', input, options }
 //   worker → main  { type: 'progress', event }          after each stage of each component
-//                  { type: 'done', positions, quads, report }   arrays transferred
+//                  { type: 'done', positions, quads, polygons, polygonOffsets, report }   arrays transferred
 //                  { type: 'error', error: { name, message, code, option, panic } }
 
 import { bindApi } from './index.js';
@@ -17,9 +17,10 @@ export function runJob(glue, data, post) {
   try {
     const { remesh } = bindApi(glue, () => {});
     const result = remesh(data.input, data.options, (event) => post({ type: 'progress', event }));
-    const { positions, quads, report } = result;
+    const { positions, quads, polygons, polygonOffsets, report } = result;
     result.free();
-    post({ type: 'done', positions, quads, report }, [positions.buffer, quads.buffer]);
+    const transfer = [positions.buffer, quads.buffer, polygons.buffer, polygonOffsets.buffer].filter((b) => b.byteLength > 0);
+    post({ type: 'done', positions, quads, polygons, polygonOffsets, report }, transfer);
   } catch (error) {
     post({ type: 'error', error: describeError(error, glue) });
   }
