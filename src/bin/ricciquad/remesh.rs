@@ -3,6 +3,7 @@
 //! stage's artefacts. Prints the report as JSON.
 
 use crate::args::Args;
+use crate::field;
 use crate::input;
 use crate::stages::write_stages;
 use ricciquad::pipeline::{remesh, RemeshOptions, SmallComponents};
@@ -15,7 +16,6 @@ const REMESH_OPTIONS: &[&str] = &[
     "edge-length",
     "report",
     "stages",
-    "curvature-alignment",
     "min-component-faces",
     "small-components",
     "no-validate",
@@ -25,16 +25,14 @@ const REMESH_OPTIONS: &[&str] = &[
 pub fn run(raw: &[String]) -> Result<serde_json::Value, Error> {
     let switches: Vec<&str> = input::INPUT_SWITCHES.iter().copied().chain(["no-validate"]).collect();
     let args = Args::parse(raw, &switches)?;
-    let known: Vec<&str> = input::INPUT_OPTIONS.iter().chain(REMESH_OPTIONS).copied().collect();
+    let known: Vec<&str> = input::INPUT_OPTIONS.iter().chain(REMESH_OPTIONS).chain(field::FIELD_OPTIONS).copied().collect();
     args.reject_unknown(&known)?;
     let output = args.text("output").ok_or_else(|| Error::invalid_option("-o", "the output file is required"))?;
     let input = input::load(&args)?;
 
     let mut options = RemeshOptions::default();
     options.features = input.feature_options.clone();
-    if let Some(weight) = args.value::<f64>("curvature-alignment")? {
-        options.field = options.field.with_curvature_alignment(weight);
-    }
+    options.field = field::field_options(&args)?;
     // Default target: about as many quads as the input has vertices.
     let faces = args.value::<usize>("faces")?.unwrap_or(input.mesh.vertex_count());
     options.param = options.param.with_target_faces(faces);
