@@ -61,16 +61,7 @@ fn bad_inputs_exit_2_with_a_one_line_message() {
     assert_clean_failure(&["info", truncated.to_str().unwrap()]);
 
     let garbage = dir.join("noise.bin");
-    let mut state = 0x2545F4914F6CDD1Du64;
-    let bytes: Vec<u8> = (0..4096)
-        .map(|_| {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            state as u8
-        })
-        .collect();
-    std::fs::write(&garbage, bytes).unwrap();
+    std::fs::write(&garbage, common::XorShift(0x2545F4914F6CDD1D).bytes(4096)).unwrap();
     assert_clean_failure(&["info", garbage.to_str().unwrap()]);
 
     assert_clean_failure(&["info", dir.join("missing.obj").to_str().unwrap()]);

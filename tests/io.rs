@@ -2,25 +2,15 @@
 //! fixtures in tests/data, every format feature on hand-written files,
 //! round trips, error locations, and a no-panic mutation loop.
 
+mod common;
+
+use common::XorShift;
 use ricciquad::io::{read_mesh, sniff_format, write_obj, write_obj_with_header, Format, ParseError};
 use ricciquad::mesh::{IndexedMesh, MeshError, SurfaceMesh};
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-fn data(name: &str) -> Vec<u8> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(name);
-    std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-}
-
-fn shared_meshes() -> Option<PathBuf> {
-    let dir = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/meshes"));
-    if dir.join("SOURCES.md").is_file() {
-        Some(dir.to_path_buf())
-    } else {
-        eprintln!("note: ../shared/meshes is missing; skipping the shared-mesh tests");
-        None
-    }
-}
+use common::{shared_meshes, test_data as data};
 
 /// `(file, V, F)` rows of the summary table of SOURCES.md.
 fn sources_table(dir: &Path) -> Vec<(String, usize, usize)> {
@@ -457,19 +447,6 @@ fn huge_header_counts_fail_gracefully() {
     assert!(read_mesh(ply, None).is_err());
     let ply = b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1000000000000\nproperty list uint uint vertex_indices\nend_header\n0 0 0 1 0 0 0 1 0 4000000000 0 1 2\n";
     assert!(read_mesh(ply, None).is_err());
-}
-
-struct XorShift(u64);
-impl XorShift {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        self.0
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
 }
 
 #[test]

@@ -12,6 +12,8 @@
 
 mod common;
 
+use common::XorShift;
+
 use proptest::prelude::*;
 use ricciquad::mesh::{shapes, IndexedMesh, SurfaceMesh};
 use ricciquad::pipeline::{remesh, RemeshOptions, RemeshResult, SmallComponents};
@@ -256,22 +258,6 @@ fn small_options(target_faces: usize) -> RemeshOptions {
     options
 }
 
-/// A small xorshift generator: the mutations below are a function of the seed.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        self.0
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
-}
 
 /// One random case: a base shape and what is done to it.
 #[derive(Clone, Debug)]
@@ -296,7 +282,7 @@ fn base_shape(shape: u8, size: usize) -> IndexedMesh {
 
 fn build(case: &Case) -> IndexedMesh {
     let mut mesh = base_shape(case.shape, case.size);
-    let mut rng = Rng(case.seed | 1);
+    let mut rng = XorShift(case.seed | 1);
     let scale = {
         let lo = mesh.positions.iter().fold([f64::INFINITY; 3], |m, p| [m[0].min(p[0]), m[1].min(p[1]), m[2].min(p[2])]);
         let hi = mesh.positions.iter().fold([f64::NEG_INFINITY; 3], |m, p| [m[0].max(p[0]), m[1].max(p[1]), m[2].max(p[2])]);
