@@ -7,7 +7,7 @@
 #![cfg(target_arch = "wasm32")]
 
 use js_sys::{Array, Object, Reflect, Uint8Array};
-use ricciquad::wasm::{load_mesh_js, mesh_info_js};
+use ricciquad::wasm::{cross_field_js, load_mesh_js, mesh_info_js, remesh_js, ricci_flow_js};
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::wasm_bindgen_test;
 
@@ -236,4 +236,135 @@ fn repair_accepts_what_plain_loading_rejects() {
     // Without the option there is no report, as in the CLI.
     let plain = mesh_info_js(JsValue::from_str(CUBE_OBJ), JsValue::UNDEFINED).unwrap();
     assert!(get(&plain, "repair").is_undefined());
+}
+
+// ---- remesh, crossField, ricciFlow -------------------------------------------
+
+/// A small closed mesh the whole method handles: an icosphere (genus 0,
+/// no features), as OBJ text.
+fn sphere_obj() -> String {
+    let mesh = ricciquad::mesh::shapes::sphere(2);
+    ricciquad::io::write_obj(&mesh.positions, &mesh.triangles)
+}
+
+#[wasm_bindgen_test]
+fn remesh_gives_all_quads_and_artefacts_of_consistent_lengths() {
+    let obj = sphere_obj();
+    let out = remesh_js(JsValue::from_str(&obj), options(&[("faces", 200.0.into())]), JsValue::UNDEFINED).unwrap();
+    let positions = out.positions();
+    let quads = out.quads();
+    assert!(!quads.is_empty() && quads.len() % 4 == 0, "quads come in fours");
+    assert_eq!(positions.len() % 3, 0);
+    let vertices = positions.len() / 3;
+    assert!(quads.iter().all(|&i| (i as usize) < vertices), "quad indices are vertex indices");
+    assert!(out.polygons().is_empty(), "no face is anything but a quad");
+    let report = out.report().unwrap();
+    let quad = get(&report, "quad");
+    assert_eq!(number(&quad, "non_quads"), 0.0);
+    assert_eq!(number(&quad, "quads") as usize, quads.len() / 4);
+    for key in ["input", "features", "cross_field", "ricci", "param", "timings_ms"] {
+        assert!(get(&report, key).is_object(), "the report has {key}");
+    }
+    // The OBJ has exactly the arrays' vertices and 4-vertex faces.
+    let text = out.to_obj();
+    let faces: Vec<&str> = text.lines().filter(|l| l.starts_with("f ")).collect();
+    assert_eq!(faces.len(), quads.len() / 4);
+    assert!(faces.iter().all(|l| l.split_whitespace().count() == 5), "every face line has 4 indices");
+    assert_eq!(text.lines().filter(|l| l.starts_with("v ")).count(), vertices);
+
+    // Stage arrays, by their documented strides.
+    let input = ricciquad::mesh::shapes::sphere(2);
+    let (v, f) = (input.positions.len(), input.triangles.len());
+    assert_eq!(out.input_positions().len(), 3 * v);
+    assert_eq!(out.input_triangles().len(), 3 * f);
+    assert_eq!(out.cross_glyphs().len(), 12 * f);
+    assert_eq!(out.conformal_factor().len(), v);
+    assert_eq!(out.uv().len(), 6 * f);
+    assert_eq!(out.layout_triangles().len(), 3 * f);
+    let layout_vertices = out.layout_positions().len() / 2;
+    assert!(layout_vertices >= v, "the cut disk has at least the input's vertices");
+    assert!(out.layout_triangles().iter().all(|&i| (i as usize) < layout_vertices));
+    assert_eq!(out.singularities().len(), out.singularity_indices().len());
+    // Poincaré–Hopf on a sphere: the quarter indices sum to 4χ = 8.
+    assert_eq!(out.singularity_indices().iter().sum::<i32>(), 8);
+    assert_eq!(out.cut_edges().len() % 2, 0);
+    assert!(!out.cut_edges().is_empty(), "cones need a cut");
+    assert!(!out.ricci_residuals().is_empty());
+    assert_eq!(out.ricci_residuals().len(), out.ricci_times_ms().len());
+    assert!(out.cg_ricci_start().is_empty(), "no CG comparison unless asked");
+    let offsets = out.motorcycle_offsets();
+    assert_eq!(offsets[0], 0);
+    assert_eq!(*offsets.last().unwrap() as usize, out.motorcycle_points().len() / 3);
+    assert!(offsets.windows(2).all(|w| w[0] <= w[1]));
+    assert_eq!(out.quad_patch().len(), quads.len() / 4);
+    assert!(out.quad_patch().iter().all(|&p| p < out.patch_count()));
+    assert_eq!(out.quad_scaled_jacobian().len(), quads.len() / 4);
+    assert!(out.quad_scaled_jacobian().iter().all(|j| (-1.0..=1.0001).contains(j)));
+    assert_eq!(out.quad_irregular().len(), out.quad_irregular_valence().len());
+    assert!(out.quad_irregular_valence().iter().all(|&k| k != 4));
+}
+
+#[wasm_bindgen_test]
+fn remesh_reports_progress_per_stage_in_order() {
+    let events = Array::new();
+    let sink = events.clone();
+    let callback = wasm_bindgen::closure::Closure::<dyn FnMut(JsValue)>::new(move |p: JsValue| {
+        sink.push(&p);
+    });
+    let obj = sphere_obj();
+    let opts = options(&[("compareCg", true.into())]);
+    let out = remesh_js(JsValue::from_str(&obj), opts, callback.as_ref().clone()).unwrap();
+    let stages: Vec<String> = events.iter().map(|p| get(&p, "stage").as_string().unwrap()).collect();
+    assert_eq!(stages, ["features", "cross_field", "ricci", "param", "extraction", "report"]);
+    let fractions: Vec<f64> = events.iter().map(|p| number(&p, "fraction")).collect();
+    assert!(fractions.windows(2).all(|w| w[0] < w[1]), "fractions grow: {fractions:?}");
+    assert_eq!(*fractions.last().unwrap(), 1.0);
+    let ricci = events.get(2);
+    assert!(number(&ricci, "residual") < 1e-6, "the Ricci event carries its residual");
+    assert!(get(&events.get(0), "residual").is_undefined());
+    // compareCg fills both traces of paper Fig. 9.
+    assert!(!out.cg_ricci_start().is_empty() && !out.cg_zero_start().is_empty());
+    assert_eq!(out.cg_zero_start().len(), out.cg_zero_start_times_ms().len());
+}
+
+#[wasm_bindgen_test]
+fn remesh_rejects_bad_options_and_bad_callbacks() {
+    let obj = sphere_obj();
+    let cases = [
+        options(&[("face", 100.0.into())]),
+        options(&[("faces", 0.0.into())]),
+        options(&[("faces", "100".into())]),
+        options(&[("edgeLength", (-1.0).into())]),
+        options(&[("smallComponents", "keep".into())]),
+        options(&[("validate", 1.0.into())]),
+    ];
+    for case in cases {
+        let thrown = remesh_js(JsValue::from_str(&obj), case.clone(), JsValue::UNDEFINED).err().expect("an error");
+        assert_eq!(error_code(thrown), "invalid_option", "options {case:?}");
+    }
+    let thrown = remesh_js(JsValue::from_str(&obj), JsValue::UNDEFINED, JsValue::from_f64(1.0)).err().expect("an error");
+    assert_eq!(error_code(thrown), "invalid_option", "onProgress must be a function");
+    let thrown = remesh_js(JsValue::from_str(FIN_OBJ), JsValue::UNDEFINED, JsValue::UNDEFINED).err().expect("an error");
+    assert_eq!(error_code(thrown), "non_manifold_edge");
+    // remesh's own keys are not field options.
+    let thrown = cross_field_js(JsValue::from_str(&obj), options(&[("faces", 10.0.into())])).err().expect("an error");
+    assert_eq!(error_code(thrown), "invalid_option");
+}
+
+#[wasm_bindgen_test]
+fn cross_field_and_ricci_flow_give_their_stage_arrays() {
+    let obj = sphere_obj();
+    let f = ricciquad::mesh::shapes::sphere(2).triangles.len();
+    let field = cross_field_js(JsValue::from_str(&obj), JsValue::UNDEFINED).unwrap();
+    assert_eq!(field.cross_glyphs().len(), 12 * f);
+    let summary = field.summary().unwrap();
+    assert_eq!(number(&summary, "index_sum"), 2.0, "Poincaré–Hopf: the indices sum to χ");
+    assert!(field.conformal_factor().is_empty(), "no Ricci flow in crossField");
+
+    let ricci = ricci_flow_js(JsValue::from_str(&obj), JsValue::UNDEFINED).unwrap();
+    let v = ricci.input_positions().len() / 3;
+    assert_eq!(ricci.conformal_factor().len(), v);
+    let residuals = ricci.ricci_residuals();
+    assert!(residuals.len() >= 2 && residuals.last().unwrap() < &residuals[0], "Newton reduces the residual");
+    assert_eq!(number(&ricci.summary().unwrap(), "iterations") as usize + 1, residuals.len().max(1));
 }

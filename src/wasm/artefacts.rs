@@ -25,6 +25,7 @@
 //! | `cgRicciStart`, `cgZeroStart` (+ `TimesMs`) | f64 | 1 per CG iteration (Fig. 9) | 5 |
 //! | `motorcyclePoints` | f32 | 3 per point | 6 motorcycle graph (§3.5, Fig. 5) |
 //! | `motorcycleOffsets` | u32 | polylines + 1: line k is points `offsets[k]..offsets[k+1]` | 6 |
+//! | `motorcycleEdges` | u32 | 2 per quad edge on a separatrix (output vertex ids) | 6 |
 //! | `quadPatch` | u32 | 1 per quad of the output | 6 |
 //! | `quadIrregular`, `quadIrregularValence` | u32 | 1 per irregular output vertex | 6 |
 //! | `quadScaledJacobian` | f32 | 1 per quad of the output | 6 |
@@ -66,6 +67,7 @@ pub(super) struct Artefacts {
     pub cg_zero_start_times_ms: Vec<f64>,
     pub motorcycle_points: Vec<f32>,
     pub motorcycle_offsets: Vec<u32>,
+    pub motorcycle_edges: Vec<u32>,
     pub patch_count: u32,
     pub quad_patch: Vec<u32>,
     pub quad_irregular: Vec<u32>,
@@ -211,6 +213,12 @@ impl Artefacts {
                 self.motorcycle_points.extend(q.map(|x| x as f32));
             }
             self.motorcycle_offsets.push((self.motorcycle_points.len() / 3) as u32);
+        }
+        let offset = c.quad_vertex_offset as u32;
+        for s in &c.motorcycle.separatrices {
+            for pair in s.vertices.windows(2) {
+                self.motorcycle_edges.extend([pair[0] + offset, pair[1] + offset]);
+            }
         }
         let shift = self.patch_count;
         self.quad_patch.extend(c.motorcycle.patch_of_quad.iter().map(|&k| k + shift));

@@ -332,6 +332,9 @@ macro_rules! artefact_getters {
             /// Polyline k is points `motorcycleOffsets[k]..motorcycleOffsets[k+1]`.
             #[wasm_bindgen(getter, js_name = motorcycleOffsets)]
             pub fn motorcycle_offsets(&self) -> Box<[u32]> { self.artefacts.motorcycle_offsets.clone().into() }
+            /// Separatrices as output quad edges: 2 vertex ids per edge.
+            #[wasm_bindgen(getter, js_name = motorcycleEdges)]
+            pub fn motorcycle_edges(&self) -> Box<[u32]> { self.artefacts.motorcycle_edges.clone().into() }
             /// Number of quad patches of the motorcycle graph.
             #[wasm_bindgen(getter, js_name = patchCount)]
             pub fn patch_count(&self) -> u32 { self.artefacts.patch_count }
