@@ -1,44 +1,106 @@
-// The page: wires the controls to the pipeline worker and the viewer.
+// The page: wires the controls to the pipeline worker and draws every stage.
 //
-// The main thread only moves bytes and typed arrays around; every mesh
-// computation happens in worker.js. A run is one job with an id; messages
-// of a job that is no longer current are dropped, so a quick second file
-// wins over a slow first one.
+// The main thread only moves typed arrays around and builds GPU buffers;
+// every mesh computation happens in worker.js. A run is one job with an id;
+// messages of a job that is no longer current are dropped, so a quick second
+// file wins over a slow first one, and Cancel simply replaces the worker.
+//
+// Stage scenes are built lazily, the first time their tab is shown, and kept
+// until the next result, so switching tabs costs one redraw. The 3D views
+// share one canvas and camera; the 2D views (flat disk, uv domain) have
+// their own canvas that pans and zooms.
 
-import { Viewer } from './viewer.js';
+import { Viewer, COLOR, edgeFlags, triangulateQuads } from './viewer.js';
+import { drawPlots } from './plot.js';
 
-const DEFAULT_MODEL = { name: 'spot.obj', url: 'models/spot.obj' };
+const MODELS = {
+  'spot.obj': 'models/spot.obj',
+  'block.obj': 'models/block.obj',
+  'torus.obj': 'models/torus.obj',
+};
+const DEFAULT_MODEL = 'spot.obj';
+const STAGES = ['input', 'field', 'ricci', 'cut', 'param', 'motorcycle', 'quad'];
+/** At most this many cross glyphs are drawn (every k-th face beyond). */
+const MAX_GLYPHS = 6000;
+
+const CAPTIONS = {
+  input:
+    'Input (§3.1, step 0). The triangle mesh as read, with the feature curves detected from the dihedral angle (orange) and the corners where curves meet (yellow). Features become hard constraints of every later stage.',
+  field:
+    'Cross field (§2.3). A smooth 4-RoSy field aligned to the features: two short axes per face. Its singularities are where the quad mesh will have irregular vertices — blue: index +¼ (valence 3), red: −¼ (valence 5), purple: other.',
+  ricci:
+    'Dynamic Ricci flow (§2.1, §3.2). The conformal factor u that makes the metric flat everywhere except at the cones, whose target curvature is set from the field index. Right: Newton residual against iteration and against time (paper Fig. 9).',
+  cut:
+    'Cut graph and isometric immersion (§3.3, Fig. 4). Shortest paths join the cones and boundaries (red) and cut the surface into a disk, which the flat metric lays out in the plane without distortion (right).',
+  param:
+    'Seamless parameterization (§2.2, §3.4). A global uv map whose transitions across the cut are rotations by kπ/2 and integer shifts, with features on integer iso-lines: the checkerboard is the future quad grid. Right: the uv domain and the CG residuals from the Ricci-flow start and from zero.',
+  motorcycle:
+    'Motorcycle graph (§3.5, Fig. 5). Separatrices traced from every cone along the parameter axes until they meet another trajectory, a feature or the boundary; they split the surface into quad patches (colours).',
+  quad:
+    'Quad mesh (§3.5). Integer grid points of the parameterization pulled back to the surface, joined along integer iso-lines. Irregular vertices — blue: valence 3, red: 5, purple: other. Tick “Scaled Jacobian” to colour quads by quality (red = poor, green = square).',
+};
+
+/** What runs after each reported stage, for the progress text. */
+const NEXT_STEP = {
+  wasm: 'Reading the mesh…',
+  input: 'Detecting features (§3.1)…',
+  features: 'Cross field (§2.3)…',
+  cross_field: 'Dynamic Ricci flow (§3.2)…',
+  ricci: 'Cut graph, immersion, parameterization (§3.3–3.4)…',
+  param: 'Extracting quads (§3.5)…',
+  extraction: 'Quality report…',
+  report: 'Finishing…',
+};
 
 const $ = (id) => document.getElementById(id);
 const ui = {
+  model: $('model'),
   fileInput: $('file-input'),
   defaultModel: $('default-model'),
+  faces: $('faces'),
+  facesRange: $('faces-range'),
   featureAngle: $('feature-angle'),
   repair: $('repair'),
+  validate: $('validate'),
+  remesh: $('remesh'),
+  cancel: $('cancel'),
   modelName: $('model-name'),
   progress: $('progress'),
+  progressFill: document.querySelector('.progress-fill'),
+  progressTrack: document.querySelector('.progress-track'),
   progressText: $('progress-text'),
   error: $('error'),
   info: $('info'),
   canvas: $('view'),
+  canvas2d: $('view2d'),
+  plot: $('plot'),
+  views: $('views'),
+  side: $('side'),
+  side2d: $('side-2d'),
+  side2dCaption: $('side-2d-caption'),
+  sidePlot: $('side-plot'),
+  sidePlotCaption: $('side-plot-caption'),
+  colorbar: $('colorbar'),
+  colorbarMin: $('colorbar-min'),
+  colorbarMax: $('colorbar-max'),
+  report: $('report'),
+  reportBody: document.querySelector('#report-table tbody'),
+  legend: $('legend'),
+  pending: $('stage-pending'),
+  caption: $('caption'),
+  tabs: [...document.querySelectorAll('[role="tab"]')],
   dropOverlay: $('drop-overlay'),
   noWebgl: $('no-webgl'),
   version: $('version'),
-  toggles: {
-    wireframe: $('show-wireframe'),
-    features: $('show-features'),
-    corners: $('show-corners'),
-    smooth: $('smooth-shading'),
-  },
+  downloadObj: $('download-obj'),
+  downloadReport: $('download-report'),
+  downloadPng: $('download-png'),
+  toggles: { wireframe: $('show-wireframe'), highlight: $('show-highlight'), points: $('show-points') },
+  jacobian: $('show-jacobian'),
   resetView: $('reset-view'),
 };
 
-const STAGE_LABELS = {
-  wasm: 'Loading the WebAssembly module…',
-  input: 'Reading the mesh and detecting features…',
-};
-
-/** Runs jobs on a pipeline worker, replacing the worker after a crash. */
+/** Runs jobs on a pipeline worker, replacing the worker after a crash or a cancel. */
 class Pipeline {
   constructor(handlers) {
     this.handlers = handlers;
@@ -55,7 +117,7 @@ class Pipeline {
     return id;
   }
 
-  /** Stops the current job at once (the worker is replaced); for a Cancel button. */
+  /** Stops the current job at once: wasm cannot be interrupted, so the worker is replaced. */
   cancel() {
     this.current += 1;
     this.#respawn();
@@ -83,66 +145,100 @@ class Pipeline {
   }
 }
 
+// ---- state ------------------------------------------------------------------
+
 let viewer = null;
+let flatViewer = null;
 try {
   viewer = new Viewer(ui.canvas);
+  flatViewer = new Viewer(ui.canvas2d, { flat: true });
 } catch (error) {
   ui.noWebgl.textContent = `Cannot draw: ${error.message}.`;
   ui.noWebgl.hidden = false;
 }
 
-let input = null; // { name, bytes } of the last file run, for re-runs with new options
-let lastRepair = null; // the repair report of the last result, if repaired
-let loads = 0; // successful runs
+const state = {
+  input: null, // { name, bytes } of the last file run
+  mesh: null, // the 'input' message of the current model
+  result: null, // the 'result' message of the current model
+  scenes: new Map(), // stage → 3D scene
+  flatScenes: new Map(), // stage → 2D scene
+  tab: 'input',
+  runStart: 0,
+  lastStep: '',
+  residual: null,
+  ticker: 0,
+};
 let runs = 0; // finished runs, successful or not (tests wait on this)
 
 const pipeline = new Pipeline({
   ready({ version }) {
     ui.version.textContent = version;
   },
-  progress({ stage }) {
-    ui.progressText.textContent = STAGE_LABELS[stage] ?? `${stage}…`;
+  progress({ stage, fraction, residual }) {
+    state.lastStep = NEXT_STEP[stage] ?? `${stage}…`;
+    if (residual !== undefined) state.residual = residual;
+    setProgress(fraction);
   },
-  stage(result) {
-    if (result.stage !== 'input') return;
-    viewer?.setMesh(result);
-    showInfo(result.info);
-    lastRepair = result.info.repair ?? null;
+  input(mesh) {
+    resetScenes();
+    state.mesh = mesh;
+    state.result = null;
+    showInfo(mesh.info);
+    if (!ui.faces.value) {
+      ui.faces.placeholder = `auto (${mesh.info.vertices.toLocaleString('en-US')})`;
+      ui.facesRange.value = String(mesh.info.vertices);
+    }
+    showTab(state.tab, { frame: true });
+    setDownloads();
   },
-  done({ elapsedMs }) {
-    loads += 1;
+  result(result) {
+    state.result = result;
     setBusy(false);
-    const changes = lastRepair ? Object.values(lastRepair).reduce((a, b) => a + b, 0) : 0;
-    ui.modelName.textContent = `${input.name} · ${elapsedMs} ms${lastRepair ? ` · repaired (${changes} ${changes === 1 ? "change" : "changes"})` : ''}`;
-    document.body.dataset.model = input.name;
-    document.body.dataset.loads = String(loads);
-    document.body.dataset.state = 'ready';
-    document.body.dataset.runs = String(++runs);
+    ui.modelName.textContent = `${state.input.name} · ${(result.elapsedMs / 1000).toFixed(1)} s · ${result.report.quad.quads.toLocaleString('en-US')} quads`;
+    fillReport(result.report);
+    showTab(state.tab);
+    setDownloads();
+    finish('ready');
   },
   error({ message, code }) {
     setBusy(false);
     // Invalid meshes (not unreadable files or bad options) may be repairable.
-    const repairable = !ui.repair.checked && !['parse_error', 'invalid_option', 'internal', 'worker'].includes(code);
+    const repairable = !ui.repair.checked && !['parse_error', 'invalid_option', 'internal', 'worker'].includes(code) && !state.mesh;
     const hint = repairable ? ' Tick “Repair input” to try fixing it.' : '';
-    showError(`Could not open ${input?.name ?? 'the file'}: ${message}.${hint}`.replace('..', '.'));
-    document.body.dataset.state = 'error';
-    document.body.dataset.runs = String(++runs);
+    const what = state.mesh && state.mesh.info ? 'remesh' : 'open';
+    showError(`Could not ${what} ${state.input?.name ?? 'the file'}: ${message}.${hint}`.replace('..', '.'));
+    showTab(state.tab);
+    finish('error');
   },
 });
 
+/** Marks a run finished for the page's state (and the tests). */
+function finish(outcome) {
+  document.body.dataset.state = outcome;
+  document.body.dataset.runs = String(++runs);
+  if (state.input) document.body.dataset.model = state.input.name;
+}
+
 /** Runs the pipeline on a file's bytes with the current options. */
 function run(name, bytes) {
-  input = { name, bytes };
+  state.input = { name, bytes };
+  state.mesh = null;
+  state.residual = null;
+  state.lastStep = 'Loading the WebAssembly module…';
   showError(null);
   setBusy(true);
   document.body.dataset.state = 'loading';
   pipeline.run(name, bytes, currentOptions(name));
+  writeHash();
 }
 
 function currentOptions(name) {
-  const options = {};
+  const options = { validate: ui.validate.checked, compareCg: true };
   const angle = Number(ui.featureAngle.value);
   if (Number.isFinite(angle) && angle > 0 && angle < 180) options.featureAngle = angle;
+  const faces = Math.round(Number(ui.faces.value));
+  if (ui.faces.value && Number.isFinite(faces) && faces >= 1) options.faces = faces;
   const extension = name.split('.').pop().toLowerCase();
   if (['obj', 'off', 'stl', 'ply'].includes(extension)) options.format = extension;
   if (ui.repair.checked) options.repair = true;
@@ -157,16 +253,46 @@ async function runFile(file) {
   }
 }
 
-async function runDefault() {
+async function runModel(name) {
+  const url = MODELS[name] ?? MODELS[DEFAULT_MODEL];
+  ui.model.value = MODELS[name] ? name : DEFAULT_MODEL;
   try {
-    const response = await fetch(DEFAULT_MODEL.url);
+    const response = await fetch(url);
     if (!response.ok) throw new Error(`HTTP ${response.status}`);
-    run(DEFAULT_MODEL.name, await response.arrayBuffer());
+    run(ui.model.value, await response.arrayBuffer());
   } catch (error) {
-    showError(`Could not fetch the default model: ${error.message}`);
-    document.body.dataset.state = 'error';
-    document.body.dataset.runs = String(++runs);
+    showError(`Could not fetch ${url}: ${error.message}`);
+    finish('error');
   }
+}
+
+// ---- progress, errors, info -------------------------------------------------
+
+function setBusy(busy) {
+  ui.progress.hidden = !busy;
+  ui.cancel.disabled = !busy;
+  clearInterval(state.ticker);
+  if (busy) {
+    state.runStart = performance.now();
+    setProgress(0);
+    state.ticker = setInterval(() => setProgress(), 200);
+  }
+}
+
+function setProgress(fraction) {
+  if (fraction !== undefined) {
+    const percent = Math.round(100 * Math.max(0.03, fraction));
+    ui.progressFill.style.width = `${percent}%`;
+    ui.progressTrack.setAttribute('aria-valuenow', String(percent));
+  }
+  const seconds = ((performance.now() - state.runStart) / 1000).toFixed(1);
+  const residual = state.residual !== null ? ` · Ricci residual ${state.residual.toExponential(1)}` : '';
+  ui.progressText.textContent = `${state.lastStep} ${seconds} s${residual}`;
+}
+
+function showError(message) {
+  ui.error.textContent = message ?? '';
+  ui.error.hidden = !message;
 }
 
 function showInfo(info) {
@@ -178,18 +304,419 @@ function showInfo(info) {
 }
 
 function formatReal(x) {
-  return Math.abs(x) >= 1e-3 && Math.abs(x) < 1e6 ? x.toPrecision(5) : x.toExponential(3);
+  if (!Number.isFinite(x)) return String(x);
+  return x === 0 || (Math.abs(x) >= 1e-3 && Math.abs(x) < 1e6) ? String(+x.toPrecision(4)) : x.toExponential(2);
 }
 
-function showError(message) {
-  ui.error.textContent = message ?? '';
-  ui.error.hidden = !message;
+/** The quality report as a small table; every value cell has `data-key`. */
+function fillReport(report) {
+  const q = report.quad;
+  const irregular = (map) => Object.entries(map ?? {}).map(([k, n]) => `${n}×${k}`).join(', ') || 'none';
+  const t = report.timings_ms;
+  const rows = [
+    ['Quads', 'quads', q.quads.toLocaleString('en-US')],
+    ['Non-quad faces', 'non_quads', String(q.non_quads), q.non_quads > 0],
+    ['Vertices', 'vertices', q.vertices.toLocaleString('en-US')],
+    ['Genus / boundary loops', 'topology', `${q.topology.genus} / ${q.topology.boundary_loops}`],
+    ['Irregular inside (valence)', 'irregular_interior', irregular(q.irregular_interior)],
+    ['Irregular on boundary', 'irregular_boundary', irregular(q.irregular_boundary)],
+    ['Scaled Jacobian min / p1 / mean', 'scaled_jacobian', `${formatReal(q.scaled_jacobian.min)} / ${formatReal(q.scaled_jacobian.p01)} / ${formatReal(q.scaled_jacobian.mean)}`, q.scaled_jacobian.min < 0.2],
+    ['Angle deviation mean / max', 'angle_deviation', `${formatReal(q.angle_deviation_deg.mean)}° / ${formatReal(q.angle_deviation_deg.max)}°`],
+    ['Aspect ratio mean / max', 'aspect_ratio', `${formatReal(q.aspect_ratio.mean)} / ${formatReal(q.aspect_ratio.max)}`],
+    ['Flipped quads', 'flipped_quads', String(q.flipped_quads), q.flipped_quads > 0],
+    ['T-junctions', 't_junctions', String(q.t_junctions), q.t_junctions > 0],
+    ['Hausdorff / diagonal', 'hausdorff', `${(100 * q.hausdorff.relative).toFixed(2)} %`, q.hausdorff.relative > 0.01],
+    ['Features kept', 'feature_preservation', `${(100 * q.feature_preservation.fraction).toFixed(1)} %`, q.feature_preservation.fraction < 0.95],
+    ['Time', 'total_ms', `${(t.total / 1000).toFixed(2)} s (Ricci ${(t.ricci / 1000).toFixed(2)} s, param ${(t.param / 1000).toFixed(2)} s)`],
+  ];
+  ui.reportBody.replaceChildren(
+    ...rows.map(([label, key, value, warn]) => {
+      const tr = document.createElement('tr');
+      const th = document.createElement('th');
+      th.scope = 'row';
+      th.textContent = label;
+      const td = document.createElement('td');
+      td.dataset.key = key;
+      td.textContent = value;
+      if (warn) td.classList.add('warn');
+      tr.append(th, td);
+      return tr;
+    }),
+  );
 }
 
-function setBusy(busy) {
-  ui.progress.hidden = !busy;
-  if (busy) ui.progressText.textContent = 'Starting…';
+function setDownloads() {
+  ui.downloadObj.disabled = !state.result;
+  ui.downloadReport.disabled = !state.result;
 }
+
+// ---- stage scenes -----------------------------------------------------------
+
+function resetScenes() {
+  for (const s of state.scenes.values()) viewer?.disposeScene(s);
+  for (const s of state.flatScenes.values()) flatViewer?.disposeScene(s);
+  state.scenes.clear();
+  state.flatScenes.clear();
+}
+
+const rgb = {
+  corner: [1.0, 0.86, 0.25],
+  valence3: [0.3, 0.55, 1.0],
+  valence5: [0.95, 0.25, 0.25],
+  other: [0.75, 0.35, 0.95],
+};
+
+/** Points at vertex ids of `positions`, coloured by `color(i)`. */
+function vertexPoints(v, positions, ids, color, size) {
+  const p = new Float32Array(ids.length * 3);
+  const c = new Float32Array(ids.length * 3);
+  ids.forEach((id, i) => {
+    p.set(positions.subarray(3 * id, 3 * id + 3), 3 * i);
+    c.set(color(i), 3 * i);
+  });
+  return v.createPoints(p, c, size);
+}
+
+const byQuarterIndex = (indices) => (i) => (indices[i] === 1 ? rgb.valence3 : indices[i] === -1 ? rgb.valence5 : rgb.other);
+const byValence = (valences) => (i) => (valences[i] === 3 ? rgb.valence3 : valences[i] === 5 ? rgb.valence5 : rgb.other);
+
+/** Per triangle corner, (value of its vertex, 0), for a heat map. */
+function cornerScalars(triangles, values, map) {
+  const aux = new Float32Array(triangles.length * 2);
+  for (let c = 0; c < triangles.length; c++) aux[2 * c] = map(values[triangles[c]]);
+  return aux;
+}
+
+/** The stage mesh (the remeshed components) from the result, or the input mesh before it. */
+function stageMesh(a) {
+  return { positions: a.inputPositions, triangles: a.inputTriangles, featureEdges: a.featureEdges, corners: a.corners };
+}
+
+/** The output quad mesh (quads and any other polygons) as triangles with wire/highlight bits. */
+function quadSurface(a) {
+  const { triangles: quadTriangles, wire: quadWire } = triangulateQuads(a.quads);
+  // Non-quad faces (only without strict validation) as fans, edges highlighted.
+  const fans = [];
+  const fanWire = [];
+  const polyEdges = [];
+  for (let k = 0; k + 1 < a.polygonOffsets.length; k++) {
+    const face = a.polygons.subarray(a.polygonOffsets[k], a.polygonOffsets[k + 1]);
+    for (let i = 0; i < face.length; i++) polyEdges.push(face[i], face[(i + 1) % face.length]);
+    for (let i = 1; i + 1 < face.length; i++) {
+      fans.push(face[0], face[i], face[i + 1]);
+      // Edge opposite corner 0 is always a polygon edge; the first/last fan triangle also own a side.
+      fanWire.push(8 | (i === 1 ? 32 : 0) | (i + 2 === face.length ? 16 : 0));
+    }
+  }
+  const triangles = new Uint32Array(quadTriangles.length + fans.length);
+  triangles.set(quadTriangles);
+  triangles.set(fans, quadTriangles.length);
+  const wire = new Uint32Array(quadWire.length + fanWire.length);
+  wire.set(quadWire);
+  wire.set(fanWire, quadWire.length);
+  return { positions: Float32Array.from(a.positions), triangles, wire, polyEdges, quadTriangleCount: quadTriangles.length / 3 };
+}
+
+/** Builds the 3D scene of `stage`, or null when its data has not arrived. */
+function buildScene(stage) {
+  const v = viewer;
+  const a = state.result?.arrays;
+  if (stage === 'input') {
+    const m = a ? stageMesh(a) : state.mesh;
+    if (!m) return null;
+    const flags = edgeFlags(m.positions.length / 3, m.triangles, m.featureEdges);
+    return {
+      surface: v.createSurface({ positions: m.positions, triangles: m.triangles, flags }),
+      points: [vertexPoints(v, m.positions, m.corners, () => rgb.corner, 7)],
+    };
+  }
+  if (!a) return null;
+  const m = stageMesh(a);
+  const vertexCount = m.positions.length / 3;
+  const featureFlags = () => edgeFlags(vertexCount, m.triangles, m.featureEdges);
+  const cones = () => vertexPoints(v, m.positions, a.singularities, byQuarterIndex(a.singularityIndices), 9);
+  switch (stage) {
+    case 'field': {
+      const faces = m.triangles.length / 3;
+      const every = Math.max(1, Math.ceil(faces / MAX_GLYPHS));
+      const glyphs = every === 1 ? a.crossGlyphs : decimate(a.crossGlyphs, 12, every);
+      return {
+        surface: v.createSurface({ positions: m.positions, triangles: m.triangles, flags: featureFlags() }),
+        lines: [v.createLines(glyphs, [0.12, 0.2, 0.45])],
+        points: [cones()],
+      };
+    }
+    case 'ricci': {
+      const range = Math.max(1e-9, ...a.conformalFactor.map(Math.abs));
+      const aux = cornerScalars(m.triangles, a.conformalFactor, (u) => 0.5 + 0.5 * (u / range));
+      return {
+        surface: v.createSurface({ positions: m.positions, triangles: m.triangles, aux, colorMode: COLOR.heat, flags: edgeFlags(vertexCount, m.triangles, [], 0) }),
+        points: [cones()],
+        range,
+      };
+    }
+    case 'cut':
+      return {
+        surface: v.createSurface({ positions: m.positions, triangles: m.triangles, flags: edgeFlags(vertexCount, m.triangles, a.cutEdges), highlightColor: [0.9, 0.15, 0.2] }),
+        points: [cones()],
+      };
+    case 'param':
+      return {
+        surface: v.createSurface({ positions: m.positions, triangles: m.triangles, aux: a.uv, colorMode: COLOR.checker, flags: featureFlags(), highlightColor: [0.1, 0.45, 0.9] }),
+        points: [cones()],
+      };
+    case 'motorcycle': {
+      const q = quadSurface(a);
+      const aux = new Float32Array(q.triangles.length * 2);
+      for (let t = 0; t < q.quadTriangleCount; t++) {
+        const patch = a.quadPatch[(t / 2) | 0] ?? 0;
+        for (let k = 0; k < 3; k++) aux[6 * t + 2 * k] = patch;
+      }
+      return {
+        surface: v.createSurface({ positions: q.positions, triangles: q.triangles, aux, colorMode: COLOR.palette, flags: edgeFlags(q.positions.length / 3, q.triangles, a.motorcycleEdges, 0), highlightColor: [0.08, 0.08, 0.1] }),
+        points: [vertexPoints(v, q.positions, a.quadIrregular, byValence(a.quadIrregularValence), 8)],
+      };
+    }
+    case 'quad': {
+      const q = quadSurface(a);
+      const jacobian = ui.jacobian.checked;
+      let aux;
+      if (jacobian) {
+        aux = new Float32Array(q.triangles.length * 2);
+        for (let t = 0; t < q.quadTriangleCount; t++) {
+          // Scaled Jacobian in [0.2, 1] mapped to red → green; below 0.2 is red.
+          const j = (a.quadScaledJacobian[(t / 2) | 0] - 0.2) / 0.8;
+          for (let k = 0; k < 3; k++) aux[6 * t + 2 * k] = Math.max(0, Math.min(1, j));
+        }
+      }
+      return {
+        surface: v.createSurface({ positions: q.positions, triangles: q.triangles, flags: edgeFlags(q.positions.length / 3, q.triangles, q.polyEdges, q.wire), aux, colorMode: jacobian ? COLOR.quality : COLOR.plain, highlightColor: [0.95, 0.2, 0.2] }),
+        points: [vertexPoints(v, q.positions, a.quadIrregular, byValence(a.quadIrregularValence), 8)],
+        wireframe: true,
+      };
+    }
+    default:
+      return null;
+  }
+}
+
+/** Every `every`-th record of `stride` floats. */
+function decimate(array, stride, every) {
+  const n = Math.floor(array.length / stride / every);
+  const out = new Float32Array(n * stride);
+  for (let i = 0; i < n; i++) out.set(array.subarray(i * every * stride, (i * every + 1) * stride), i * stride);
+  return out;
+}
+
+/** The 2D scene of `stage` (flat disk, uv domain), or null. */
+function buildFlatScene(stage) {
+  const v = flatViewer;
+  const a = state.result?.arrays;
+  if (!a) return null;
+  if (stage === 'cut') {
+    const lp = a.layoutPositions;
+    const positions = new Float32Array((lp.length / 2) * 3);
+    for (let i = 0; i < lp.length / 2; i++) positions.set([lp[2 * i], lp[2 * i + 1], 0], 3 * i);
+    // The disk's boundary (the cut, opened up) highlighted.
+    const boundary = boundaryEdges(a.layoutTriangles);
+    const range = Math.max(1e-9, ...a.conformalFactor.map(Math.abs));
+    // u of the original vertex of each corner.
+    const aux = new Float32Array(a.layoutTriangles.length * 2);
+    for (let c = 0; c < a.inputTriangles.length; c++) aux[2 * c] = 0.5 + 0.5 * (a.conformalFactor[a.inputTriangles[c]] / range);
+    return {
+      surface: v.createSurface({ positions, triangles: a.layoutTriangles, aux, colorMode: COLOR.heat, flags: edgeFlags(positions.length / 3, a.layoutTriangles, boundary), highlightColor: [0.9, 0.15, 0.2] }),
+      wireframe: true,
+    };
+  }
+  if (stage === 'param') {
+    const corners = a.uv.length / 2;
+    const positions = new Float32Array(corners * 3);
+    for (let c = 0; c < corners; c++) positions.set([a.uv[2 * c], a.uv[2 * c + 1], 0], 3 * c);
+    const triangles = new Uint32Array(corners).map((_, i) => i);
+    const seg = a.uvFeatureSegments;
+    const lines = new Float32Array((seg.length / 4) * 6);
+    for (let s = 0; s < seg.length / 4; s++) lines.set([seg[4 * s], seg[4 * s + 1], 0, seg[4 * s + 2], seg[4 * s + 3], 0], 6 * s);
+    return {
+      surface: v.createSurface({ positions, triangles, aux: a.uv, colorMode: COLOR.checker, flags: new Uint32Array(corners / 3) }),
+      lines: [v.createLines(lines, [0.1, 0.45, 0.9])],
+    };
+  }
+  return null;
+}
+
+/** Edges (vertex pairs) with one triangle. */
+function boundaryEdges(triangles) {
+  const count = new Map();
+  for (let f = 0; f < triangles.length / 3; f++) {
+    for (let k = 0; k < 3; k++) {
+      const a = triangles[3 * f + k];
+      const b = triangles[3 * f + ((k + 1) % 3)];
+      const key = a < b ? `${a},${b}` : `${b},${a}`;
+      count.set(key, (count.get(key) ?? 0) + 1);
+    }
+  }
+  const out = [];
+  for (const [key, n] of count) if (n === 1) out.push(...key.split(',').map(Number));
+  return out;
+}
+
+function sceneFor(map, stage, build) {
+  if (!map.has(stage)) {
+    const scene = build(stage);
+    if (!scene) return null;
+    map.set(stage, scene);
+  }
+  return map.get(stage);
+}
+
+// ---- tabs -------------------------------------------------------------------
+
+function showTab(stage, { frame = false } = {}) {
+  state.tab = stage;
+  for (const tab of ui.tabs) {
+    const selected = tab.dataset.stage === stage;
+    tab.setAttribute('aria-selected', String(selected));
+    tab.tabIndex = selected ? 0 : -1;
+    tab.classList.toggle('available', stage === 'input' ? !!state.mesh : !!state.result);
+  }
+  ui.views.dataset.stage = stage;
+  ui.views.setAttribute('aria-labelledby', `tab-${stage}`);
+  ui.caption.textContent = CAPTIONS[stage];
+  if (!viewer) return;
+
+  const scene = sceneFor(state.scenes, stage, buildScene) ?? (stage === 'input' ? null : sceneFor(state.scenes, 'input', buildScene));
+  ui.pending.hidden = stage === 'input' || !!state.result;
+  const first = frame || (!viewer.scene && scene);
+  viewer.setScene(scene, { frame: !!first });
+  showLegend(stage);
+
+  const flat = ['cut', 'param'].includes(stage) ? sceneFor(state.flatScenes, stage, buildFlatScene) : null;
+  ui.side2d.hidden = !flat;
+  if (flat) {
+    ui.side2dCaption.textContent = stage === 'cut' ? 'The cut disk immersed in the plane by the flat metric (Fig. 4, right).' : 'The uv domain: integer grid, feature edges (blue) on iso-lines.';
+    flatViewer.setScene(flat, { frame: true });
+  }
+  const plot = stage === 'ricci' || stage === 'param' ? plotPanels(stage) : null;
+  ui.sidePlot.hidden = !plot;
+  if (plot) {
+    ui.sidePlotCaption.textContent = stage === 'ricci' ? 'Newton residual max |K̄ − K| (paper Fig. 9).' : 'CG relative residual on the Poisson system, from the Ricci-flow start and from zero.';
+    requestAnimationFrame(() => drawPlots(ui.plot, plot));
+  }
+  const ricci = stage === 'ricci' && scene?.range;
+  ui.colorbar.hidden = !ricci;
+  if (ricci) {
+    ui.colorbarMin.textContent = formatReal(-scene.range);
+    ui.colorbarMax.textContent = formatReal(scene.range);
+  }
+  ui.report.hidden = stage !== 'quad' || !state.result;
+  ui.side.hidden = ui.side2d.hidden && ui.sidePlot.hidden && ui.colorbar.hidden && ui.report.hidden;
+  ui.views.classList.toggle('with-side', !ui.side.hidden);
+  writeHash();
+}
+
+function plotPanels(stage) {
+  const a = state.result?.arrays;
+  if (!a) return null;
+  if (stage === 'ricci') {
+    const iterations = Array.from(a.ricciResiduals, (_, i) => i);
+    return [
+      { title: 'vs iteration', xLabel: 'Newton iteration', series: [{ x: iterations, y: a.ricciResiduals, color: '#ff6b5b', label: 'residual' }] },
+      { title: 'vs time', xLabel: 'ms', series: [{ x: a.ricciTimesMs, y: a.ricciResiduals, color: '#5b9bff', label: 'residual' }] },
+    ];
+  }
+  const it = (y) => Array.from(y, (_, i) => i);
+  return [
+    {
+      title: 'CG vs iteration',
+      xLabel: 'CG iteration',
+      series: [
+        { x: it(a.cgRicciStart), y: a.cgRicciStart, color: '#ff7a29', label: 'Ricci start' },
+        { x: it(a.cgZeroStart), y: a.cgZeroStart, color: '#9aa3ae', label: 'zero start' },
+      ],
+    },
+  ];
+}
+
+function showLegend(stage) {
+  const dot = (color, text) => `<span class="dot" style="background:rgb(${color.map((c) => Math.round(c * 255)).join(',')})"></span>${text}`;
+  const a = state.result?.arrays;
+  const legends = {
+    input: state.mesh ? `<span class="swatch" style="background:#ff7a29"></span>features · ${dot(rgb.corner, 'corners')}` : '',
+    field: a ? `${dot(rgb.valence3, `+¼ (${count(a.singularityIndices, 1)})`)} ${dot(rgb.valence5, `−¼ (${count(a.singularityIndices, -1)})`)} ${dot(rgb.other, 'other')}` : '',
+    ricci: a ? `cones: ${dot(rgb.valence3, '+π/2')} ${dot(rgb.valence5, '−π/2')}` : '',
+    cut: a ? `<span class="swatch" style="background:#e62633"></span>cut graph (${a.cutEdges.length / 2} edges)` : '',
+    param: a ? `<span class="swatch" style="background:#1a73e6"></span>features on iso-lines` : '',
+    motorcycle: a ? `${state.result.patchCount} patches · ${a.motorcycleOffsets.length - 1} separatrices` : '',
+    quad: a ? `${dot(rgb.valence3, 'valence 3')} ${dot(rgb.valence5, 'valence 5')} ${dot(rgb.other, 'other')}` : '',
+  };
+  ui.legend.innerHTML = legends[stage] ?? '';
+  ui.legend.hidden = !legends[stage];
+}
+
+const count = (array, value) => array.reduce((n, x) => n + (x === value ? 1 : 0), 0);
+
+function selectTab(index) {
+  const tab = ui.tabs[(index + ui.tabs.length) % ui.tabs.length];
+  tab.focus();
+  showTab(tab.dataset.stage);
+}
+
+ui.tabs.forEach((tab, i) => {
+  tab.addEventListener('click', () => showTab(tab.dataset.stage));
+  tab.addEventListener('keydown', (e) => {
+    const moves = { ArrowRight: i + 1, ArrowLeft: i - 1, Home: 0, End: ui.tabs.length - 1 };
+    if (e.key in moves) {
+      e.preventDefault();
+      selectTab(moves[e.key]);
+    }
+  });
+});
+
+// ---- URL hash ---------------------------------------------------------------
+
+function readHash() {
+  const params = new URLSearchParams(location.hash.slice(1));
+  if (params.has('faces')) ui.faces.value = params.get('faces');
+  if (params.has('angle')) ui.featureAngle.value = params.get('angle');
+  if (params.get('strict') === '1') ui.validate.checked = true;
+  if (STAGES.includes(params.get('stage'))) state.tab = params.get('stage');
+  return params.get('model') ?? DEFAULT_MODEL;
+}
+
+function writeHash() {
+  const params = new URLSearchParams();
+  params.set('model', MODELS[state.input?.name] ? state.input.name : ui.model.value);
+  if (ui.faces.value) params.set('faces', ui.faces.value);
+  if (ui.featureAngle.value !== '35') params.set('angle', ui.featureAngle.value);
+  if (ui.validate.checked) params.set('strict', '1');
+  params.set('stage', state.tab);
+  history.replaceState(null, '', `#${params}`);
+}
+
+// ---- downloads --------------------------------------------------------------
+
+function download(name, blob) {
+  const url = URL.createObjectURL(blob);
+  const link = document.createElement('a');
+  link.href = url;
+  link.download = name;
+  document.body.append(link);
+  link.click();
+  link.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 1000);
+}
+
+const baseName = () => (state.input?.name ?? 'mesh').replace(/\.[^.]+$/, '');
+ui.downloadObj.addEventListener('click', () => {
+  if (state.result) download(`${baseName()}-quad.obj`, new Blob([state.result.obj], { type: 'text/plain' }));
+});
+ui.downloadReport.addEventListener('click', () => {
+  if (state.result) download(`${baseName()}-report.json`, new Blob([JSON.stringify(state.result.report, null, 2)], { type: 'application/json' }));
+});
+ui.downloadPng.addEventListener('click', () => {
+  viewer?.drawNow();
+  ui.canvas.toBlob((blob) => blob && download(`${baseName()}-${state.tab}.png`, blob), 'image/png');
+});
 
 // ---- controls ---------------------------------------------------------------
 
@@ -198,17 +725,58 @@ ui.fileInput.addEventListener('change', () => {
   if (file) runFile(file);
   ui.fileInput.value = ''; // choosing the same file again still fires 'change'
 });
-ui.defaultModel.addEventListener('click', runDefault);
-for (const control of [ui.featureAngle, ui.repair]) {
-  control.addEventListener('change', () => {
-    if (input) run(input.name, input.bytes);
+ui.defaultModel.addEventListener('click', () => runModel(DEFAULT_MODEL));
+ui.model.addEventListener('change', () => runModel(ui.model.value));
+ui.remesh.addEventListener('click', () => {
+  if (state.input) run(state.input.name, state.input.bytes);
+  else runModel(ui.model.value);
+});
+ui.cancel.addEventListener('click', () => {
+  pipeline.cancel();
+  setBusy(false);
+  ui.modelName.textContent = `${state.input?.name ?? ''} · cancelled`;
+  finish('cancelled');
+});
+ui.facesRange.addEventListener('input', () => {
+  ui.faces.value = ui.facesRange.value;
+});
+ui.faces.addEventListener('input', () => {
+  if (ui.faces.value) ui.facesRange.value = ui.faces.value;
+});
+for (const control of [ui.faces, ui.featureAngle]) {
+  control.addEventListener('keydown', (e) => {
+    if (e.key === 'Enter') ui.remesh.click();
   });
 }
+ui.validate.addEventListener('change', writeHash);
+// Repair changes what is read at all: re-run at once, as the error message suggests.
+ui.repair.addEventListener('change', () => {
+  if (state.input) run(state.input.name, state.input.bytes);
+});
 for (const [option, box] of Object.entries(ui.toggles)) {
-  box.addEventListener('change', () => viewer?.setOptions({ [option]: box.checked }));
+  box.addEventListener('change', () => {
+    viewer?.setOptions({ [option]: box.checked });
+    flatViewer?.setOptions({ [option]: box.checked });
+  });
 }
-ui.resetView.addEventListener('click', () => viewer?.frameMesh());
-viewer?.setOptions(Object.fromEntries(Object.entries(ui.toggles).map(([k, box]) => [k, box.checked])));
+ui.jacobian.addEventListener('change', () => {
+  const scene = state.scenes.get('quad');
+  if (scene) {
+    viewer?.disposeScene(scene);
+    state.scenes.delete('quad');
+  }
+  if (state.tab === 'quad') showTab('quad');
+});
+ui.resetView.addEventListener('click', () => {
+  viewer?.frameScene();
+  flatViewer?.frameScene();
+});
+new ResizeObserver(() => {
+  if (!ui.sidePlot.hidden) {
+    const plot = plotPanels(state.tab);
+    if (plot) drawPlots(ui.plot, plot);
+  }
+}).observe(ui.plot);
 
 // Drag and drop anywhere on the page; the overlay marks the drop target.
 let dragDepth = 0;
@@ -234,4 +802,5 @@ window.addEventListener('drop', (e) => {
   if (file) runFile(file);
 });
 
-runDefault();
+showTab(state.tab);
+runModel(readHash());

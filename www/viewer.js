@@ -1,35 +1,45 @@
-// WebGL2 mesh viewer: a thin drawing layer over typed arrays.
+// WebGL2 drawing layer over typed arrays; it knows nothing about the method.
 //
-// It knows nothing about the method: a stage hands it flat arrays
-// (positions: Float32Array, 3 per vertex; triangles: Uint32Array, 3 per face;
-// featureEdges: Uint32Array, 2 per edge; corners: Uint32Array) and it draws
-//   - the surface, flat or smooth shaded by a headlight (back faces bluish, so
-//     an orientation problem shows);
-//   - a wireframe and the feature edges, both in the fragment shader from
-//     barycentric coordinates (no line primitives: lines stay antialiased and
-//     wider than WebGL's 1-pixel limit, and occlusion is exact);
-//   - corners as round points.
-// Per triangle a 6-bit mask says which of its edges are feature edges (bits
-// 0–2) and which wireframe edges are shown (bits 3–5); a quad mesh drawn as
-// triangle pairs later hides its diagonals by clearing those bits.
+// A Viewer draws one *scene* at a time on its canvas. A scene is built once
+// from flat arrays (see the create* methods) and kept on the GPU, so
+// switching between stage views costs one redraw:
+//   - surface: triangles, flat shaded by a headlight (back faces bluish, so
+//     an orientation problem or a uv fold-over shows), coloured by a mode
+//     (plain, heat map of a scalar, uv checkerboard, palette id, quality);
+//     wireframe and highlighted edges (features, cut, separatrices) are drawn
+//     in the fragment shader from barycentric coordinates, so they are
+//     antialiased, wider than WebGL's 1-pixel lines and exactly occluded.
+//     Per triangle a 6-bit mask says which of its edges are highlighted
+//     (bits 0–2, edge opposite corner k) and which are wireframe (bits 3–5);
+//     a quad mesh drawn as triangle pairs hides its diagonals that way.
+//   - lines: GL line segments of one colour (cross glyphs, uv feature lines);
+//   - points: round points, one colour each (corners, cones, irregular vertices).
 //
-// Camera: orbit (drag), pan (right/middle drag or Shift+drag, two fingers),
-// zoom (wheel, pinch); keyboard when the canvas has focus: arrows orbit,
-// Shift+arrows pan, +/− zoom, 0 resets. Redraws only when something changed.
+// Camera (3D): orbit (drag), pan (right/middle drag or Shift+drag, two
+// fingers), zoom (wheel, pinch); keyboard on the focused canvas: arrows
+// orbit, Shift+arrows pan, +/− zoom, 0 resets. A flat (2D) viewer looks
+// down the z axis and only pans and zooms (drag or arrows pan). Redraws only
+// when something changed.
 
 /** The clear colour, also what tests compare pixels against. */
 export const BACKGROUND = [22, 24, 29];
+
+/** Surface colouring modes (uniform uColorMode). */
+export const COLOR = { plain: 0, heat: 1, checker: 2, palette: 3, quality: 4 };
 
 const SURFACE_VS = `#version 300 es
 layout(location = 0) in vec3 aPos;
 layout(location = 1) in vec3 aNormal;
 layout(location = 2) in uint aFlags;
+layout(location = 3) in vec2 aAux;
 uniform mat4 uModelView;
 uniform mat4 uProj;
 out vec3 vNormal;
 out vec3 vViewPos;
 out vec3 vBary;
+out vec2 vAux;
 flat out uint vFlags;
+flat out float vPatch;
 void main() {
   vec4 p = uModelView * vec4(aPos, 1.0);
   vViewPos = p.xyz;
@@ -37,6 +47,8 @@ void main() {
   int corner = gl_VertexID % 3;            // unindexed: corners come in threes
   vBary = vec3(corner == 0, corner == 1, corner == 2);
   vFlags = aFlags;
+  vAux = aAux;
+  vPatch = aAux.x;
   gl_Position = uProj * p;
 }`;
 
@@ -46,9 +58,13 @@ precision highp int;
 in vec3 vNormal;
 in vec3 vViewPos;
 in vec3 vBary;
+in vec2 vAux;
 flat in uint vFlags;
+flat in float vPatch;
 uniform bool uWire;
-uniform bool uFeatures;
+uniform bool uHighlight;
+uniform vec3 uHighlightColor;
+uniform int uColorMode;
 uniform float uPixel;                      // device pixels per CSS pixel
 out vec4 outColor;
 
@@ -58,60 +74,119 @@ float line(float b, float w) {
   return 1.0 - smoothstep(w - 0.75, w + 0.75, px);
 }
 
+// Diverging blue–white–red for t in [0, 1] (0.5 = white): the conformal factor.
+vec3 diverging(float t) {
+  vec3 blue = vec3(0.23, 0.30, 0.75), white = vec3(0.87, 0.87, 0.87), red = vec3(0.71, 0.02, 0.15);
+  return t < 0.5 ? mix(blue, white, t * 2.0) : mix(white, red, t * 2.0 - 1.0);
+}
+
+// Red–yellow–green for t in [0, 1]: quality, bad to good.
+vec3 quality(float t) {
+  vec3 bad = vec3(0.84, 0.19, 0.15), mid = vec3(0.99, 0.85, 0.35), good = vec3(0.36, 0.72, 0.36);
+  return t < 0.5 ? mix(bad, mid, t * 2.0) : mix(mid, good, t * 2.0 - 1.0);
+}
+
+vec3 palette(float id) {
+  float h = fract(id * 0.618034);
+  vec3 k = clamp(abs(fract(h + vec3(0.0, 2.0, 1.0) / 3.0) * 6.0 - 3.0) - 1.0, 0.0, 1.0);
+  return mix(vec3(0.85), k, 0.45);
+}
+
+vec3 checker(vec2 uv) {
+  vec2 cell = floor(uv);
+  float parity = mod(cell.x + cell.y, 2.0);
+  vec3 c = mix(vec3(0.93, 0.93, 0.90), vec3(0.95, 0.55, 0.25), parity);
+  // Integer iso-lines: the quad mesh to be.
+  vec2 d = abs(fract(uv + 0.5) - 0.5) / max(fwidth(uv), vec2(1e-6));
+  float iso = 1.0 - smoothstep(0.5, 1.5, min(d.x, d.y));
+  return mix(c, vec3(0.15, 0.15, 0.18), iso * 0.6);
+}
+
 void main() {
   vec3 n = normalize(vNormal);
   vec3 toEye = normalize(-vViewPos);
   if (!gl_FrontFacing) n = -n;
-  float diffuse = max(dot(n, toEye), 0.0);
-  float specular = pow(diffuse, 60.0) * 0.22;
-  vec3 base = gl_FrontFacing ? vec3(0.80, 0.78, 0.74) : vec3(0.42, 0.52, 0.78);
-  vec3 color = base * (0.16 + 0.84 * diffuse) + specular;
+  float diffuse = abs(dot(n, toEye));
+  float specular = pow(diffuse, 60.0) * 0.18;
+  vec3 base = vec3(0.80, 0.78, 0.74);
+  if (uColorMode == 1) base = diverging(vAux.x);
+  else if (uColorMode == 2) base = checker(vAux);
+  else if (uColorMode == 3) base = palette(vPatch);
+  else if (uColorMode == 4) base = quality(vAux.x);
+  if (!gl_FrontFacing) base = mix(base, vec3(0.30, 0.42, 0.85), 0.7);
+  vec3 color = base * (0.22 + 0.78 * diffuse) + specular;
 
   float wire = 0.0;
-  float feature = 0.0;
+  float highlight = 0.0;
   for (int k = 0; k < 3; k++) {
     if (uWire && (vFlags & (8u << k)) != 0u) wire = max(wire, line(vBary[k], 0.55 * uPixel));
-    if (uFeatures && (vFlags & (1u << k)) != 0u) feature = max(feature, line(vBary[k], 1.6 * uPixel));
+    if (uHighlight && (vFlags & (1u << k)) != 0u) highlight = max(highlight, line(vBary[k], 1.6 * uPixel));
   }
-  color = mix(color, vec3(0.10, 0.11, 0.14), wire * 0.75);
-  color = mix(color, vec3(1.00, 0.47, 0.16), feature);
+  color = mix(color, vec3(0.10, 0.11, 0.14), wire * 0.7);
+  color = mix(color, uHighlightColor, highlight);
   outColor = vec4(color, 1.0);
 }`;
 
 const POINT_VS = `#version 300 es
 layout(location = 0) in vec3 aPos;
+layout(location = 1) in vec3 aColor;
 uniform mat4 uModelView;
 uniform mat4 uProj;
 uniform float uSize;
+out vec3 vColor;
 void main() {
   gl_Position = uProj * (uModelView * vec4(aPos, 1.0));
-  gl_Position.z -= 0.002 * gl_Position.w;  // in front of the surface it sits on
+  gl_Position.z -= 0.003 * gl_Position.w;  // in front of the surface it sits on
   gl_PointSize = uSize;
+  vColor = aColor;
 }`;
 
 const POINT_FS = `#version 300 es
 precision highp float;
+in vec3 vColor;
 out vec4 outColor;
 void main() {
   float r = length(gl_PointCoord - 0.5) * 2.0;
   if (r > 1.0) discard;
-  outColor = vec4(mix(vec3(1.0, 0.86, 0.25), vec3(0.12, 0.08, 0.02), smoothstep(0.62, 0.78, r)), 1.0);
+  outColor = vec4(mix(vColor, vec3(0.05), smoothstep(0.62, 0.8, r)), 1.0);
 }`;
 
+const LINE_VS = `#version 300 es
+layout(location = 0) in vec3 aPos;
+uniform mat4 uModelView;
+uniform mat4 uProj;
+void main() {
+  gl_Position = uProj * (uModelView * vec4(aPos, 1.0));
+  gl_Position.z -= 0.0015 * gl_Position.w;
+}`;
+
+const LINE_FS = `#version 300 es
+precision highp float;
+uniform vec3 uColor;
+out vec4 outColor;
+void main() { outColor = vec4(uColor, 1.0); }`;
+
 const FOV_Y = (40 * Math.PI) / 180;
+const DEFAULT_YAW = -0.6;
+const DEFAULT_PITCH = 0.3;
 
 export class Viewer {
-  /** @param {HTMLCanvasElement} canvas */
-  constructor(canvas) {
+  /**
+   * @param {HTMLCanvasElement} canvas
+   * @param {{ flat?: boolean }} options flat: a 2D view (pan and zoom only)
+   */
+  constructor(canvas, { flat = false } = {}) {
     this.canvas = canvas;
+    this.flat = flat;
     const gl = canvas.getContext('webgl2', { antialias: true, preserveDrawingBuffer: true });
     if (!gl) throw new Error('this browser has no WebGL2');
     this.gl = gl;
     this.surfaceProgram = program(gl, SURFACE_VS, SURFACE_FS);
     this.pointProgram = program(gl, POINT_VS, POINT_FS);
-    this.options = { wireframe: false, features: true, corners: true, smooth: false };
-    this.mesh = null;
-    this.camera = { target: [0, 0, 0], distance: 3, yaw: -0.6, pitch: 0.3, radius: 1 };
+    this.lineProgram = program(gl, LINE_VS, LINE_FS);
+    this.options = { wireframe: false, highlight: true, points: true };
+    this.scene = null;
+    this.camera = { target: [0, 0, 0], distance: 3, yaw: flat ? 0 : DEFAULT_YAW, pitch: flat ? 0 : DEFAULT_PITCH, radius: 1 };
     this.dirty = true;
     this.frame = 0;
     this.#listen();
@@ -120,67 +195,90 @@ export class Viewer {
   }
 
   /**
-   * Shows a mesh. Arrays are read, not kept (except positions and triangles
-   * for a shading change); the view is framed on the new mesh.
+   * A triangle surface on the GPU.
+   * @param {object} s
+   * @param {Float32Array} s.positions 3 per vertex
+   * @param {Uint32Array} s.triangles 3 per face
+   * @param {Uint32Array} [s.flags] per triangle: highlight bits 0–2, wireframe bits 3–5 (default: all wireframe)
+   * @param {Float32Array} [s.aux] 2 per triangle corner (colour inputs of the mode)
+   * @param {number} [s.colorMode] one of COLOR
+   * @param {number[]} [s.highlightColor] rgb in [0, 1]
    */
-  setMesh({ positions, triangles, featureEdges = new Uint32Array(), corners = new Uint32Array() }) {
+  createSurface({ positions, triangles, flags, aux, colorMode = COLOR.plain, highlightColor = [1.0, 0.47, 0.16] }) {
     const gl = this.gl;
-    this.#release();
-    const faceCount = triangles.length / 3;
-    const corner = unweld(positions, triangles);
-    const flags = triangleFlags(positions.length / 3, triangles, featureEdges);
+    const corners = triangles.length;
     const vao = gl.createVertexArray();
     gl.bindVertexArray(vao);
-    const posBuffer = buffer(gl, corner);
-    gl.enableVertexAttribArray(0);
-    gl.vertexAttribPointer(0, 3, gl.FLOAT, false, 0, 0);
-    const normalBuffer = buffer(gl, this.#normals(positions, triangles));
-    gl.enableVertexAttribArray(1);
-    gl.vertexAttribPointer(1, 3, gl.FLOAT, false, 0, 0);
-    const flagBuffer = buffer(gl, flags);
+    const buffers = [
+      attribute(gl, 0, 3, unweld(positions, triangles)),
+      attribute(gl, 1, 3, flatNormals(positions, triangles)),
+    ];
+    const perCorner = new Uint32Array(corners);
+    for (let c = 0; c < corners; c++) perCorner[c] = flags ? flags[(c / 3) | 0] : 0b111000;
+    const flagBuffer = buffer(gl, perCorner);
     gl.enableVertexAttribArray(2);
     gl.vertexAttribIPointer(2, 1, gl.UNSIGNED_INT, 0, 0);
-
-    const cornerPositions = new Float32Array(corners.length * 3);
-    corners.forEach((v, i) => cornerPositions.set(positions.subarray(3 * v, 3 * v + 3), 3 * i));
-    const pointVao = gl.createVertexArray();
-    gl.bindVertexArray(pointVao);
-    const pointBuffer = buffer(gl, cornerPositions);
-    gl.enableVertexAttribArray(0);
-    gl.vertexAttribPointer(0, 3, gl.FLOAT, false, 0, 0);
+    buffers.push(flagBuffer, attribute(gl, 3, 2, aux ?? new Float32Array(corners * 2)));
     gl.bindVertexArray(null);
-
-    this.mesh = {
-      positions, triangles, faceCount, vao, pointVao, pointCount: corners.length,
-      buffers: [posBuffer, normalBuffer, flagBuffer, pointBuffer], normalBuffer,
-    };
-    this.frameMesh();
+    return { vao, buffers, count: corners, colorMode, highlightColor, bounds: bounds(positions) };
   }
 
-  /** Changes display options ({ wireframe, features, corners, smooth }) and redraws. */
-  setOptions(options) {
-    const smoothChanged = 'smooth' in options && options.smooth !== this.options.smooth;
-    Object.assign(this.options, options);
-    if (smoothChanged && this.mesh) {
-      const gl = this.gl;
-      gl.bindBuffer(gl.ARRAY_BUFFER, this.mesh.normalBuffer);
-      gl.bufferData(gl.ARRAY_BUFFER, this.#normals(this.mesh.positions, this.mesh.triangles), gl.STATIC_DRAW);
+  /** Line segments: `positions` holds 2 endpoints (6 floats) per segment. */
+  createLines(positions, color) {
+    const gl = this.gl;
+    const vao = gl.createVertexArray();
+    gl.bindVertexArray(vao);
+    const buffers = [attribute(gl, 0, 3, positions)];
+    gl.bindVertexArray(null);
+    return { vao, buffers, count: positions.length / 3, color };
+  }
+
+  /** Points: 3 floats of position and 3 of colour (in [0, 1]) per point. */
+  createPoints(positions, colors, size = 8) {
+    const gl = this.gl;
+    const vao = gl.createVertexArray();
+    gl.bindVertexArray(vao);
+    const buffers = [attribute(gl, 0, 3, positions), attribute(gl, 1, 3, colors)];
+    gl.bindVertexArray(null);
+    return { vao, buffers, count: positions.length / 3, size };
+  }
+
+  /** Frees a scene's GPU buffers ({ surface?, lines?: [], points?: [] }). */
+  disposeScene(scene) {
+    if (!scene) return;
+    const gl = this.gl;
+    for (const part of [scene.surface, ...(scene.lines ?? []), ...(scene.points ?? [])]) {
+      if (!part) continue;
+      part.buffers.forEach((b) => gl.deleteBuffer(b));
+      gl.deleteVertexArray(part.vao);
     }
+  }
+
+  /** Shows a scene; with `frame`, the camera is fitted to it. */
+  setScene(scene, { frame = false } = {}) {
+    this.scene = scene;
+    if (frame) this.frameScene();
+    else this.redraw();
+  }
+
+  /** Changes display options ({ wireframe, highlight, points }) and redraws. */
+  setOptions(options) {
+    Object.assign(this.options, options);
     this.redraw();
   }
 
-  /** Frames the current mesh: centred, fitting the view, default angles. */
-  frameMesh() {
+  /** Fits the camera to the scene, default angles. */
+  frameScene() {
     const cam = this.camera;
-    cam.yaw = -0.6;
-    cam.pitch = 0.3;
-    if (this.mesh) {
-      const { center, radius } = bounds(this.mesh.positions);
-      cam.target = center;
-      cam.radius = radius;
+    cam.yaw = this.flat ? 0 : DEFAULT_YAW;
+    cam.pitch = this.flat ? 0 : DEFAULT_PITCH;
+    const b = this.scene?.surface?.bounds;
+    if (b) {
+      cam.target = [...b.center];
+      cam.radius = b.radius;
     }
     // The bounding sphere is generous for most shapes; frame a bit tighter.
-    cam.distance = (cam.radius / Math.sin(FOV_Y / 2)) * 0.9;
+    cam.distance = (cam.radius / Math.sin(FOV_Y / 2)) * (this.flat ? 0.8 : 0.9);
     this.redraw();
   }
 
@@ -190,17 +288,10 @@ export class Viewer {
     if (!this.frame) this.frame = requestAnimationFrame(() => this.#draw());
   }
 
-  #normals(positions, triangles) {
-    return this.options.smooth ? smoothNormals(positions, triangles) : flatNormals(positions, triangles);
-  }
-
-  #release() {
-    if (!this.mesh) return;
-    const gl = this.gl;
-    this.mesh.buffers.forEach((b) => gl.deleteBuffer(b));
-    gl.deleteVertexArray(this.mesh.vao);
-    gl.deleteVertexArray(this.mesh.pointVao);
-    this.mesh = null;
+  /** Draws now (e.g. before reading pixels for a screenshot). */
+  drawNow() {
+    this.dirty = true;
+    this.#draw();
   }
 
   #draw() {
@@ -218,34 +309,49 @@ export class Viewer {
     gl.viewport(0, 0, width, height);
     gl.clearColor(BACKGROUND[0] / 255, BACKGROUND[1] / 255, BACKGROUND[2] / 255, 1);
     gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
-    if (!this.mesh) return;
+    const scene = this.scene;
+    if (!scene) return;
 
     const cam = this.camera;
     const near = Math.max(cam.distance - cam.radius * 1.5, cam.radius * 1e-3);
     const far = cam.distance + cam.radius * 1.5;
     const proj = perspective(FOV_Y, width / height, near, far);
     const modelView = this.#modelView();
-
-    gl.enable(gl.DEPTH_TEST);
-    gl.disable(gl.CULL_FACE);
-    let p = this.surfaceProgram;
-    gl.useProgram(p.program);
-    gl.uniformMatrix4fv(p.uniform('uModelView'), false, modelView);
-    gl.uniformMatrix4fv(p.uniform('uProj'), false, proj);
-    gl.uniform1i(p.uniform('uWire'), this.options.wireframe ? 1 : 0);
-    gl.uniform1i(p.uniform('uFeatures'), this.options.features ? 1 : 0);
-    gl.uniform1f(p.uniform('uPixel'), dpr);
-    gl.bindVertexArray(this.mesh.vao);
-    gl.drawArrays(gl.TRIANGLES, 0, this.mesh.faceCount * 3);
-
-    if (this.options.corners && this.mesh.pointCount > 0) {
-      p = this.pointProgram;
+    const use = (p) => {
       gl.useProgram(p.program);
       gl.uniformMatrix4fv(p.uniform('uModelView'), false, modelView);
       gl.uniformMatrix4fv(p.uniform('uProj'), false, proj);
-      gl.uniform1f(p.uniform('uSize'), 7 * dpr);
-      gl.bindVertexArray(this.mesh.pointVao);
-      gl.drawArrays(gl.POINTS, 0, this.mesh.pointCount);
+      return p;
+    };
+
+    gl.enable(gl.DEPTH_TEST);
+    gl.disable(gl.CULL_FACE);
+    const s = scene.surface;
+    if (s) {
+      const p = use(this.surfaceProgram);
+      gl.uniform1i(p.uniform('uWire'), this.options.wireframe || scene.wireframe ? 1 : 0);
+      gl.uniform1i(p.uniform('uHighlight'), this.options.highlight ? 1 : 0);
+      gl.uniform3fv(p.uniform('uHighlightColor'), s.highlightColor);
+      gl.uniform1i(p.uniform('uColorMode'), s.colorMode);
+      gl.uniform1f(p.uniform('uPixel'), dpr);
+      gl.bindVertexArray(s.vao);
+      gl.drawArrays(gl.TRIANGLES, 0, s.count);
+    }
+    // Flat views draw their lines on top of the triangles.
+    if (this.flat) gl.disable(gl.DEPTH_TEST);
+    for (const l of scene.lines ?? []) {
+      const p = use(this.lineProgram);
+      gl.uniform3fv(p.uniform('uColor'), l.color);
+      gl.bindVertexArray(l.vao);
+      gl.drawArrays(gl.LINES, 0, l.count);
+    }
+    if (this.options.points) {
+      for (const pts of scene.points ?? []) {
+        const p = use(this.pointProgram);
+        gl.uniform1f(p.uniform('uSize'), pts.size * dpr);
+        gl.bindVertexArray(pts.vao);
+        gl.drawArrays(gl.POINTS, 0, pts.count);
+      }
     }
     gl.bindVertexArray(null);
   }
@@ -271,6 +377,10 @@ export class Viewer {
   }
 
   #orbit(dx, dy) {
+    if (this.flat) {
+      this.#pan(dx, dy);
+      return;
+    }
     const cam = this.camera;
     cam.yaw -= dx * 0.008;
     cam.pitch = Math.max(-1.55, Math.min(1.55, cam.pitch + dy * 0.008));
@@ -279,7 +389,7 @@ export class Viewer {
 
   #zoom(factor) {
     const cam = this.camera;
-    cam.distance = Math.max(cam.radius * 0.05, Math.min(cam.radius * 50, cam.distance * factor));
+    cam.distance = Math.max(cam.radius * 0.02, Math.min(cam.radius * 50, cam.distance * factor));
     this.redraw();
   }
 
@@ -336,7 +446,7 @@ export class Viewer {
         else this.#orbit(dx, dy);
       } else if (e.key === '+' || e.key === '=') this.#zoom(1 / 1.15);
       else if (e.key === '-' || e.key === '_') this.#zoom(1.15);
-      else if (e.key === '0') this.frameMesh();
+      else if (e.key === '0') this.frameScene();
       else return;
       e.preventDefault();
     });
@@ -357,86 +467,93 @@ function unweld(positions, triangles) {
   return out;
 }
 
-/** Unnormalized face normal of triangle f (twice its area vector). */
-function faceNormal(positions, triangles, f, out) {
-  const a = 3 * triangles[3 * f];
-  const b = 3 * triangles[3 * f + 1];
-  const c = 3 * triangles[3 * f + 2];
-  const ux = positions[b] - positions[a], uy = positions[b + 1] - positions[a + 1], uz = positions[b + 2] - positions[a + 2];
-  const vx = positions[c] - positions[a], vy = positions[c + 1] - positions[a + 1], vz = positions[c + 2] - positions[a + 2];
-  out[0] = uy * vz - uz * vy;
-  out[1] = uz * vx - ux * vz;
-  out[2] = ux * vy - uy * vx;
-  return out;
-}
-
 function flatNormals(positions, triangles) {
   const out = new Float32Array(triangles.length * 3);
-  const n = [0, 0, 0];
   for (let f = 0; f < triangles.length / 3; f++) {
-    faceNormal(positions, triangles, f, n);
-    for (let k = 0; k < 3; k++) out.set(n, 9 * f + 3 * k);
-  }
-  return out;
-}
-
-/** Area-weighted vertex normals, per corner (the shader normalizes). */
-function smoothNormals(positions, triangles) {
-  const vertex = new Float32Array(positions.length);
-  const n = [0, 0, 0];
-  for (let f = 0; f < triangles.length / 3; f++) {
-    faceNormal(positions, triangles, f, n);
+    const a = 3 * triangles[3 * f];
+    const b = 3 * triangles[3 * f + 1];
+    const c = 3 * triangles[3 * f + 2];
+    const ux = positions[b] - positions[a], uy = positions[b + 1] - positions[a + 1], uz = positions[b + 2] - positions[a + 2];
+    const vx = positions[c] - positions[a], vy = positions[c + 1] - positions[a + 1], vz = positions[c + 2] - positions[a + 2];
+    const nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
     for (let k = 0; k < 3; k++) {
-      const v = 3 * triangles[3 * f + k];
-      vertex[v] += n[0];
-      vertex[v + 1] += n[1];
-      vertex[v + 2] += n[2];
+      out[9 * f + 3 * k] = nx;
+      out[9 * f + 3 * k + 1] = ny;
+      out[9 * f + 3 * k + 2] = nz;
     }
   }
-  return unweld(vertex, triangles);
+  return out;
 }
 
 /**
- * Per corner, its triangle's mask: bit k set when the edge opposite corner k
- * is a feature edge, bits 3–5 (wireframe) all set.
+ * Per triangle, bit k set when the edge opposite corner k is one of
+ * `edges` (vertex pairs), and `wire` (bits 3–5) or'ed in.
  */
-function triangleFlags(vertexCount, triangles, featureEdges) {
+export function edgeFlags(vertexCount, triangles, edges, wire = 0b111000) {
   const key = (a, b) => (a < b ? a * vertexCount + b : b * vertexCount + a);
-  const features = new Set();
-  for (let i = 0; i < featureEdges.length; i += 2) features.add(key(featureEdges[i], featureEdges[i + 1]));
-  const out = new Uint32Array(triangles.length);
-  for (let f = 0; f < triangles.length / 3; f++) {
-    const t = [triangles[3 * f], triangles[3 * f + 1], triangles[3 * f + 2]];
-    let mask = 0b111000;
+  const marked = new Set();
+  for (let i = 0; i < edges.length; i += 2) marked.add(key(edges[i], edges[i + 1]));
+  const faces = triangles.length / 3;
+  const out = new Uint32Array(faces);
+  for (let f = 0; f < faces; f++) {
+    let mask = typeof wire === 'number' ? wire : wire[f];
     for (let k = 0; k < 3; k++) {
-      if (features.has(key(t[(k + 1) % 3], t[(k + 2) % 3]))) mask |= 1 << k;
+      const a = triangles[3 * f + ((k + 1) % 3)];
+      const b = triangles[3 * f + ((k + 2) % 3)];
+      if (marked.has(key(a, b))) mask |= 1 << k;
     }
-    out[3 * f] = out[3 * f + 1] = out[3 * f + 2] = mask;
+    out[f] = mask;
   }
   return out;
 }
 
-function bounds(positions) {
-  const lo = [Infinity, Infinity, Infinity];
-  const hi = [-Infinity, -Infinity, -Infinity];
+/**
+ * Quads (4 indices each) as triangle pairs (0 1 2) (0 2 3), and per triangle
+ * the wireframe bits of its two quad edges; the diagonal a–c (opposite
+ * corner 1 of the first triangle, corner 2 of the second) stays hidden.
+ */
+export function triangulateQuads(quads) {
+  const n = quads.length / 4;
+  const triangles = new Uint32Array(6 * n);
+  const wire = new Uint32Array(2 * n);
+  for (let q = 0; q < n; q++) {
+    const [a, b, c, d] = [quads[4 * q], quads[4 * q + 1], quads[4 * q + 2], quads[4 * q + 3]];
+    triangles.set([a, b, c, a, c, d], 6 * q);
+    wire[2 * q] = (8 << 0) | (8 << 2);
+    wire[2 * q + 1] = (8 << 0) | (8 << 1);
+  }
+  return { triangles, wire };
+}
+
+export function bounds(positions) {
+  const min = [Infinity, Infinity, Infinity];
+  const max = [-Infinity, -Infinity, -Infinity];
   for (let i = 0; i < positions.length; i += 3) {
     for (let k = 0; k < 3; k++) {
-      lo[k] = Math.min(lo[k], positions[i + k]);
-      hi[k] = Math.max(hi[k], positions[i + k]);
+      const x = positions[i + k];
+      if (x < min[k]) min[k] = x;
+      if (x > max[k]) max[k] = x;
     }
   }
-  if (!(lo[0] <= hi[0])) return { center: [0, 0, 0], radius: 1 };
-  const center = lo.map((l, k) => (l + hi[k]) / 2);
-  const radius = Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]) / 2 || 1;
+  if (!(min[0] <= max[0])) return { center: [0, 0, 0], radius: 1 };
+  const center = min.map((m, k) => (m + max[k]) / 2);
+  const radius = Math.max(1e-9, 0.5 * Math.hypot(max[0] - min[0], max[1] - min[1], max[2] - min[2]));
   return { center, radius };
 }
 
-// ---- WebGL helpers ----------------------------------------------------------
+// ---- GL helpers -------------------------------------------------------------
 
 function buffer(gl, data) {
   const b = gl.createBuffer();
   gl.bindBuffer(gl.ARRAY_BUFFER, b);
   gl.bufferData(gl.ARRAY_BUFFER, data, gl.STATIC_DRAW);
+  return b;
+}
+
+function attribute(gl, location, size, data) {
+  const b = buffer(gl, data);
+  gl.enableVertexAttribArray(location);
+  gl.vertexAttribPointer(location, size, gl.FLOAT, false, 0, 0);
   return b;
 }
 
@@ -456,68 +573,43 @@ function program(gl, vsSource, fsSource) {
   const uniforms = new Map();
   return {
     program: p,
-    uniform(name) {
+    uniform: (name) => {
       if (!uniforms.has(name)) uniforms.set(name, gl.getUniformLocation(p, name));
       return uniforms.get(name);
     },
   };
 }
 
-// ---- 4×4 matrices, column-major ---------------------------------------------
+// ---- 4×4 matrices (column-major, as WebGL wants) ---------------------------
 
 function perspective(fovY, aspect, near, far) {
   const f = 1 / Math.tan(fovY / 2);
-  const m = new Float32Array(16);
-  m[0] = f / aspect;
-  m[5] = f;
-  m[10] = (far + near) / (near - far);
-  m[11] = -1;
-  m[14] = (2 * far * near) / (near - far);
-  return m;
+  const nf = 1 / (near - far);
+  return new Float32Array([f / aspect, 0, 0, 0, 0, f, 0, 0, 0, 0, (far + near) * nf, -1, 0, 0, 2 * far * near * nf, 0]);
 }
 
 function translation(x, y, z) {
-  const m = identity();
-  m[12] = x;
-  m[13] = y;
-  m[14] = z;
-  return m;
+  return new Float32Array([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, x, y, z, 1]);
 }
 
 function rotationX(a) {
-  const m = identity();
   const c = Math.cos(a), s = Math.sin(a);
-  m[5] = c;
-  m[6] = s;
-  m[9] = -s;
-  m[10] = c;
-  return m;
+  return new Float32Array([1, 0, 0, 0, 0, c, s, 0, 0, -s, c, 0, 0, 0, 0, 1]);
 }
 
 function rotationY(a) {
-  const m = identity();
   const c = Math.cos(a), s = Math.sin(a);
-  m[0] = c;
-  m[2] = -s;
-  m[8] = s;
-  m[10] = c;
-  return m;
-}
-
-function identity() {
-  const m = new Float32Array(16);
-  m[0] = m[5] = m[10] = m[15] = 1;
-  return m;
+  return new Float32Array([c, 0, -s, 0, 0, 1, 0, 0, s, 0, c, 0, 0, 0, 0, 1]);
 }
 
 function multiply(a, b) {
-  const m = new Float32Array(16);
+  const out = new Float32Array(16);
   for (let col = 0; col < 4; col++) {
     for (let row = 0; row < 4; row++) {
-      let s = 0;
-      for (let k = 0; k < 4; k++) s += a[k * 4 + row] * b[col * 4 + k];
-      m[col * 4 + row] = s;
+      let sum = 0;
+      for (let k = 0; k < 4; k++) sum += a[k * 4 + row] * b[col * 4 + k];
+      out[col * 4 + row] = sum;
     }
   }
-  return m;
+  return out;
 }

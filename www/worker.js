@@ -3,20 +3,36 @@
 //
 // Protocol (every message carries the job `id` it belongs to):
 //   page → worker  { type: 'run', id, name, bytes: ArrayBuffer, options }
-//   worker → page  { type: 'progress', id, stage, elapsedMs }   one per stage, as it starts
-//                  { type: 'stage', id, stage, elapsedMs, ...arrays } a stage's result
-//                  { type: 'ready', id, version }      once, after the module loaded
-//                  { type: 'done', id, elapsedMs }
+//   worker → page  { type: 'ready', id, version }          once, after the module loaded
+//                  { type: 'progress', id, stage, fraction, elapsedMs, residual? }
+//                       `stage` has just finished ('wasm', 'input', then the
+//                       pipeline's 'features' … 'report'); posted from inside
+//                       the wasm call, so the page sees them while it runs
+//                  { type: 'input', id, positions, triangles, featureEdges, corners, info }
+//                       the loaded mesh, drawn while the method runs
+//                  { type: 'result', id, elapsedMs, arrays: {…}, report, obj }
 //                  { type: 'error', id, message, code, panic }
-// Stages today: 'wasm' (instantiate), 'input' (read, validate, features).
-// Later stages (cross field, Ricci flow, …) post their own 'progress' and
-// 'stage' messages in the same way. Typed arrays are transferred, not copied.
+// Typed arrays are transferred, not copied. Cancel = the page terminates
+// this worker and starts a new one (wasm cannot be interrupted).
 //
 // A Rust panic traps the instance (WebAssembly.RuntimeError). The worker then
 // reports it with `panic: true` and the page replaces the worker, since a
 // trapped instance must not be reused.
 
-import init, { loadMesh, takePanicMessage, version } from './pkg/ricciquad.js';
+import init, { loadMesh, remesh, takePanicMessage, version } from './pkg/ricciquad.js';
+
+/** The RemeshOutput getters the page draws (names as in the wasm API). */
+const ARRAYS = [
+  'positions', 'quads', 'polygons', 'polygonOffsets',
+  'inputPositions', 'inputTriangles', 'featureEdges', 'corners',
+  'crossGlyphs', 'singularities', 'singularityIndices',
+  'conformalFactor', 'ricciResiduals', 'ricciTimesMs',
+  'cutEdges', 'layoutPositions', 'layoutTriangles',
+  'uv', 'uvFeatureSegments',
+  'cgRicciStart', 'cgRicciStartTimesMs', 'cgZeroStart', 'cgZeroStartTimesMs',
+  'motorcyclePoints', 'motorcycleOffsets', 'motorcycleEdges', 'quadPatch',
+  'quadIrregular', 'quadIrregularValence', 'quadScaledJacobian',
+];
 
 let ready = null;
 
@@ -25,10 +41,10 @@ self.onmessage = async ({ data }) => {
   const { id, bytes, options } = data;
   const start = performance.now();
   const elapsedMs = () => Math.round(performance.now() - start);
-  const progress = (stage) => self.postMessage({ type: 'progress', id, stage, elapsedMs: elapsedMs() });
+  const progress = (stage, extra = {}) =>
+    self.postMessage({ type: 'progress', id, stage, fraction: 0, elapsedMs: elapsedMs(), ...extra });
   try {
     if (!ready) {
-      progress('wasm');
       ready = init().catch((error) => {
         ready = null; // let the next run try again
         throw error;
@@ -37,27 +53,41 @@ self.onmessage = async ({ data }) => {
       self.postMessage({ type: 'ready', id, version: version() });
     }
     await ready;
+    progress('wasm');
 
-    progress('input');
-    const view = loadMesh(new Uint8Array(bytes), options);
+    const input = new Uint8Array(bytes);
+    const { remeshOptions, meshOptions } = splitOptions(options);
+    const view = loadMesh(input, meshOptions);
     try {
-      const result = {
-        positions: view.positions,
-        triangles: view.triangles,
-        featureEdges: view.featureEdges,
-        corners: view.corners,
-        info: view.info,
-      };
-      const transfer = [result.positions.buffer, result.triangles.buffer, result.featureEdges.buffer, result.corners.buffer];
-      self.postMessage({ type: 'stage', id, stage: 'input', elapsedMs: elapsedMs(), ...result }, transfer);
+      const mesh = { positions: view.positions, triangles: view.triangles, featureEdges: view.featureEdges, corners: view.corners };
+      self.postMessage({ type: 'input', id, ...mesh, info: view.info }, Object.values(mesh).map((a) => a.buffer));
     } finally {
       view.free();
     }
-    self.postMessage({ type: 'done', id, elapsedMs: elapsedMs() });
+    progress('input');
+
+    const out = remesh(input, remeshOptions, (p) => {
+      self.postMessage({ type: 'progress', id, ...p, elapsedMs: elapsedMs() });
+    });
+    try {
+      const arrays = {};
+      for (const name of ARRAYS) arrays[name] = out[name];
+      const message = { type: 'result', id, elapsedMs: elapsedMs(), arrays, patchCount: out.patchCount, report: out.report, obj: out.toOBJ() };
+      self.postMessage(message, Object.values(arrays).map((a) => a.buffer));
+    } finally {
+      out.free();
+    }
   } catch (error) {
     self.postMessage({ type: 'error', id, ...describe(error) });
   }
 };
+
+/** `loadMesh` takes only the mesh options; `remesh` takes them all. */
+function splitOptions(options = {}) {
+  const meshKeys = ['format', 'featureAngle', 'features', 'replaceFeatures', 'minCurveEdges', 'repair'];
+  const meshOptions = Object.fromEntries(Object.entries(options).filter(([k]) => meshKeys.includes(k)));
+  return { remeshOptions: options, meshOptions };
+}
 
 /** A structured-clone-safe description of a thrown value. */
 function describe(error) {
