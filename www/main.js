@@ -447,8 +447,8 @@ function buildScene(stage) {
       };
     }
     case 'ricci': {
-      const range = Math.max(1e-9, ...a.conformalFactor.map(Math.abs));
-      const aux = cornerScalars(m.triangles, a.conformalFactor, (u) => 0.5 + 0.5 * (u / range));
+      const range = uRange(a.conformalFactor);
+      const aux = cornerScalars(m.triangles, a.conformalFactor, (u) => 0.5 + 0.5 * Math.max(-1, Math.min(1, u / range)));
       return {
         surface: v.createSurface({ positions: m.positions, triangles: m.triangles, aux, colorMode: COLOR.heat, flags: edgeFlags(vertexCount, m.triangles, [], 0) }),
         points: [cones()],
@@ -519,10 +519,10 @@ function buildFlatScene(stage) {
     for (let i = 0; i < lp.length / 2; i++) positions.set([lp[2 * i], lp[2 * i + 1], 0], 3 * i);
     // The disk's boundary (the cut, opened up) highlighted.
     const boundary = boundaryEdges(a.layoutTriangles);
-    const range = Math.max(1e-9, ...a.conformalFactor.map(Math.abs));
+    const range = uRange(a.conformalFactor);
     // u of the original vertex of each corner.
     const aux = new Float32Array(a.layoutTriangles.length * 2);
-    for (let c = 0; c < a.inputTriangles.length; c++) aux[2 * c] = 0.5 + 0.5 * (a.conformalFactor[a.inputTriangles[c]] / range);
+    for (let c = 0; c < a.inputTriangles.length; c++) aux[2 * c] = 0.5 + 0.5 * Math.max(-1, Math.min(1, a.conformalFactor[a.inputTriangles[c]] / range));
     return {
       surface: v.createSurface({ positions, triangles: a.layoutTriangles, aux, colorMode: COLOR.heat, flags: edgeFlags(positions.length / 3, a.layoutTriangles, boundary), highlightColor: [0.9, 0.15, 0.2] }),
       wireframe: true,
@@ -605,8 +605,8 @@ function showTab(stage, { frame = false } = {}) {
   const ricci = stage === 'ricci' && scene?.range;
   ui.colorbar.hidden = !ricci;
   if (ricci) {
-    ui.colorbarMin.textContent = formatReal(-scene.range);
-    ui.colorbarMax.textContent = formatReal(scene.range);
+    ui.colorbarMin.textContent = `≤ ${formatReal(-scene.range)}`;
+    ui.colorbarMax.textContent = `≥ ${formatReal(scene.range)}`;
   }
   ui.report.hidden = stage !== 'quad' || !state.result;
   ui.side.hidden = ui.side2d.hidden && ui.sidePlot.hidden && ui.colorbar.hidden && ui.report.hidden;
@@ -651,6 +651,12 @@ function showLegend(stage) {
   };
   ui.legend.innerHTML = legends[stage] ?? '';
   ui.legend.hidden = !legends[stage];
+}
+
+/** A robust scale of |u|: its 98th percentile (a few cone tips would wash the map out). */
+function uRange(u) {
+  const sorted = Float32Array.from(u, Math.abs).sort();
+  return Math.max(1e-9, sorted[Math.floor(0.98 * (sorted.length - 1))] ?? 0);
 }
 
 const count = (array, value) => array.reduce((n, x) => n + (x === value ? 1 : 0), 0);

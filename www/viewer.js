@@ -278,7 +278,13 @@ export class Viewer {
       cam.radius = b.radius;
     }
     // The bounding sphere is generous for most shapes; frame a bit tighter.
-    cam.distance = (cam.radius / Math.sin(FOV_Y / 2)) * (this.flat ? 0.8 : 0.9);
+    cam.distance = (cam.radius / Math.sin(FOV_Y / 2)) * 0.9;
+    if (this.flat && b?.half) {
+      // A flat view fits the rectangle, in both directions, with a margin.
+      const aspect = Math.max(1e-3, this.canvas.clientWidth / Math.max(1, this.canvas.clientHeight));
+      const t = Math.tan(FOV_Y / 2);
+      cam.distance = 1.08 * Math.max(b.half[1] / t, b.half[0] / (t * aspect), cam.radius * 0.05);
+    }
     this.redraw();
   }
 
@@ -538,7 +544,7 @@ export function bounds(positions) {
   if (!(min[0] <= max[0])) return { center: [0, 0, 0], radius: 1 };
   const center = min.map((m, k) => (m + max[k]) / 2);
   const radius = Math.max(1e-9, 0.5 * Math.hypot(max[0] - min[0], max[1] - min[1], max[2] - min[2]));
-  return { center, radius };
+  return { center, radius, half: [0.5 * (max[0] - min[0]), 0.5 * (max[1] - min[1])] };
 }
 
 // ---- GL helpers -------------------------------------------------------------
