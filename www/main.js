@@ -186,7 +186,7 @@ const pipeline = new Pipeline({
     state.result = null;
     showInfo(mesh.info);
     if (!ui.faces.value) {
-      ui.faces.placeholder = `auto (${mesh.info.vertices.toLocaleString('en-US')})`;
+      ui.faces.placeholder = `auto (${grouped(mesh.info.vertices)})`;
       ui.facesRange.value = String(mesh.info.vertices);
     }
     showTab(state.tab, { frame: true });
@@ -195,7 +195,7 @@ const pipeline = new Pipeline({
   result(result) {
     state.result = result;
     setBusy(false);
-    ui.modelName.textContent = `${state.input.name} · ${(result.elapsedMs / 1000).toFixed(1)} s · ${result.report.quad.quads.toLocaleString('en-US')} quads`;
+    ui.modelName.textContent = `${state.input.name} · ${(result.elapsedMs / 1000).toFixed(1)} s · ${grouped(result.report.quad.quads)} quads`;
     fillReport(result.report);
     showTab(state.tab);
     setDownloads();
@@ -299,8 +299,13 @@ function showInfo(info) {
   for (const dd of ui.info.querySelectorAll('dd[data-key]')) {
     const value = info[dd.dataset.key];
     dd.dataset.value = String(value);
-    dd.textContent = dd.dataset.key === 'bbox_diagonal' ? formatReal(value) : value.toLocaleString('en-US');
+    dd.textContent = dd.dataset.key === 'bbox_diagonal' ? formatReal(value) : grouped(value);
   }
+}
+
+/** 12345 → "12,345" (toLocaleString's first call loads locale data: tens of ms). */
+function grouped(n) {
+  return String(n).replace(/\B(?=(\d{3})+(?!\d))/g, ',');
 }
 
 function formatReal(x) {
@@ -314,9 +319,9 @@ function fillReport(report) {
   const irregular = (map) => Object.entries(map ?? {}).map(([k, n]) => `${n}×${k}`).join(', ') || 'none';
   const t = report.timings_ms;
   const rows = [
-    ['Quads', 'quads', q.quads.toLocaleString('en-US')],
+    ['Quads', 'quads', grouped(q.quads)],
     ['Non-quad faces', 'non_quads', String(q.non_quads), q.non_quads > 0],
-    ['Vertices', 'vertices', q.vertices.toLocaleString('en-US')],
+    ['Vertices', 'vertices', grouped(q.vertices)],
     ['Genus / boundary loops', 'topology', `${q.topology.genus} / ${q.topology.boundary_loops}`],
     ['Irregular inside (valence)', 'irregular_interior', irregular(q.irregular_interior)],
     ['Irregular on boundary', 'irregular_boundary', irregular(q.irregular_boundary)],
@@ -808,5 +813,6 @@ window.addEventListener('drop', (e) => {
   if (file) runFile(file);
 });
 
+const initialModel = readHash(); // before showTab, which writes the hash
 showTab(state.tab);
-runModel(readHash());
+runModel(initialModel);

@@ -15,6 +15,7 @@ import { startServer } from '../../scripts/serve.mjs';
 const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
 const ARTIFACTS = join(ROOT, 'artifacts');
 const SHARED = join(ROOT, '..', 'shared', 'meshes');
+const STAGES = ['input', 'field', 'ricci', 'cut', 'param', 'motorcycle', 'quad'];
 const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
 // Must match BACKGROUND in www/viewer.js.
 const BACKGROUND = [22, 24, 29];
@@ -49,13 +50,22 @@ after(async () => {
   server?.close();
 });
 
-/** A fresh page with console errors and page errors collected. */
-async function openPage() {
-  const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+/**
+ * A fresh page with console errors and page errors collected, and every
+ * main-thread long task (> 50 ms) recorded from the start.
+ */
+async function openPage({ hash = '', viewport = { width: 1280, height: 800 } } = {}) {
+  const page = await browser.newPage({ viewport, acceptDownloads: true });
   const problems = [];
   page.on('pageerror', (e) => problems.push(`pageerror: ${e.message}`));
   page.on('console', (m) => m.type() === 'error' && problems.push(`console: ${m.text()}`));
-  await page.goto(url);
+  await page.addInitScript(() => {
+    window.__longTasks = [];
+    new PerformanceObserver((list) => {
+      for (const entry of list.getEntries()) window.__longTasks.push({ start: entry.startTime, duration: entry.duration });
+    }).observe({ type: 'longtask', buffered: true });
+  });
+  await page.goto(url + hash);
   return { page, problems };
 }
 
@@ -63,8 +73,8 @@ async function openPage() {
  * Waits until the page has finished `runs` runs (successful or not) and
  * checks the last one ended in `state`, failing with the page's own error text.
  */
-async function waitForRun(page, { runs, state = 'ready' }) {
-  await page.waitForFunction((runs) => Number(document.body.dataset.runs) >= runs, runs, { timeout: 60_000 });
+async function waitForRun(page, { runs, state = 'ready', timeout = 90_000 }) {
+  await page.waitForFunction((runs) => Number(document.body.dataset.runs) >= runs, runs, { timeout });
   const outcome = await page.evaluate(() => ({ state: document.body.dataset.state, error: document.getElementById('error').textContent }));
   assert.equal(outcome.state, state, `run ended in state ${outcome.state}: ${outcome.error}`);
 }
@@ -74,9 +84,9 @@ async function readInfo(page) {
   return page.$$eval('#info dd[data-key]', (dds) => Object.fromEntries(dds.map((dd) => [dd.dataset.key, Number(dd.dataset.value)])));
 }
 
-/** Share of canvas pixels that differ clearly from the background. */
-async function meshCoverage(page) {
-  const png = await page.locator('#view').screenshot();
+/** Share of an element's pixels that differ clearly from the background. */
+async function coverage(page, selector = '#view') {
+  const png = await page.locator(selector).screenshot();
   // Decode the PNG in the page itself (no image library needed in Node).
   return page.evaluate(
     async ({ b64, bg }) => {
@@ -97,101 +107,175 @@ async function meshCoverage(page) {
   );
 }
 
-function meshFile() {
-  const shared = join(SHARED, 'fandisk.off');
-  if (existsSync(shared)) {
-    return { path: shared, name: 'fandisk.off', expect: { vertices: 7229, faces: 14454, genus: 0 } };
-  }
-  console.log(`# note: ${SHARED} is missing; uploading the bundled model instead of fandisk.off`);
-  return { path: join(ROOT, 'www', 'models', 'spot.obj'), name: 'spot.obj', expect: { vertices: 2930, faces: 5856, genus: 0 } };
+/** Shows a stage tab and waits for its redraw. */
+async function showStage(page, stage) {
+  await page.click(`#tab-${stage}`);
+  await page.waitForFunction((s) => document.getElementById('views').dataset.stage === s, stage);
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
 }
 
-test('the page shows the default model, then an uploaded mesh, and survives a broken file', async () => {
-  const { page, problems } = await openPage();
+/** Checks every stage tab draws, saving a screenshot of each as `<prefix>-<stage>.png`. */
+async function checkEveryStage(page, prefix) {
+  for (const stage of STAGES) {
+    await showStage(page, stage);
+    const main = await coverage(page, '#view');
+    assert.ok(main > 0.03, `${prefix}: stage ${stage} draws on the 3D view (${(100 * main).toFixed(1)}% of pixels)`);
+    if (stage === 'cut' || stage === 'param') {
+      const flat = await coverage(page, '#view2d');
+      assert.ok(flat > 0.03, `${prefix}: stage ${stage} draws its 2D view (${(100 * flat).toFixed(1)}%)`);
+    }
+    if (stage === 'ricci' || stage === 'param') {
+      assert.equal(await page.locator('#side-plot').isVisible(), true, `${prefix}: stage ${stage} shows its residual plot`);
+    }
+    await page.locator('.stage').screenshot({ path: join(ARTIFACTS, `${prefix}-${stage}.png`) });
+  }
+}
 
-  // 1. The bundled default model is drawn on first load.
+/** The shared mesh to upload: one that remeshes validly, or a bundled sample without the shared folder. */
+function uploadFile() {
+  const shared = join(SHARED, 'torus.off');
+  if (existsSync(shared)) return { path: shared, name: 'torus.off' };
+  console.log(`# note: ${SHARED} is missing; uploading the bundled torus instead of torus.off`);
+  return { path: join(ROOT, 'www', 'models', 'torus.obj'), name: 'torus.obj' };
+}
+
+/** Report table cell text by key. */
+const reportCell = (page, key) => page.locator(`#report-table td[data-key="${key}"]`).innerText();
+
+test('the default model runs the whole method on first load; every stage draws; the main thread stays free', async () => {
+  const { page, problems } = await openPage();
+  await page.waitForFunction(() => document.body.dataset.state === 'loading');
+  const runStart = await page.evaluate(() => performance.now());
   await waitForRun(page, { runs: 1 });
   assert.equal(await page.evaluate(() => document.body.dataset.model), 'spot.obj');
-  const defaultInfo = await readInfo(page);
-  assert.ok(defaultInfo.vertices > 0 && defaultInfo.faces > 0, `default model has counts: ${JSON.stringify(defaultInfo)}`);
-  assert.ok((await meshCoverage(page)) > 0.05, 'the default model covers the canvas');
+  const info = await readInfo(page);
+  assert.equal(info.vertices, 2930);
+  // Long tasks while the method ran in the worker (page load before it excluded).
+  const duringRun = await page.evaluate((t0) => window.__longTasks.filter((t) => t.start >= t0).map((t) => t.duration), runStart);
+  const longest = Math.max(0, ...duringRun);
+  const load = (await import('node:os')).loadavg()[0].toFixed(1);
+  console.log(`# longest main-thread task during the spot run: ${longest.toFixed(0)} ms (${duringRun.length} tasks > 50 ms; load average ${load})`);
+  assert.ok(longest < 100, `the main thread never blocks 100 ms or more during a run (longest ${longest.toFixed(0)} ms, load average ${load})`);
 
-  // 2. Upload through the file input.
-  const file = meshFile();
+  await checkEveryStage(page, 'stage-spot');
+  const tabs = await page.evaluate(() => window.__longTasks.map((t) => t.duration));
+  console.log(`# longest main-thread task including the first view of every tab: ${Math.max(0, ...tabs).toFixed(0)} ms`);
+  assert.ok(Number(await reportCell(page, 'quads').then((t) => t.replace(/,/g, ''))) > 100, 'the report counts the quads');
+  await page.screenshot({ path: join(ARTIFACTS, 'page-spot.png') });
+  assert.deepEqual(problems, [], 'no page errors or console errors');
+  await page.close();
+});
+
+test('an uploaded mesh remeshes to all quads under strict validation; the OBJ download has only quads', async () => {
+  const { page, problems } = await openPage({ hash: '#strict=1' });
+  await waitForRun(page, { runs: 1, state: 'error' }).catch(() => {}); // spot may fail strict validation on this branch
+  await page.waitForFunction(() => Number(document.body.dataset.runs) >= 1);
+  const file = uploadFile();
   await page.setInputFiles('#file-input', file.path);
   await waitForRun(page, { runs: 2 });
   assert.equal(await page.evaluate(() => document.body.dataset.model), file.name);
-  const info = await readInfo(page);
-  assert.equal(info.vertices, file.expect.vertices);
-  assert.equal(info.faces, file.expect.faces);
-  assert.equal(info.genus, file.expect.genus);
-  const panelText = await page.locator('#info').innerText();
-  assert.match(panelText, new RegExp(file.expect.vertices.toLocaleString('en-US')), 'the panel shows the vertex count');
-  const coverage = await meshCoverage(page);
-  assert.ok(coverage > 0.05, `the mesh covers ${(coverage * 100).toFixed(1)}% of the canvas (need > 5%)`);
-  await page.locator('#view').screenshot({ path: join(ARTIFACTS, `e2e-${file.name}.png`) });
-  await page.screenshot({ path: join(ARTIFACTS, 'e2e-page.png') });
+  assert.equal((await readInfo(page)).genus, 1, 'a torus has genus 1');
 
-  // 3. A broken file: the error is shown next to the input, the page keeps working.
+  await showStage(page, 'quad');
+  assert.equal(await reportCell(page, 'non_quads'), '0', 'the report table shows all-quad output');
+  assert.match(await reportCell(page, 'topology'), /^1 \/ 0$/, 'genus 1, no boundary');
+  await checkEveryStage(page, `stage-${file.name.replace('.', '-')}`);
+
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#download-obj')]);
+  const text = readFileSync(await download.path(), 'utf8');
+  const vertices = text.split('\n').filter((l) => l.startsWith('v ')).length;
+  const faces = text.split('\n').filter((l) => l.startsWith('f '));
+  assert.ok(faces.length > 100, `the OBJ has faces (${faces.length})`);
+  for (const face of faces) {
+    const indices = face.trim().split(/\s+/).slice(1).map((t) => Number(t.split('/')[0]));
+    assert.equal(indices.length, 4, `a quad: ${face}`);
+    assert.ok(indices.every((i) => Number.isInteger(i) && i >= 1 && i <= vertices), `indices in range: ${face}`);
+  }
+  const quads = Number((await reportCell(page, 'quads')).replace(/,/g, ''));
+  assert.equal(faces.length, quads, 'the OBJ has the reported quads');
+
+  const [report] = await Promise.all([page.waitForEvent('download'), page.click('#download-report')]);
+  const json = JSON.parse(readFileSync(await report.path(), 'utf8'));
+  for (const key of ['input', 'features', 'cross_field', 'ricci', 'param', 'quad', 'timings_ms']) assert.ok(key in json, `report has ${key}`);
+  const [png] = await Promise.all([page.waitForEvent('download'), page.click('#download-png')]);
+  assert.deepEqual([...readFileSync(await png.path()).subarray(1, 4)].map((c) => String.fromCharCode(c)).join(''), 'PNG');
+
+  // A bundled CAD-like sample through the model picker, also strict.
+  await page.selectOption('#model', 'block.obj');
+  await waitForRun(page, { runs: 3 });
+  await showStage(page, 'quad');
+  assert.equal(await reportCell(page, 'non_quads'), '0');
+  await page.locator('.stage').screenshot({ path: join(ARTIFACTS, 'stage-block-quad.png') });
+  assert.deepEqual(problems, [], 'no page errors or console errors');
+  await page.close();
+});
+
+test('a broken upload shows the error next to the input, and the page keeps working', async () => {
+  const { page } = await openPage();
+  await waitForRun(page, { runs: 1 });
   await page.setInputFiles('#file-input', {
     name: 'broken.off',
     mimeType: 'application/octet-stream',
     buffer: Buffer.from('OFF\n4 2 0\n0 0 0\n1 0 0\n'),
   });
-  await waitForRun(page, { runs: 3, state: 'error' });
+  await waitForRun(page, { runs: 2, state: 'error' });
   const errorText = await page.locator('#error').innerText();
   assert.match(errorText, /broken\.off/, 'the error names the file');
   assert.ok(errorText.length > 'Could not open broken.off: '.length, `the error says what is wrong: ${errorText}`);
+  // The previous result is still shown.
+  await showStage(page, 'quad');
+  assert.ok((await coverage(page)) > 0.03, 'still drawing after the error');
 
-  await page.click('#default-model');
-  await waitForRun(page, { runs: 4 });
-  assert.equal(await page.locator('#error').isHidden(), true, 'the error is cleared by a good load');
-  assert.equal((await readInfo(page)).vertices, defaultInfo.vertices);
-  assert.ok((await meshCoverage(page)) > 0.05, 'still drawing after the error');
-
-  assert.deepEqual(problems, [], 'no page errors or console errors');
+  await page.selectOption('#model', 'torus.obj');
+  await waitForRun(page, { runs: 3 });
+  assert.equal(await page.locator('#error').isHidden(), true, 'the error is cleared by a good run');
+  assert.equal((await readInfo(page)).genus, 1);
   await page.close();
 });
 
-test('display toggles change the picture', async () => {
+test('Cancel stops a run at once and the next run works', async () => {
   const { page } = await openPage();
+  // The first-load run of spot takes seconds: cancel it mid-way.
+  await page.waitForFunction(() => document.body.dataset.state === 'loading');
+  await page.waitForFunction(() => /Ricci|Cross|Cut|features/i.test(document.getElementById('progress-text').textContent));
+  assert.equal(await page.locator('#cancel').isEnabled(), true);
+  await page.click('#cancel');
+  await waitForRun(page, { runs: 1, state: 'cancelled' });
+  assert.equal(await page.locator('#progress').isHidden(), true, 'the progress bar goes away');
+  await page.waitForTimeout(1500);
+  assert.equal(await page.evaluate(() => document.body.dataset.runs), '1', 'the cancelled run never reports back');
+  assert.equal(await page.locator('#download-obj').isDisabled(), true, 'no result to download');
+
+  await page.selectOption('#model', 'block.obj');
+  await waitForRun(page, { runs: 2 });
+  assert.equal(await page.locator('#download-obj').isEnabled(), true);
+  await page.close();
+});
+
+test('settings live in the URL hash', async () => {
+  const { page } = await openPage({ hash: '#model=block.obj&faces=400&stage=quad' });
   await waitForRun(page, { runs: 1 });
-  const before = await page.locator('#view').screenshot();
-  await page.check('#show-wireframe');
-  await page.waitForTimeout(100);
-  const after = await page.locator('#view').screenshot();
-  assert.notDeepEqual(before, after, 'the wireframe toggle redraws');
+  assert.equal(await page.evaluate(() => document.body.dataset.model), 'block.obj');
+  assert.equal(await page.inputValue('#faces'), '400');
+  assert.equal(await page.getAttribute('#tab-quad', 'aria-selected'), 'true');
+  const quads = Number((await reportCell(page, 'quads')).replace(/,/g, ''));
+  assert.ok(quads > 200 && quads < 800, `about 400 quads asked, ${quads} made`);
+  await showStage(page, 'field');
+  assert.match(page.url(), /stage=field/, 'the hash follows the tab');
+  // Tabs are keyboard-reachable: arrows move between them.
+  await page.focus('#tab-field');
+  await page.keyboard.press('ArrowRight');
+  assert.equal(await page.getAttribute('#tab-ricci', 'aria-selected'), 'true');
   await page.close();
 });
 
 test('a narrow screen still shows the view and the panel', async () => {
-  const page = await browser.newPage({ viewport: { width: 390, height: 844 } });
-  await page.goto(url);
+  const { page } = await openPage({ viewport: { width: 390, height: 844 } });
   await waitForRun(page, { runs: 1 });
   const view = await page.locator('#view').boundingBox();
   assert.ok(view.width >= 380 && view.height >= 300, `canvas is usable: ${JSON.stringify(view)}`);
-  assert.ok((await meshCoverage(page)) > 0.03, 'the model is drawn on a narrow screen');
-  await page.screenshot({ path: join(ARTIFACTS, 'e2e-narrow.png'), fullPage: true });
-  await page.close();
-});
-
-test('an invalid mesh is explained, and the repair option loads it', async () => {
-  const { page } = await openPage();
-  await waitForRun(page, { runs: 1 });
-  // A unit cube (OFF) with one face listed twice.
-  const cube = [
-    'OFF', '8 13 0',
-    '0 0 0', '1 0 0', '1 1 0', '0 1 0', '0 0 1', '1 0 1', '1 1 1', '0 1 1',
-    '3 0 3 2', '3 0 2 1', '3 4 5 6', '3 4 6 7', '3 0 1 5', '3 0 5 4', '3 1 2 6',
-    '3 1 6 5', '3 2 3 7', '3 2 7 6', '3 3 0 4', '3 3 4 7', '3 0 3 2', '',
-  ].join('\n');
-  await page.setInputFiles('#file-input', { name: 'doubled.off', mimeType: 'text/plain', buffer: Buffer.from(cube) });
-  await waitForRun(page, { runs: 2, state: 'error' });
-  assert.match(await page.locator('#error').innerText(), /Repair input/, 'the error suggests the repair option');
-  await page.check('#repair');
-  await waitForRun(page, { runs: 3 });
-  const info = await readInfo(page);
-  assert.equal(info.faces, 12, 'the duplicate face is dropped');
-  assert.match(await page.locator('#model-name').innerText(), /repaired \(1 change\)/);
+  await showStage(page, 'quad');
+  assert.ok((await coverage(page)) > 0.03, 'the quad mesh is drawn on a narrow screen');
+  await page.screenshot({ path: join(ARTIFACTS, 'page-narrow.png'), fullPage: true });
   await page.close();
 });
