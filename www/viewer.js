@@ -278,10 +278,12 @@ export class Viewer {
       cam.radius = b.radius;
     }
     // The bounding sphere is generous for most shapes; frame a bit tighter.
-    cam.distance = (cam.radius / Math.sin(FOV_Y / 2)) * 0.9;
+    // A narrow canvas fits the sphere in its horizontal field of view.
+    const aspect = Math.max(1e-3, this.canvas.clientWidth / Math.max(1, this.canvas.clientHeight));
+    const fov = Math.min(FOV_Y, 2 * Math.atan(Math.tan(FOV_Y / 2) * aspect));
+    cam.distance = (cam.radius / Math.sin(fov / 2)) * 0.9;
     if (this.flat && b?.half) {
       // A flat view fits the rectangle, in both directions, with a margin.
-      const aspect = Math.max(1e-3, this.canvas.clientWidth / Math.max(1, this.canvas.clientHeight));
       const t = Math.tan(FOV_Y / 2);
       cam.distance = 1.08 * Math.max(b.half[1] / t, b.half[0] / (t * aspect), cam.radius * 0.05);
     }
