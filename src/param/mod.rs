@@ -59,6 +59,7 @@ pub mod comb;
 pub mod constraints;
 pub mod layout;
 pub mod poisson;
+pub mod quantize;
 mod transition;
 
 pub use transition::Transition;
@@ -232,6 +233,10 @@ pub struct ParamDiagnostics {
     pub free_variables: usize,
     /// Stiffening iterations done.
     pub stiffening_iterations: usize,
+    /// Flipped triangles of the continuous (unrounded) solution.
+    pub flipped_continuous: usize,
+    /// Flipped triangles after rounding, before stiffening.
+    pub flipped_rounded: usize,
     /// Total length of the cut (input metric).
     pub cut_length: f64,
     /// Per sub-step times.
@@ -345,7 +350,7 @@ pub fn parameterize_with_angles(
 
     // 3. Energy terms and constraints.
     let watch = Stopwatch::start();
-    let (terms, scale) = face_terms(mesh, &frames, &cut_mesh, &theta_combed, u, options);
+    let (terms, scale) = face_terms(mesh, &frames, &cut_mesh, &theta_combed, u, &face_lengths, options);
     let seam_rotation: Vec<u8> = cut_mesh.seams.iter().map(|s| (4 - r_edge[s.edge]) % 4).collect();
     let vertex_vars = 2 * cut_mesh.vertex_count();
     let mut elim = Eliminator::new(vertex_vars);
@@ -399,6 +404,14 @@ pub fn parameterize_with_angles(
     let mut solver = DirectSolver::default();
     let mut y = solver.solve(&reduced)?;
     timings.solve_ms = watch.elapsed_ms();
+    let flipped_continuous = {
+        let values = all_values(&mut elim, &reduced, &y);
+        if std::env::var("RQ_DEBUG").is_ok() {
+            debug_flips(mesh, features, &cones, &cut, &terms, &values);
+            debug_sectors(mesh, features, &corner_angles(mesh, &lengths), &residual, &index);
+        }
+        mesh.faces().filter(|&f| signed_uv_area(&terms, &values, f) <= 0.0).count()
+    };
 
     let cg = if options.compare_cg {
         let start = immersion_start(&cut_mesh, &immersion, &terms, &reduced, &seam_rotation, t_base);
@@ -417,29 +430,22 @@ pub fn parameterize_with_angles(
     let mut values = all_values(&mut elim, &reduced, &y);
     let mut rounded_variables = 0;
     if options.quantize {
-        let batches = options.rounding_batches.max(1);
         let integer_free: Vec<u32> = (0..elim.len() as u32).filter(|&v| elim.is_free(v) && elim.is_integer(v)).collect();
-        let per_batch = integer_free.len().div_ceil(batches).max(1);
-        loop {
-            let mut pending: Vec<u32> = integer_free.iter().copied().filter(|&v| elim.is_free(v)).collect();
-            if pending.is_empty() {
-                break;
+        let columns: Vec<usize> = integer_free.iter().map(|&v| reduced.column[v as usize] as usize).collect();
+        let y_int: Vec<f64> = columns.iter().map(|&c| y[c]).collect();
+        let rounded =
+            quantize::round_by_conditioning(&columns, &y_int, |e| solver.solve_again(e), reduced.rhs.len())?;
+        for (&v, &value) in integer_free.iter().zip(&rounded) {
+            if elim.add_row(&[(v, 1.0)], value)? {
+                rounded_variables += 1;
             }
-            pending.sort_by(|&a, &b| {
-                let (da, db) = (values[a as usize], values[b as usize]);
-                (da - da.round()).abs().total_cmp(&(db - db.round()).abs())
-            });
-            for &v in pending.iter().take(per_batch) {
-                if elim.add_row(&[(v, 1.0)], values[v as usize].round())? {
-                    rounded_variables += 1;
-                }
-            }
-            let reduced = assemble(&terms, &mut elim, vertex_vars, &weights);
-            y = solver.solve(&reduced)?;
-            values = all_values(&mut elim, &reduced, &y);
         }
+        let reduced = assemble(&terms, &mut elim, vertex_vars, &weights);
+        y = solver.solve(&reduced)?;
+        values = all_values(&mut elim, &reduced, &y);
     }
     timings.quantize_ms = watch.elapsed_ms();
+    let flipped_rounded = mesh.faces().filter(|&f| signed_uv_area(&terms, &values, f) <= 0.0).count();
 
     // 5. Stiffening: multiply the weight of flipped faces and re-solve.
     let watch = Stopwatch::start();
@@ -449,6 +455,7 @@ pub fn parameterize_with_angles(
         if flipped.is_empty() {
             break;
         }
+        if std::env::var("RQ_NOSTIFF").is_ok() { break; }
         for &f in &flipped {
             // Capped: unbounded weights make the system numerically singular.
             weights[f] = (weights[f] * 10.0).min(1e4);
@@ -495,6 +502,8 @@ pub fn parameterize_with_angles(
             rounded_variables,
             free_variables,
             stiffening_iterations,
+            flipped_continuous,
+            flipped_rounded,
             cut_length,
             timings,
             cg,
@@ -540,11 +549,14 @@ fn face_terms(
     cut: &CutMesh,
     theta: &FaceData<f64>,
     u: &VertexData<f64>,
+    flat_lengths: &FaceData<[f64; 3]>,
     options: &ParamOptions,
 ) -> (FaceTerms, f64) {
+    let flat = std::env::var("RQ_TARGET").map(|x| x == "flat").unwrap_or(false);
     let mut corners = Vec::with_capacity(mesh.face_count());
     let mut gradients = Vec::with_capacity(mesh.face_count());
     let mut areas = Vec::with_capacity(mesh.face_count());
+    let mut shape = Vec::with_capacity(mesh.face_count());
     let mut density = Vec::with_capacity(mesh.face_count());
     for f in mesh.faces() {
         let hs = mesh.face_halfedges(f);
@@ -559,8 +571,15 @@ fn face_terms(
         };
         gradients.push([grad(0), grad(1), grad(2)]);
         areas.push(0.5 * twice_area);
-        let mean_u = mesh.face_vertices(f).iter().map(|&v| u[v]).sum::<f64>() / 3.0;
-        density.push(mean_u.exp());
+        let a = if flat {
+            flat_map(q, flat_lengths[f])
+        } else {
+            let mean_u = mesh.face_vertices(f).iter().map(|&v| u[v]).sum::<f64>() / 3.0;
+            let e = mean_u.exp();
+            [[e, 0.0], [0.0, e]]
+        };
+        density.push((a[0][0] * a[1][1] - a[0][1] * a[1][0]).abs().sqrt());
+        shape.push(a);
     }
     let area: f64 = areas.iter().sum();
     let rms = (areas.iter().zip(&density).map(|(a, d)| a * d * d).sum::<f64>() / area).sqrt();
@@ -571,9 +590,18 @@ fn face_terms(
     let targets = mesh
         .faces()
         .map(|f| {
-            let s = scale * density[f.idx()] / rms;
+            let s = scale / rms;
             let (c, si) = (theta[f].cos(), theta[f].sin());
-            [[s * c, s * si], [-s * si, s * c]]
+            // J = s·R(−θ̃)·A: rows are the target gradients of u and v.
+            let r = [[c, si], [-si, c]];
+            let a = shape[f.idx()];
+            let mut j = [[0.0; 2]; 2];
+            for i in 0..2 {
+                for k in 0..2 {
+                    j[i][k] = s * (r[i][0] * a[0][k] + r[i][1] * a[1][k]);
+                }
+            }
+            j
         })
         .collect();
     let terms = FaceTerms {
@@ -583,6 +611,22 @@ fn face_terms(
         targets: FaceData::from_vec(targets),
     };
     (terms, scale)
+}
+
+/// The linear map from a face's frame coordinates (`q`, corner 0 at the
+/// origin, corner 1 on the x axis) to the same triangle with the flat
+/// metric's edge lengths `l` (`face_halfedges` order), placed the same way.
+fn flat_map(q: [[f64; 2]; 3], l: [f64; 3]) -> [[f64; 2]; 2] {
+    let alpha = crate::mesh::angle_from_lengths(l[0], l[2], l[1]);
+    let p1 = [l[0], 0.0];
+    let p2 = [l[2] * alpha.cos(), l[2] * alpha.sin()];
+    let det = q[1][0] * q[2][1] - q[1][1] * q[2][0];
+    let inv = [[q[2][1] / det, -q[2][0] / det], [-q[1][1] / det, q[1][0] / det]];
+    // A = [p1 p2]·[q1 q2]⁻¹.
+    [
+        [p1[0] * inv[0][0] + p2[0] * inv[1][0], p1[0] * inv[0][1] + p2[0] * inv[1][1]],
+        [p1[1] * inv[0][0] + p2[1] * inv[1][0], p1[1] * inv[0][1] + p2[1] * inv[1][1]],
+    ]
 }
 
 /// For every feature edge and each face beside it: which coordinate the
@@ -782,4 +826,68 @@ impl Parameterization {
         }
         Ok(checks)
     }
+}
+
+fn debug_flips(mesh: &SurfaceMesh, features: &Features, cones: &[Cone], cut: &CutGraph, terms: &FaceTerms, values: &[f64]) {
+    let mut dist = VertexData::filled(mesh.vertex_count(), usize::MAX);
+    let mut q = std::collections::VecDeque::new();
+    for c in cones { dist[c.vertex] = 0; q.push_back(c.vertex); }
+    while let Some(v) = q.pop_front() {
+        for h in mesh.outgoing(v) { let w = mesh.head(h); if dist[w] == usize::MAX { dist[w] = dist[v] + 1; q.push_back(w); } }
+    }
+    let mut on_feat = VertexData::filled(mesh.vertex_count(), false);
+    for &e in &features.edges { for v in mesh.edge_vertices(e) { on_feat[v] = true; } }
+    let mut on_cut = VertexData::filled(mesh.vertex_count(), false);
+    for e in mesh.edges() { if cut.is_cut[e] { for v in mesh.edge_vertices(e) { on_cut[v] = true; } } }
+    let mut hist = std::collections::BTreeMap::new();
+    for f in mesh.faces() {
+        if signed_uv_area(terms, values, f) > 0.0 { continue; }
+        let vs = mesh.face_vertices(f);
+        let d = vs.iter().map(|&v| dist[v]).min().unwrap();
+        let fe = vs.iter().any(|&v| on_feat[v]);
+        let corner = vs.iter().any(|&v| features.is_corner(v));
+        let cu = vs.iter().any(|&v| on_cut[v]);
+        *hist.entry((d.min(9), fe, corner, cu)).or_insert(0) += 1;
+        if d == 0 {
+            let c = cones.iter().find(|c| vs.contains(&c.vertex)).unwrap();
+            let p = terms.corners[f].map(|cv| [values[2 * cv as usize], values[2 * cv as usize + 1]]);
+            let others: (i32, f64) = cones.iter().filter(|o| o.vertex != c.vertex).map(|o| (o.index_quarters, mesh.positions()[o.vertex] - mesh.positions()[c.vertex])).map(|(i, d)| (i, d.norm())).fold((0, 1e9), |a, b| if b.1 < a.1 { b } else { a }).clone();
+            eprintln!("flip at cone {} idx {} uv {:?} area {:.3e}, nearest cone {:?}, edge len {:.3}", c.vertex, c.index_quarters, p, terms.areas[f], others, (mesh.positions()[vs[0]] - mesh.positions()[vs[1]]).norm());
+        }
+    }
+    eprintln!("flips (cone dist, feature, corner, cut): {hist:?}");
+    let cone_set: Vec<_> = cones.iter().map(|c| c.vertex).collect();
+    let mut close = 0;
+    for c in cones { for d in cones { if c.vertex < d.vertex { let _ = &cone_set; } } }
+    for c in cones { if features.is_corner(c.vertex) { close += 1; } }
+    let on_f = cones.iter().filter(|c| on_feat[c.vertex]).count();
+    eprintln!("cones {} on corners {close} on features {on_f}", cones.len());
+}
+
+fn debug_sectors(mesh: &SurfaceMesh, features: &Features, angles: &HalfedgeData<f64>, residual: &EdgeData<f64>, index: &VertexData<i32>) {
+    let mut hist = std::collections::BTreeMap::new();
+    for v in mesh.vertices() {
+        if mesh.is_boundary_vertex(v) { continue; }
+        let fan: Vec<_> = mesh.outgoing(v).collect();
+        let Some(start) = fan.iter().position(|&h| features.is_feature[mesh.edge(h)]) else { continue };
+        let mut sum = 0.0;
+        let mut ns = Vec::new();
+        for i in 0..fan.len() {
+            let h = fan[(start + i) % fan.len()];
+            let e = mesh.edge(h);
+            if i > 0 && features.is_feature[e] {
+                ns.push((sum / FRAC_PI_2).round() as i32);
+                sum = 0.0;
+            } else if i > 0 {
+                let forward = mesh.face(mesh.twin(mesh.edge_halfedge(e))) == mesh.face(h);
+                sum -= if forward { residual[e] } else { -residual[e] };
+            }
+            sum += angles[h];
+        }
+        ns.push((sum / FRAC_PI_2).round() as i32);
+        let bad = ns.iter().any(|&n| n <= 0);
+        *hist.entry((ns.len(), index[v], bad)).or_insert(0) += 1;
+        if bad { eprintln!("bad sector at {v}: {ns:?} index {}", index[v]); }
+    }
+    eprintln!("sectors (count, index, bad): {hist:?}");
 }

@@ -151,6 +151,20 @@ impl DirectSolver {
     }
 }
 
+impl DirectSolver {
+    /// Solves with the last factorization (of the last [`Self::solve`]d matrix).
+    ///
+    /// # Errors
+    /// [`Error::Internal`] before any factorization; [`Error::Linear`] on a size mismatch.
+    pub fn solve_again(&self, rhs: &[f64]) -> Result<Vec<f64>, Error> {
+        let ldlt = self
+            .ldlt
+            .as_ref()
+            .ok_or_else(|| Error::Internal { stage: "param", message: "no factorization to reuse".into() })?;
+        Ok(ldlt.try_solve(rhs)?)
+    }
+}
+
 /// `K + ε·mean(diag K)·I`.
 fn regularized(k: &CsMat<f64>, epsilon: f64) -> CsMat<f64> {
     let n = k.rows();
