@@ -23,19 +23,29 @@
 //!    Eq. 9 (as hard constraints: u or v constant along each feature and
 //!    boundary edge, whichever the field is aligned with there) and a gauge
 //!    point, all eliminated ([`constraints`]) to a reduced SPD system.
-//! 5. **Quantization**: the free integer variables (translations, cone
-//!    coordinates, iso-values) are rounded in batches, closest to an integer
-//!    first, re-solving between batches (Bommes, Zimmer, Kobbelt 2009, §4);
-//!    then faces that flipped are stiffened (their weight multiplied) and
-//!    the map re-solved (ibid. §5). Rounded values are substituted as
-//!    constants, so the integer constraints hold exactly in the final map.
+//! 5. **Quantization** ([`quantize`]): the free integer variables
+//!    (translations, cone coordinates, iso-values) are rounded greedily one
+//!    at a time, least energy increase first, each rounding updating the
+//!    others exactly as a re-solve would (Bommes, Zimmer, Kobbelt 2009, §4,
+//!    done by sequential conditioning on one factorization). Rounded values
+//!    are substituted as constants and the map solved once more, so the
+//!    integer constraints hold exactly in the final map. Optionally faces
+//!    that flipped are stiffened and the map re-solved (ibid. §5); then the
+//!    remaining folds are removed locally ([`untangle`]) by moving single
+//!    vertices into their one-ring kernels, which keeps every constraint.
 //!
-//! **Grid density.** The Ricci metric `e^{u}|dx|` is flat, so its developing
-//! map has `|∇φ| = e^{u}`: where `u` is large the flat picture is stretched
-//! and more grid cells land on the same surface area. The target gradient
-//! magnitude is therefore `s_t = s·e^{ū_t}/ρ` (`ū_t` the mean of `u` over
-//! the face, `ρ` the area-weighted RMS of `e^{ū}` so that the mean density is
-//! `s`), with the global `s = sqrt(target_faces / area)` or `1 / edge_length`.
+//! **Target map and grid density.** The Ricci metric `e^{u}|dx|` is flat, so
+//! its developing map has `|∇φ| = e^{u}`: where `u` is large the flat picture
+//! is stretched and more grid cells land on the same surface area. The
+//! target Jacobian of face `t` is therefore `J_t = (s/ρ)·R(−θ̃_t)·A_t`, with
+//! `A_t` the linear map from the 3D triangle to the same triangle with the
+//! flat metric's lengths `e^{(u_i+u_j)/2} l̄_ij` (paper §3.2), `R(−θ̃_t)`
+//! turning the combed cross onto the u and v axes, `ρ` the area-weighted RMS
+//! of `√det A_t` (so the mean density is `s`), and the global
+//! `s = sqrt(target_faces / area)` or `1 / edge_length`. Using the whole map
+//! `A_t` rather than its scale `e^{ū_t}` alone puts the exact cone angles of
+//! the flat metric into the target around every cone (measured: fewer folds
+//! at valence-5 cones on fandisk).
 //!
 //! # Design choice: the immersion
 //!
@@ -60,6 +70,7 @@ pub mod constraints;
 pub mod layout;
 pub mod poisson;
 pub mod quantize;
+pub mod untangle;
 mod transition;
 
 pub use transition::Transition;
@@ -92,10 +103,16 @@ pub struct ParamOptions {
     pub edge_length: Option<f64>,
     /// Round translations, cones and iso-values to integers. Default true.
     pub quantize: bool,
-    /// Number of rounding batches (re-solves) during quantization. Default 8; ≥ 1.
+    /// Unused since rounding is done by sequential conditioning on one
+    /// factorization ([`quantize`]); kept so existing callers still build. Default 8.
     pub rounding_batches: usize,
-    /// Maximum stiffening iterations to remove flipped triangles. Default 10.
+    /// Maximum stiffening iterations to remove flipped triangles (before the
+    /// local fold removal). Default 0: measured on the shared meshes, the
+    /// global re-solves with stiffened faces undo as many folds as they fix.
     pub stiffening_iterations: usize,
+    /// Maximum Gauss–Seidel sweeps of the local fold removal after
+    /// stiffening ([`untangle`]). Default 60; 0 turns it off.
+    pub untangle_sweeps: usize,
     /// Also run the CG comparison of paper Fig. 9 (Ricci start vs zero start).
     /// Default false.
     pub compare_cg: bool,
@@ -110,7 +127,8 @@ impl ParamOptions {
         edge_length: None,
         quantize: true,
         rounding_batches: 8,
-        stiffening_iterations: 10,
+        stiffening_iterations: 0,
+        untangle_sweeps: 60,
         compare_cg: false,
         cg_tolerance: 1e-8,
     };
@@ -233,6 +251,8 @@ pub struct ParamDiagnostics {
     pub free_variables: usize,
     /// Stiffening iterations done.
     pub stiffening_iterations: usize,
+    /// Gauss–Seidel sweeps of the local fold removal.
+    pub untangle_sweeps: usize,
     /// Flipped triangles of the continuous (unrounded) solution.
     pub flipped_continuous: usize,
     /// Flipped triangles after rounding, before stiffening.
@@ -350,7 +370,7 @@ pub fn parameterize_with_angles(
 
     // 3. Energy terms and constraints.
     let watch = Stopwatch::start();
-    let (terms, scale) = face_terms(mesh, &frames, &cut_mesh, &theta_combed, u, &face_lengths, options);
+    let (terms, scale) = face_terms(mesh, &frames, &cut_mesh, &theta_combed, &face_lengths, options);
     let seam_rotation: Vec<u8> = cut_mesh.seams.iter().map(|s| (4 - r_edge[s.edge]) % 4).collect();
     let vertex_vars = 2 * cut_mesh.vertex_count();
     let mut elim = Eliminator::new(vertex_vars);
@@ -406,10 +426,6 @@ pub fn parameterize_with_angles(
     timings.solve_ms = watch.elapsed_ms();
     let flipped_continuous = {
         let values = all_values(&mut elim, &reduced, &y);
-        if std::env::var("RQ_DEBUG").is_ok() {
-            debug_flips(mesh, features, &cones, &cut, &terms, &values);
-            debug_sectors(mesh, features, &corner_angles(mesh, &lengths), &residual, &index);
-        }
         mesh.faces().filter(|&f| signed_uv_area(&terms, &values, f) <= 0.0).count()
     };
 
@@ -455,7 +471,6 @@ pub fn parameterize_with_angles(
         if flipped.is_empty() {
             break;
         }
-        if std::env::var("RQ_NOSTIFF").is_ok() { break; }
         for &f in &flipped {
             // Capped: unbounded weights make the system numerically singular.
             weights[f] = (weights[f] * 10.0).min(1e4);
@@ -469,6 +484,16 @@ pub fn parameterize_with_angles(
         y = solver.solve(&reduced)?;
         values = all_values(&mut elim, &reduced, &y);
         stiffening_iterations += 1;
+    }
+    // 5b. Local fold removal inside one-ring kernels (see [`untangle`]).
+    let mut untangle_sweeps = 0;
+    if options.untangle_sweeps > 0 && mesh.faces().any(|f| signed_uv_area(&terms, &values, f) <= 0.0) {
+        let cone_index: Vec<(VertexId, i32)> = cones.iter().map(|c| (c.vertex, c.index_quarters)).collect();
+        let expressions: Vec<constraints::Affine> = (0..vertex_vars as u32).map(|v| elim.resolve(v)).collect();
+        let untangler = untangle::Untangler::new(mesh, &cut_mesh, &terms, &weights, &expressions, elim.len(), &cone_index);
+        let stats = untangler.run(&mut values, options.untangle_sweeps);
+        untangle_sweeps = stats.sweeps;
+        values = (0..elim.len() as u32).map(|v| elim.resolve(v).eval(&values)).collect();
     }
     timings.stiffen_ms = watch.elapsed_ms();
 
@@ -502,6 +527,7 @@ pub fn parameterize_with_angles(
             rounded_variables,
             free_variables,
             stiffening_iterations,
+            untangle_sweeps,
             flipped_continuous,
             flipped_rounded,
             cut_length,
@@ -548,11 +574,9 @@ fn face_terms(
     frames: &FaceFrames,
     cut: &CutMesh,
     theta: &FaceData<f64>,
-    u: &VertexData<f64>,
     flat_lengths: &FaceData<[f64; 3]>,
     options: &ParamOptions,
 ) -> (FaceTerms, f64) {
-    let flat = std::env::var("RQ_TARGET").map(|x| x == "flat").unwrap_or(false);
     let mut corners = Vec::with_capacity(mesh.face_count());
     let mut gradients = Vec::with_capacity(mesh.face_count());
     let mut areas = Vec::with_capacity(mesh.face_count());
@@ -571,13 +595,7 @@ fn face_terms(
         };
         gradients.push([grad(0), grad(1), grad(2)]);
         areas.push(0.5 * twice_area);
-        let a = if flat {
-            flat_map(q, flat_lengths[f])
-        } else {
-            let mean_u = mesh.face_vertices(f).iter().map(|&v| u[v]).sum::<f64>() / 3.0;
-            let e = mean_u.exp();
-            [[e, 0.0], [0.0, e]]
-        };
+        let a = flat_map(q, flat_lengths[f]);
         density.push((a[0][0] * a[1][1] - a[0][1] * a[1][0]).abs().sqrt());
         shape.push(a);
     }
@@ -828,66 +846,3 @@ impl Parameterization {
     }
 }
 
-fn debug_flips(mesh: &SurfaceMesh, features: &Features, cones: &[Cone], cut: &CutGraph, terms: &FaceTerms, values: &[f64]) {
-    let mut dist = VertexData::filled(mesh.vertex_count(), usize::MAX);
-    let mut q = std::collections::VecDeque::new();
-    for c in cones { dist[c.vertex] = 0; q.push_back(c.vertex); }
-    while let Some(v) = q.pop_front() {
-        for h in mesh.outgoing(v) { let w = mesh.head(h); if dist[w] == usize::MAX { dist[w] = dist[v] + 1; q.push_back(w); } }
-    }
-    let mut on_feat = VertexData::filled(mesh.vertex_count(), false);
-    for &e in &features.edges { for v in mesh.edge_vertices(e) { on_feat[v] = true; } }
-    let mut on_cut = VertexData::filled(mesh.vertex_count(), false);
-    for e in mesh.edges() { if cut.is_cut[e] { for v in mesh.edge_vertices(e) { on_cut[v] = true; } } }
-    let mut hist = std::collections::BTreeMap::new();
-    for f in mesh.faces() {
-        if signed_uv_area(terms, values, f) > 0.0 { continue; }
-        let vs = mesh.face_vertices(f);
-        let d = vs.iter().map(|&v| dist[v]).min().unwrap();
-        let fe = vs.iter().any(|&v| on_feat[v]);
-        let corner = vs.iter().any(|&v| features.is_corner(v));
-        let cu = vs.iter().any(|&v| on_cut[v]);
-        *hist.entry((d.min(9), fe, corner, cu)).or_insert(0) += 1;
-        if d == 0 {
-            let c = cones.iter().find(|c| vs.contains(&c.vertex)).unwrap();
-            let p = terms.corners[f].map(|cv| [values[2 * cv as usize], values[2 * cv as usize + 1]]);
-            let others: (i32, f64) = cones.iter().filter(|o| o.vertex != c.vertex).map(|o| (o.index_quarters, mesh.positions()[o.vertex] - mesh.positions()[c.vertex])).map(|(i, d)| (i, d.norm())).fold((0, 1e9), |a, b| if b.1 < a.1 { b } else { a }).clone();
-            eprintln!("flip at cone {} idx {} uv {:?} area {:.3e}, nearest cone {:?}, edge len {:.3}", c.vertex, c.index_quarters, p, terms.areas[f], others, (mesh.positions()[vs[0]] - mesh.positions()[vs[1]]).norm());
-        }
-    }
-    eprintln!("flips (cone dist, feature, corner, cut): {hist:?}");
-    let cone_set: Vec<_> = cones.iter().map(|c| c.vertex).collect();
-    let mut close = 0;
-    for c in cones { for d in cones { if c.vertex < d.vertex { let _ = &cone_set; } } }
-    for c in cones { if features.is_corner(c.vertex) { close += 1; } }
-    let on_f = cones.iter().filter(|c| on_feat[c.vertex]).count();
-    eprintln!("cones {} on corners {close} on features {on_f}", cones.len());
-}
-
-fn debug_sectors(mesh: &SurfaceMesh, features: &Features, angles: &HalfedgeData<f64>, residual: &EdgeData<f64>, index: &VertexData<i32>) {
-    let mut hist = std::collections::BTreeMap::new();
-    for v in mesh.vertices() {
-        if mesh.is_boundary_vertex(v) { continue; }
-        let fan: Vec<_> = mesh.outgoing(v).collect();
-        let Some(start) = fan.iter().position(|&h| features.is_feature[mesh.edge(h)]) else { continue };
-        let mut sum = 0.0;
-        let mut ns = Vec::new();
-        for i in 0..fan.len() {
-            let h = fan[(start + i) % fan.len()];
-            let e = mesh.edge(h);
-            if i > 0 && features.is_feature[e] {
-                ns.push((sum / FRAC_PI_2).round() as i32);
-                sum = 0.0;
-            } else if i > 0 {
-                let forward = mesh.face(mesh.twin(mesh.edge_halfedge(e))) == mesh.face(h);
-                sum -= if forward { residual[e] } else { -residual[e] };
-            }
-            sum += angles[h];
-        }
-        ns.push((sum / FRAC_PI_2).round() as i32);
-        let bad = ns.iter().any(|&n| n <= 0);
-        *hist.entry((ns.len(), index[v], bad)).or_insert(0) += 1;
-        if bad { eprintln!("bad sector at {v}: {ns:?} index {}", index[v]); }
-    }
-    eprintln!("sectors (count, index, bad): {hist:?}");
-}

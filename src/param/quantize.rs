@@ -47,7 +47,7 @@ pub fn round_by_conditioning(
     for _ in 0..m {
         let cost = |j: usize| {
             let d = x[j] - x[j].round();
-            if std::env::var("RQ_CLOSEST").is_ok() { d.abs() } else { d * d / c[j * m + j].max(1e-300) }
+            d * d / c[j * m + j].max(1e-300)
         };
         let Some(j) = (0..m).filter(|&j| !done[j]).min_by(|&a, &b| cost(a).total_cmp(&cost(b))) else { break };
         done[j] = true;
