@@ -1,0 +1,167 @@
+//! Acceptance of the whole pipeline (issue 6) on the meshes where it holds
+//! today: `remesh` with the CLI's defaults (about as many quads as input
+//! vertices), its OBJ written and read back, and every property checked on
+//! the re-read polygons with this file's own edge, orientation and Euler
+//! counts — nothing from the extraction's data structures.
+//!
+//! Listed: the cube, sphere.obj, torus.off. Not yet (still folds or low
+//! scaled Jacobian after quantization): fandisk and the other shared meshes.
+
+mod common;
+
+use ricciquad::features::detect_features;
+use ricciquad::mesh::{shapes, SurfaceMesh, Vec3};
+use ricciquad::pipeline::{remesh, RemeshOptions};
+use ricciquad::quad::{feature_preservation, hausdorff_distance, quad_normal, scaled_jacobian, QuadMesh, FEATURE_TOLERANCE};
+use std::collections::HashMap;
+
+/// Polygons read back from OBJ text by this test's own parser.
+struct Polygons {
+    positions: Vec<[f64; 3]>,
+    faces: Vec<Vec<u32>>,
+}
+
+fn parse_obj(text: &str) -> Polygons {
+    let mut positions = Vec::new();
+    let mut faces = Vec::new();
+    for line in text.lines() {
+        let mut words = line.split_whitespace();
+        match words.next() {
+            Some("v") => {
+                let p: Vec<f64> = words.take(3).map(|w| w.parse().expect("coordinate")).collect();
+                positions.push([p[0], p[1], p[2]]);
+            }
+            Some("f") => faces.push(
+                words.map(|w| w.split('/').next().unwrap().parse::<u32>().expect("index") - 1).collect(),
+            ),
+            _ => {}
+        }
+    }
+    Polygons { positions, faces }
+}
+
+/// Topology of the polygons: (non-manifold edges, misoriented edges, genus, boundary loops, components).
+fn topology(p: &Polygons) -> (usize, usize, i64, usize, usize) {
+    let mut directed: HashMap<(u32, u32), usize> = HashMap::new();
+    let mut undirected: HashMap<(u32, u32), usize> = HashMap::new();
+    for f in &p.faces {
+        for i in 0..f.len() {
+            let (a, b) = (f[i], f[(i + 1) % f.len()]);
+            *directed.entry((a, b)).or_default() += 1;
+            *undirected.entry((a.min(b), a.max(b))).or_default() += 1;
+        }
+    }
+    let non_manifold = undirected.values().filter(|&&n| n > 2).count();
+    let misoriented = directed.values().filter(|&&n| n > 1).count();
+    // Union-find over vertices through face edges: components; and over boundary edges: loops.
+    fn find(parent: &mut [usize], x: usize) -> usize {
+        let mut r = x;
+        while parent[r] != r {
+            r = parent[r];
+        }
+        let mut y = x;
+        while parent[y] != r {
+            let next = parent[y];
+            parent[y] = r;
+            y = next;
+        }
+        r
+    }
+    let n = p.positions.len();
+    let used: std::collections::HashSet<u32> = p.faces.iter().flatten().copied().collect();
+    let mut parent: Vec<usize> = (0..n).collect();
+    for &(a, b) in undirected.keys() {
+        let (ra, rb) = (find(&mut parent, a as usize), find(&mut parent, b as usize));
+        parent[ra] = rb;
+    }
+    let components = used.iter().map(|&v| find(&mut parent, v as usize)).collect::<std::collections::HashSet<_>>().len();
+    let boundary: Vec<(u32, u32)> = undirected.iter().filter(|(_, &c)| c == 1).map(|(&e, _)| e).collect();
+    let mut bparent: Vec<usize> = (0..n).collect();
+    for &(a, b) in &boundary {
+        let (ra, rb) = (find(&mut bparent, a as usize), find(&mut bparent, b as usize));
+        bparent[ra] = rb;
+    }
+    let loops = boundary.iter().map(|&(a, _)| find(&mut bparent, a as usize)).collect::<std::collections::HashSet<_>>().len();
+    let chi = used.len() as i64 - undirected.len() as i64 + p.faces.len() as i64;
+    let genus = (2 * components as i64 - loops as i64 - chi) / 2;
+    (non_manifold, misoriented, genus, loops, components)
+}
+
+/// Area-weighted normal of the input near `point`: the normal of the closest input vertex's fan.
+fn input_normals(mesh: &SurfaceMesh) -> Vec<(Vec3, Vec3)> {
+    mesh.faces()
+        .map(|f| {
+            let p = mesh.face_vertices(f).map(|v| mesh.positions()[v]);
+            ((p[0] + p[1] + p[2]) / 3.0, (p[1] - p[0]).cross(&(p[2] - p[0])))
+        })
+        .collect()
+}
+
+fn check(name: &str, mesh: &SurfaceMesh, genus: i64, loops: usize) {
+    let mut options = RemeshOptions::default();
+    options.param = options.param.with_target_faces(mesh.vertex_count());
+    let result = remesh(mesh, &options, &mut |_| {}).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let text = result.quad_mesh.to_obj();
+    let polys = parse_obj(&text);
+    assert!(!polys.faces.is_empty(), "{name}: no faces");
+    let non_quads = polys.faces.iter().filter(|f| f.len() != 4).count();
+    assert_eq!(non_quads, 0, "{name}: {non_quads} faces are not quads");
+    let (non_manifold, misoriented, out_genus, out_loops, components) = topology(&polys);
+    assert_eq!(non_manifold, 0, "{name}: non-manifold edges");
+    assert_eq!(misoriented, 0, "{name}: inconsistently oriented edges");
+    assert_eq!(components, 1, "{name}: components");
+    assert_eq!((out_genus, out_loops), (genus, loops), "{name}: genus and boundary loops");
+
+    let pos = |i: u32| Vec3::from(polys.positions[i as usize]);
+    let quads: Vec<[u32; 4]> = polys.faces.iter().map(|f| [f[0], f[1], f[2], f[3]]).collect();
+    let min_sj = quads.iter().map(|q| scaled_jacobian(&q.map(pos))).fold(f64::INFINITY, f64::min);
+    assert!(min_sj > 0.2, "{name}: min scaled Jacobian {min_sj}");
+
+    // Flipped quads: against the normal of the nearest input face (by centroid).
+    let normals = input_normals(mesh);
+    let flipped = quads
+        .iter()
+        .filter(|q| {
+            let p = q.map(pos);
+            let c = (p[0] + p[1] + p[2] + p[3]) / 4.0;
+            let (_, n) = normals
+                .iter()
+                .min_by(|a, b| (a.0 - c).norm_squared().total_cmp(&(b.0 - c).norm_squared()))
+                .expect("input faces");
+            quad_normal(&p).dot(n) <= 0.0
+        })
+        .count();
+    assert_eq!(flipped, 0, "{name}: flipped quads");
+
+    let reread = QuadMesh { positions: polys.positions.clone(), quads, polygons: Vec::new() };
+    let hausdorff = hausdorff_distance(&reread, mesh);
+    assert!(hausdorff.relative < 0.01, "{name}: Hausdorff {} of the diagonal", hausdorff.relative);
+    let features = detect_features(mesh, &options.features).expect("features");
+    let kept = feature_preservation(&reread, mesh, &features.edges, FEATURE_TOLERANCE * mesh.bbox_diagonal());
+    assert!(kept.samples == 0 || kept.fraction >= 0.95, "{name}: feature fraction {}", kept.fraction);
+    eprintln!(
+        "{name}: {} quads, min SJ {min_sj:.3}, Hausdorff {:.4}, features {:.3}, param flips {}",
+        polys.faces.len(),
+        hausdorff.relative,
+        kept.fraction,
+        result.report.param.checks.flipped_triangles
+    );
+}
+
+#[test]
+fn cube_remeshes_to_a_valid_quad_mesh() {
+    let mesh = SurfaceMesh::new(&shapes::cube(8)).unwrap();
+    check("cube", &mesh, 0, 0);
+}
+
+#[test]
+fn sphere_remeshes_to_a_valid_quad_mesh() {
+    let Some(mesh) = common::load_shared("sphere.obj") else { return };
+    check("sphere.obj", &mesh, 0, 0);
+}
+
+#[test]
+fn torus_remeshes_to_a_valid_quad_mesh() {
+    let Some(mesh) = common::load_shared("torus.off") else { return };
+    check("torus.off", &mesh, 1, 0);
+}
