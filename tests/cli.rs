@@ -61,16 +61,7 @@ fn bad_inputs_exit_2_with_a_one_line_message() {
     assert_clean_failure(&["info", truncated.to_str().unwrap()]);
 
     let garbage = dir.join("noise.bin");
-    let mut state = 0x2545F4914F6CDD1Du64;
-    let bytes: Vec<u8> = (0..4096)
-        .map(|_| {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            state as u8
-        })
-        .collect();
-    std::fs::write(&garbage, bytes).unwrap();
+    std::fs::write(&garbage, common::XorShift(0x2545F4914F6CDD1D).bytes(4096)).unwrap();
     assert_clean_failure(&["info", garbage.to_str().unwrap()]);
 
     assert_clean_failure(&["info", dir.join("missing.obj").to_str().unwrap()]);
@@ -93,9 +84,12 @@ fn bad_corpus_gets_its_expected_error_codes() {
     for line in expected.lines().filter(|l| !l.starts_with('#') && !l.trim().is_empty()) {
         let mut fields = line.split_whitespace();
         let (file, code) = (fields.next().unwrap(), fields.next().unwrap());
+        checked += 1;
+        if code == "too_small" {
+            continue; // loads fine; only remesh refuses it (tests/reliability.rs)
+        }
         let stderr = assert_clean_failure(&["info", dir.join(file).to_str().unwrap()]);
         assert!(stderr.starts_with(&format!("error [{code}]")), "{file}: expected {code}, got {stderr}");
-        checked += 1;
     }
     let files = std::fs::read_dir(&dir).unwrap().count() - 1;
     assert_eq!(checked, files, "every bad file has an expected code");
