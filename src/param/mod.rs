@@ -23,19 +23,29 @@
 //!    Eq. 9 (as hard constraints: u or v constant along each feature and
 //!    boundary edge, whichever the field is aligned with there) and a gauge
 //!    point, all eliminated ([`constraints`]) to a reduced SPD system.
-//! 5. **Quantization**: the free integer variables (translations, cone
-//!    coordinates, iso-values) are rounded in batches, closest to an integer
-//!    first, re-solving between batches (Bommes, Zimmer, Kobbelt 2009, §4);
-//!    then faces that flipped are stiffened (their weight multiplied) and
-//!    the map re-solved (ibid. §5). Rounded values are substituted as
-//!    constants, so the integer constraints hold exactly in the final map.
+//! 5. **Quantization** ([`quantize`]): the free integer variables
+//!    (translations, cone coordinates, iso-values) are rounded greedily one
+//!    at a time, least energy increase first, each rounding updating the
+//!    others exactly as a re-solve would (Bommes, Zimmer, Kobbelt 2009, §4,
+//!    done by sequential conditioning on one factorization). Rounded values
+//!    are substituted as constants and the map solved once more, so the
+//!    integer constraints hold exactly in the final map. Optionally faces
+//!    that flipped are stiffened and the map re-solved (ibid. §5); then the
+//!    remaining folds are removed locally ([`untangle`]) by moving single
+//!    vertices into their one-ring kernels, which keeps every constraint.
 //!
-//! **Grid density.** The Ricci metric `e^{u}|dx|` is flat, so its developing
-//! map has `|∇φ| = e^{u}`: where `u` is large the flat picture is stretched
-//! and more grid cells land on the same surface area. The target gradient
-//! magnitude is therefore `s_t = s·e^{ū_t}/ρ` (`ū_t` the mean of `u` over
-//! the face, `ρ` the area-weighted RMS of `e^{ū}` so that the mean density is
-//! `s`), with the global `s = sqrt(target_faces / area)` or `1 / edge_length`.
+//! **Target map and grid density.** The Ricci metric `e^{u}|dx|` is flat, so
+//! its developing map has `|∇φ| = e^{u}`: where `u` is large the flat picture
+//! is stretched and more grid cells land on the same surface area. The
+//! target Jacobian of face `t` is therefore `J_t = (s/ρ)·R(−θ̃_t)·A_t`, with
+//! `A_t` the linear map from the 3D triangle to the same triangle with the
+//! flat metric's lengths `e^{(u_i+u_j)/2} l̄_ij` (paper §3.2), `R(−θ̃_t)`
+//! turning the combed cross onto the u and v axes, `ρ` the area-weighted RMS
+//! of `√det A_t` (so the mean density is `s`), and the global
+//! `s = sqrt(target_faces / area)` or `1 / edge_length`. Using the whole map
+//! `A_t` rather than its scale `e^{ū_t}` alone puts the exact cone angles of
+//! the flat metric into the target around every cone (measured: fewer folds
+//! at valence-5 cones on fandisk).
 //!
 //! # Design choice: the immersion
 //!
@@ -59,6 +69,8 @@ pub mod comb;
 pub mod constraints;
 pub mod layout;
 pub mod poisson;
+pub mod quantize;
+pub mod untangle;
 mod transition;
 
 pub use transition::Transition;
@@ -91,10 +103,16 @@ pub struct ParamOptions {
     pub edge_length: Option<f64>,
     /// Round translations, cones and iso-values to integers. Default true.
     pub quantize: bool,
-    /// Number of rounding batches (re-solves) during quantization. Default 8; ≥ 1.
+    /// Unused since rounding is done by sequential conditioning on one
+    /// factorization ([`quantize`]); kept so existing callers still build. Default 8.
     pub rounding_batches: usize,
-    /// Maximum stiffening iterations to remove flipped triangles. Default 10.
+    /// Maximum stiffening iterations to remove flipped triangles (before the
+    /// local fold removal). Default 0: measured on the shared meshes, the
+    /// global re-solves with stiffened faces undo as many folds as they fix.
     pub stiffening_iterations: usize,
+    /// Maximum Gauss–Seidel sweeps of the local fold removal after
+    /// stiffening ([`untangle`]). Default 60; 0 turns it off.
+    pub untangle_sweeps: usize,
     /// Also run the CG comparison of paper Fig. 9 (Ricci start vs zero start).
     /// Default false.
     pub compare_cg: bool,
@@ -109,7 +127,8 @@ impl ParamOptions {
         edge_length: None,
         quantize: true,
         rounding_batches: 8,
-        stiffening_iterations: 10,
+        stiffening_iterations: 0,
+        untangle_sweeps: 60,
         compare_cg: false,
         cg_tolerance: 1e-8,
     };
@@ -232,6 +251,12 @@ pub struct ParamDiagnostics {
     pub free_variables: usize,
     /// Stiffening iterations done.
     pub stiffening_iterations: usize,
+    /// Gauss–Seidel sweeps of the local fold removal.
+    pub untangle_sweeps: usize,
+    /// Flipped triangles of the continuous (unrounded) solution.
+    pub flipped_continuous: usize,
+    /// Flipped triangles after rounding, before stiffening.
+    pub flipped_rounded: usize,
     /// Total length of the cut (input metric).
     pub cut_length: f64,
     /// Per sub-step times.
@@ -345,7 +370,7 @@ pub fn parameterize_with_angles(
 
     // 3. Energy terms and constraints.
     let watch = Stopwatch::start();
-    let (terms, scale) = face_terms(mesh, &frames, &cut_mesh, &theta_combed, u, options);
+    let (terms, scale) = face_terms(mesh, &frames, &cut_mesh, &theta_combed, &face_lengths, options);
     let seam_rotation: Vec<u8> = cut_mesh.seams.iter().map(|s| (4 - r_edge[s.edge]) % 4).collect();
     let vertex_vars = 2 * cut_mesh.vertex_count();
     let mut elim = Eliminator::new(vertex_vars);
@@ -399,6 +424,10 @@ pub fn parameterize_with_angles(
     let mut solver = DirectSolver::default();
     let mut y = solver.solve(&reduced)?;
     timings.solve_ms = watch.elapsed_ms();
+    let flipped_continuous = {
+        let values = all_values(&mut elim, &reduced, &y);
+        mesh.faces().filter(|&f| signed_uv_area(&terms, &values, f) <= 0.0).count()
+    };
 
     let cg = if options.compare_cg {
         let start = immersion_start(&cut_mesh, &immersion, &terms, &reduced, &seam_rotation, t_base);
@@ -417,29 +446,22 @@ pub fn parameterize_with_angles(
     let mut values = all_values(&mut elim, &reduced, &y);
     let mut rounded_variables = 0;
     if options.quantize {
-        let batches = options.rounding_batches.max(1);
         let integer_free: Vec<u32> = (0..elim.len() as u32).filter(|&v| elim.is_free(v) && elim.is_integer(v)).collect();
-        let per_batch = integer_free.len().div_ceil(batches).max(1);
-        loop {
-            let mut pending: Vec<u32> = integer_free.iter().copied().filter(|&v| elim.is_free(v)).collect();
-            if pending.is_empty() {
-                break;
+        let columns: Vec<usize> = integer_free.iter().map(|&v| reduced.column[v as usize] as usize).collect();
+        let y_int: Vec<f64> = columns.iter().map(|&c| y[c]).collect();
+        let rounded =
+            quantize::round_by_conditioning(&columns, &y_int, |e| solver.solve_again(e), reduced.rhs.len())?;
+        for (&v, &value) in integer_free.iter().zip(&rounded) {
+            if elim.add_row(&[(v, 1.0)], value)? {
+                rounded_variables += 1;
             }
-            pending.sort_by(|&a, &b| {
-                let (da, db) = (values[a as usize], values[b as usize]);
-                (da - da.round()).abs().total_cmp(&(db - db.round()).abs())
-            });
-            for &v in pending.iter().take(per_batch) {
-                if elim.add_row(&[(v, 1.0)], values[v as usize].round())? {
-                    rounded_variables += 1;
-                }
-            }
-            let reduced = assemble(&terms, &mut elim, vertex_vars, &weights);
-            y = solver.solve(&reduced)?;
-            values = all_values(&mut elim, &reduced, &y);
         }
+        let reduced = assemble(&terms, &mut elim, vertex_vars, &weights);
+        y = solver.solve(&reduced)?;
+        values = all_values(&mut elim, &reduced, &y);
     }
     timings.quantize_ms = watch.elapsed_ms();
+    let flipped_rounded = mesh.faces().filter(|&f| signed_uv_area(&terms, &values, f) <= 0.0).count();
 
     // 5. Stiffening: multiply the weight of flipped faces and re-solve.
     let watch = Stopwatch::start();
@@ -462,6 +484,16 @@ pub fn parameterize_with_angles(
         y = solver.solve(&reduced)?;
         values = all_values(&mut elim, &reduced, &y);
         stiffening_iterations += 1;
+    }
+    // 5b. Local fold removal inside one-ring kernels (see [`untangle`]).
+    let mut untangle_sweeps = 0;
+    if options.untangle_sweeps > 0 && mesh.faces().any(|f| signed_uv_area(&terms, &values, f) <= 0.0) {
+        let cone_index: Vec<(VertexId, i32)> = cones.iter().map(|c| (c.vertex, c.index_quarters)).collect();
+        let expressions: Vec<constraints::Affine> = (0..vertex_vars as u32).map(|v| elim.resolve(v)).collect();
+        let untangler = untangle::Untangler::new(mesh, &cut_mesh, &terms, &weights, &expressions, elim.len(), &cone_index);
+        let stats = untangler.run(&mut values, options.untangle_sweeps);
+        untangle_sweeps = stats.sweeps;
+        values = (0..elim.len() as u32).map(|v| elim.resolve(v).eval(&values)).collect();
     }
     timings.stiffen_ms = watch.elapsed_ms();
 
@@ -495,6 +527,9 @@ pub fn parameterize_with_angles(
             rounded_variables,
             free_variables,
             stiffening_iterations,
+            untangle_sweeps,
+            flipped_continuous,
+            flipped_rounded,
             cut_length,
             timings,
             cg,
@@ -539,12 +574,13 @@ fn face_terms(
     frames: &FaceFrames,
     cut: &CutMesh,
     theta: &FaceData<f64>,
-    u: &VertexData<f64>,
+    flat_lengths: &FaceData<[f64; 3]>,
     options: &ParamOptions,
 ) -> (FaceTerms, f64) {
     let mut corners = Vec::with_capacity(mesh.face_count());
     let mut gradients = Vec::with_capacity(mesh.face_count());
     let mut areas = Vec::with_capacity(mesh.face_count());
+    let mut shape = Vec::with_capacity(mesh.face_count());
     let mut density = Vec::with_capacity(mesh.face_count());
     for f in mesh.faces() {
         let hs = mesh.face_halfedges(f);
@@ -559,8 +595,9 @@ fn face_terms(
         };
         gradients.push([grad(0), grad(1), grad(2)]);
         areas.push(0.5 * twice_area);
-        let mean_u = mesh.face_vertices(f).iter().map(|&v| u[v]).sum::<f64>() / 3.0;
-        density.push(mean_u.exp());
+        let a = flat_map(q, flat_lengths[f]);
+        density.push((a[0][0] * a[1][1] - a[0][1] * a[1][0]).abs().sqrt());
+        shape.push(a);
     }
     let area: f64 = areas.iter().sum();
     let rms = (areas.iter().zip(&density).map(|(a, d)| a * d * d).sum::<f64>() / area).sqrt();
@@ -571,9 +608,18 @@ fn face_terms(
     let targets = mesh
         .faces()
         .map(|f| {
-            let s = scale * density[f.idx()] / rms;
+            let s = scale / rms;
             let (c, si) = (theta[f].cos(), theta[f].sin());
-            [[s * c, s * si], [-s * si, s * c]]
+            // J = s·R(−θ̃)·A: rows are the target gradients of u and v.
+            let r = [[c, si], [-si, c]];
+            let a = shape[f.idx()];
+            let mut j = [[0.0; 2]; 2];
+            for i in 0..2 {
+                for k in 0..2 {
+                    j[i][k] = s * (r[i][0] * a[0][k] + r[i][1] * a[1][k]);
+                }
+            }
+            j
         })
         .collect();
     let terms = FaceTerms {
@@ -583,6 +629,22 @@ fn face_terms(
         targets: FaceData::from_vec(targets),
     };
     (terms, scale)
+}
+
+/// The linear map from a face's frame coordinates (`q`, corner 0 at the
+/// origin, corner 1 on the x axis) to the same triangle with the flat
+/// metric's edge lengths `l` (`face_halfedges` order), placed the same way.
+fn flat_map(q: [[f64; 2]; 3], l: [f64; 3]) -> [[f64; 2]; 2] {
+    let alpha = crate::mesh::angle_from_lengths(l[0], l[2], l[1]);
+    let p1 = [l[0], 0.0];
+    let p2 = [l[2] * alpha.cos(), l[2] * alpha.sin()];
+    let det = q[1][0] * q[2][1] - q[1][1] * q[2][0];
+    let inv = [[q[2][1] / det, -q[2][0] / det], [-q[1][1] / det, q[1][0] / det]];
+    // A = [p1 p2]·[q1 q2]⁻¹.
+    [
+        [p1[0] * inv[0][0] + p2[0] * inv[1][0], p1[0] * inv[0][1] + p2[0] * inv[1][1]],
+        [p1[1] * inv[0][0] + p2[1] * inv[1][0], p1[1] * inv[0][1] + p2[1] * inv[1][1]],
+    ]
 }
 
 /// For every feature edge and each face beside it: which coordinate the
@@ -783,3 +845,4 @@ impl Parameterization {
         Ok(checks)
     }
 }
+
