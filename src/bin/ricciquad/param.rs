@@ -4,13 +4,12 @@
 
 use crate::args::Args;
 use crate::input;
+use crate::stages::write_param_stages;
 use ricciquad::field::{compute_cross_field, FieldOptions};
-use ricciquad::mesh::SurfaceMesh;
 use ricciquad::clock::Stopwatch;
-use ricciquad::param::{parameterize, ParamOptions, Parameterization};
+use ricciquad::param::{parameterize, ParamOptions};
 use ricciquad::ricci::{ricci_flow, CurvatureTargets, RicciOptions};
 use ricciquad::Error;
-use std::fmt::Write as _;
 
 /// Options of `param` on top of the input options.
 const PARAM_OPTIONS: &[&str] = &["faces", "edge-length", "stages", "curvature-alignment", "no-quantize"];
@@ -42,7 +41,7 @@ pub fn run(raw: &[String]) -> Result<serde_json::Value, Error> {
     let p = parameterize(&input.mesh, &input.features, &field, &metric, &options)?;
     let param_ms = p.diagnostics.timings.total_ms;
     if let Some(dir) = args.text("stages") {
-        write_stages(dir, &input.mesh, &p)?;
+        write_param_stages(dir, &input.mesh, &p)?;
     }
     let c = &p.diagnostics.checks;
     let cg = p.diagnostics.cg.as_ref();
@@ -69,46 +68,4 @@ pub fn run(raw: &[String]) -> Result<serde_json::Value, Error> {
         "ricci_ms": ricci_ms,
         "ms": param_ms,
     }))
-}
-
-fn write(dir: &str, name: &str, text: &str) -> Result<(), Error> {
-    let path = std::path::Path::new(dir).join(name);
-    std::fs::write(&path, text).map_err(|e| Error::invalid_option("--stages", format!("cannot write {}: {e}", path.display())))
-}
-
-/// `cut.obj` (the cut as lines), `layout.obj` (the immersion), `param.obj` (uv per corner).
-fn write_stages(dir: &str, mesh: &SurfaceMesh, p: &Parameterization) -> Result<(), Error> {
-    std::fs::create_dir_all(dir).map_err(|e| Error::invalid_option("--stages", format!("cannot create {dir}: {e}")))?;
-    let mut vertices = String::new();
-    for (_, x) in mesh.positions().iter() {
-        let _ = writeln!(vertices, "v {} {} {}", x.x, x.y, x.z);
-    }
-    let mut cut = vertices.clone();
-    for e in p.cut.edges() {
-        let [a, b] = mesh.edge_vertices(e);
-        let _ = writeln!(cut, "l {} {}", a.0 + 1, b.0 + 1);
-    }
-    write(dir, "cut.obj", &cut)?;
-    let mut layout = String::new();
-    for q in &p.layout {
-        let _ = writeln!(layout, "v {} {} 0", q[0], q[1]);
-    }
-    for f in mesh.faces() {
-        let c = mesh.face_halfedges(f).map(|h| p.cut_mesh.corner_vertex[h] + 1);
-        let _ = writeln!(layout, "f {} {} {}", c[0], c[1], c[2]);
-    }
-    write(dir, "layout.obj", &layout)?;
-    let mut param = vertices;
-    for h in mesh.interior_halfedges() {
-        let _ = writeln!(param, "vt {} {}", p.uv[h][0], p.uv[h][1]);
-    }
-    for f in mesh.faces() {
-        let hs = mesh.face_halfedges(f);
-        let _ = write!(param, "f");
-        for h in hs {
-            let _ = write!(param, " {}/{}", mesh.tail(h).0 + 1, h.0 + 1);
-        }
-        param.push('\n');
-    }
-    write(dir, "param.obj", &param)
 }

@@ -16,6 +16,7 @@
 
 use ricciquad::field::cross_directions;
 use ricciquad::mesh::SurfaceMesh;
+use ricciquad::param::Parameterization;
 use ricciquad::pipeline::ComponentStages;
 use ricciquad::Error;
 use std::fmt::Write as _;
@@ -34,9 +35,48 @@ fn vertex_lines(mesh: &SurfaceMesh) -> String {
     text
 }
 
+/// `cut.obj`, `layout.obj` and `param.obj` of a parameterization into `dir`
+/// (created if needed).
+pub fn write_param_stages(dir: &str, mesh: &SurfaceMesh, p: &Parameterization) -> Result<(), Error> {
+    create_dir(dir)?;
+    let mut cut = vertex_lines(mesh);
+    for e in p.cut.edges() {
+        let [a, b] = mesh.edge_vertices(e);
+        let _ = writeln!(cut, "l {} {}", a.0 + 1, b.0 + 1);
+    }
+    write(dir, "cut.obj", &cut)?;
+
+    let mut layout = String::new();
+    for q in &p.layout {
+        let _ = writeln!(layout, "v {} {} 0", q[0], q[1]);
+    }
+    for f in mesh.faces() {
+        let c = mesh.face_halfedges(f).map(|h| p.cut_mesh.corner_vertex[h] + 1);
+        let _ = writeln!(layout, "f {} {} {}", c[0], c[1], c[2]);
+    }
+    write(dir, "layout.obj", &layout)?;
+
+    let mut param = vertex_lines(mesh);
+    for h in mesh.interior_halfedges() {
+        let _ = writeln!(param, "vt {} {}", p.uv[h][0], p.uv[h][1]);
+    }
+    for f in mesh.faces() {
+        let _ = write!(param, "f");
+        for h in mesh.face_halfedges(f) {
+            let _ = write!(param, " {}/{}", mesh.tail(h).0 + 1, h.0 + 1);
+        }
+        param.push('\n');
+    }
+    write(dir, "param.obj", &param)
+}
+
+fn create_dir(dir: &str) -> Result<(), Error> {
+    std::fs::create_dir_all(dir).map_err(|e| Error::invalid_option("--stages", format!("cannot create {dir}: {e}")))
+}
+
 /// Writes every artefact of one component into `dir` (created if needed).
 pub fn write_stages(dir: &str, stages: &ComponentStages) -> Result<(), Error> {
-    std::fs::create_dir_all(dir).map_err(|e| Error::invalid_option("--stages", format!("cannot create {dir}: {e}")))?;
+    create_dir(dir)?;
     let mesh = &stages.mesh;
     let p = &stages.param;
 
@@ -81,35 +121,7 @@ pub fn write_stages(dir: &str, stages: &ComponentStages) -> Result<(), Error> {
     }
     write(dir, "conformal_factor.csv", &u)?;
 
-    let mut cut = vertex_lines(mesh);
-    for e in p.cut.edges() {
-        let [a, b] = mesh.edge_vertices(e);
-        let _ = writeln!(cut, "l {} {}", a.0 + 1, b.0 + 1);
-    }
-    write(dir, "cut.obj", &cut)?;
-
-    let mut layout = String::new();
-    for q in &p.layout {
-        let _ = writeln!(layout, "v {} {} 0", q[0], q[1]);
-    }
-    for f in mesh.faces() {
-        let c = mesh.face_halfedges(f).map(|h| p.cut_mesh.corner_vertex[h] + 1);
-        let _ = writeln!(layout, "f {} {} {}", c[0], c[1], c[2]);
-    }
-    write(dir, "layout.obj", &layout)?;
-
-    let mut param = vertex_lines(mesh);
-    for h in mesh.interior_halfedges() {
-        let _ = writeln!(param, "vt {} {}", p.uv[h][0], p.uv[h][1]);
-    }
-    for f in mesh.faces() {
-        let _ = write!(param, "f");
-        for h in mesh.face_halfedges(f) {
-            let _ = write!(param, " {}/{}", mesh.tail(h).0 + 1, h.0 + 1);
-        }
-        param.push('\n');
-    }
-    write(dir, "param.obj", &param)?;
+    write_param_stages(dir, mesh, p)?;
 
     let mut motorcycle = String::new();
     let mut count = 0;
