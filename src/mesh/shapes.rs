@@ -152,3 +152,114 @@ pub fn transformed(mesh: &IndexedMesh, rotation: [[f64; 3]; 3], translation: [f6
     };
     IndexedMesh { positions: mesh.positions.iter().map(apply).collect(), triangles: mesh.triangles.clone() }
 }
+
+/// Splits every triangle into `k²` by cutting each edge into `k` equal
+/// segments (`k = 2` is the classic 1→4 midpoint split). New vertices are
+/// linear interpolations, so the surface — and every sharp crease and corner
+/// of a CAD mesh — stays exactly where it was; only the resolution changes.
+/// Vertices on a shared edge are shared, so a manifold oriented input stays
+/// manifold and oriented, with the same χ. `k = 0` is taken as 1 (a copy).
+/// O(k²·F) vertices and triangles.
+pub fn subdivide(mesh: &IndexedMesh, k: usize) -> IndexedMesh {
+    let k = k.max(1);
+    let mut positions = mesh.positions.clone();
+    let lerp = |p: [f64; 3], q: [f64; 3], t: f64| [0, 1, 2].map(|c| p[c] + t * (q[c] - p[c]));
+    // First of the k − 1 interior vertices of each undirected edge (min, max),
+    // numbered from its smaller endpoint.
+    let mut edge_start: std::collections::HashMap<(u32, u32), u32> = std::collections::HashMap::new();
+    for t in &mesh.triangles {
+        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+            let key = (a.min(b), a.max(b));
+            edge_start.entry(key).or_insert_with(|| {
+                let start = positions.len() as u32;
+                let (p, q) = (mesh.positions[key.0 as usize], mesh.positions[key.1 as usize]);
+                positions.extend((1..k).map(|s| lerp(p, q, s as f64 / k as f64)));
+                start
+            });
+        }
+    }
+    // The vertex `s` segments from `from` towards `to` on edge (from, to), 0 < s < k.
+    let on_edge = |from: u32, to: u32, s: usize| -> u32 {
+        let start = edge_start[&(from.min(to), from.max(to))];
+        let steps = if from < to { s } else { k - s };
+        start + steps as u32 - 1
+    };
+    let mut triangles = Vec::with_capacity(k * k * mesh.triangles.len());
+    let mut grid = vec![0u32; (k + 1) * (k + 1)];
+    for &[a, b, c] in &mesh.triangles {
+        let (pa, pb, pc) = (mesh.positions[a as usize], mesh.positions[b as usize], mesh.positions[c as usize]);
+        // Lattice point (i, j) is a + i/k·(b − a) + j/k·(c − a), for i + j ≤ k.
+        for j in 0..=k {
+            for i in 0..=k - j {
+                grid[j * (k + 1) + i] = match (i, j) {
+                    (0, 0) => a,
+                    (i, 0) if i == k => b,
+                    (0, j) if j == k => c,
+                    (i, 0) => on_edge(a, b, i),
+                    (0, j) => on_edge(a, c, j),
+                    (i, j) if i + j == k => on_edge(b, c, j),
+                    (i, j) => {
+                        let (u, v) = (i as f64 / k as f64, j as f64 / k as f64);
+                        positions.push([0, 1, 2].map(|d| pa[d] + u * (pb[d] - pa[d]) + v * (pc[d] - pa[d])));
+                        (positions.len() - 1) as u32
+                    }
+                };
+            }
+        }
+        let at = |i: usize, j: usize| grid[j * (k + 1) + i];
+        for j in 0..k {
+            for i in 0..k - j {
+                // Same orientation as (a, b, c): (i, j) → (i+1, j) → (i, j+1) is counter-clockwise.
+                triangles.push([at(i, j), at(i + 1, j), at(i, j + 1)]);
+                if i + j + 1 < k {
+                    triangles.push([at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)]);
+                }
+            }
+        }
+    }
+    IndexedMesh { positions, triangles }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::{topology, SurfaceMesh};
+
+    fn area(mesh: &IndexedMesh) -> f64 {
+        mesh.triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|i| mesh.positions[i as usize]);
+                let (u, v) = ([0, 1, 2].map(|d| b[d] - a[d]), [0, 1, 2].map(|d| c[d] - a[d]));
+                let n = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
+                0.5 * (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt()
+            })
+            .sum()
+    }
+
+    #[test]
+    fn subdivide_keeps_topology_area_and_counts() {
+        for (base, genus) in [(tetrahedron(), 0), (torus(8, 6, 2.0, 0.5), 1), (square_grid(3), 0)] {
+            let base_topology = topology(SurfaceMesh::new(&base).unwrap().connectivity());
+            for k in 1..=4 {
+                let fine = subdivide(&base, k);
+                assert_eq!(fine.triangles.len(), k * k * base.triangles.len());
+                // Manifold and consistently oriented, or SurfaceMesh::new would reject it.
+                let mesh = SurfaceMesh::new(&fine).unwrap();
+                let t = topology(mesh.connectivity());
+                assert_eq!((t.genus, t.boundary_loops), (genus, base_topology.boundary_loops), "k = {k}");
+                assert_eq!(t.euler_characteristic, base_topology.euler_characteristic);
+                assert!((area(&fine) - area(&base)).abs() < 1e-9 * area(&base));
+            }
+        }
+    }
+
+    #[test]
+    fn subdivide_keeps_the_input_vertices_in_place() {
+        let base = cube(2);
+        let fine = subdivide(&base, 3);
+        assert_eq!(&fine.positions[..base.positions.len()], &base.positions[..]);
+        // Every new vertex lies on the cube's surface (one coordinate at 0 or 1).
+        assert!(fine.positions.iter().all(|p| p.iter().any(|&c| c.abs() < 1e-12 || (c - 1.0).abs() < 1e-12)));
+    }
+}
