@@ -46,10 +46,13 @@ const here = dirname(new URL(import.meta.url).pathname);
 function runChild(cmd, args, spec) {
   const r = spawnSync(cmd, args, { stdio: ['ignore', 'pipe', 'inherit'], maxBuffer: 1 << 28, encoding: 'utf8' });
   const last = (r.stdout || '').trim().split('\n').pop();
-  try {
-    if (r.status === 0 && last) return JSON.parse(last);
-  } catch (_) { /* fall through */ }
   const why = r.error ? r.error.message : `exit status ${r.status}${r.signal ? ` (signal ${r.signal})` : ''}`;
+  try {
+    const result = last ? JSON.parse(last) : null;
+    // A complete result line counts even if the process died afterwards
+    // (Node 20 has crashed in teardown after a large wasm run); it is noted.
+    if (result && result.mesh) return r.status === 0 ? result : { ...result, process_exit: why };
+  } catch (_) { /* fall through */ }
   return { mesh: spec.name, error: { code: 'bench', stage: 'process', message: why } };
 }
 
