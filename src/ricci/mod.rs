@@ -12,6 +12,9 @@
 //! `intrinsic.rs`) and whose Hessian is the cotangent Laplacian with weights
 //! ½(cot α + cot β) (paper Eq. 7): solve H δu = K̄ − K with one vertex
 //! pinned, backtrack on E (Armijo), stop when max_v |K̄_v − K_v| < tolerance.
+//! Once a Hessian has been factored, later steps first try conjugate
+//! gradients preconditioned with those factors (an inexact Newton step),
+//! and factor anew only when that does not converge quickly (`linear.rs`).
 //!
 //! **Dynamic part.** The input is first made intrinsically Delaunay by
 //! metric-preserving flips; then after every trial step the triangulation is
@@ -59,7 +62,7 @@ use crate::error::Error;
 use crate::mesh::{EdgeData, HalfedgeMesh, SurfaceMesh, VertexData, VertexId};
 use crate::clock::Stopwatch;
 use intrinsic::{triangle_angles, FlipKind, IntrinsicTriangulation};
-use linear::NewtonSolver;
+use linear::{HessianPattern, NewtonSolver};
 use serde::Serialize;
 use std::f64::consts::PI;
 
@@ -88,6 +91,11 @@ pub struct RicciDiagnostics {
     /// Symbolic analyses of the Newton matrix (a new one only after flips
     /// changed the connectivity; otherwise the analysis is reused).
     pub symbolic_analyses: usize,
+    /// Numeric factorizations of the Newton matrix (the others of the
+    /// `iterations` were solved by CG preconditioned with earlier factors).
+    pub factorizations: usize,
+    /// Conjugate gradient iterations, over all attempts.
+    pub cg_iterations: usize,
     /// Backtracking halvings over all iterations.
     pub line_search_halvings: usize,
     /// min_v u_v (after the gauge).
@@ -187,22 +195,15 @@ impl ConformalMetric {
     }
 }
 
-/// Index of each vertex in the gauge-reduced Newton system (the pinned vertex dropped).
-fn reduced_index(pinned: VertexId) -> impl Fn(VertexId) -> Option<usize> {
-    move |v: VertexId| match v.cmp(&pinned) {
-        std::cmp::Ordering::Less => Some(v.idx()),
-        std::cmp::Ordering::Equal => None,
-        std::cmp::Ordering::Greater => Some(v.idx() - 1),
-    }
-}
-
 /// Runs the dynamic discrete Ricci flow from the input metric of `mesh` to
 /// the flat metric with curvature `targets`; see the [module docs](self).
 ///
 /// # Errors
 /// - [`Error::InvalidOption`] for targets that fail [`CurvatureTargets::check`]
-///   (Gauss–Bonnet, cone angles) or bad options (tolerance ≤ 0, pinned vertex
-///   out of range);
+///   (count, Gauss–Bonnet) or bad options (tolerance ≤ 0, pinned vertex out
+///   of range);
+/// - [`Error::ImpossibleCone`] for a target cone angle ≤ 0, checked before
+///   any solve (no flat metric has it; the flow would diverge);
 /// - [`Error::NotConverged`] when `max_iterations` pass, the line search
 ///   stalls, or the metric stops being finite (e.g. with flips disabled on a
 ///   mesh with slivers);
@@ -240,8 +241,9 @@ pub fn ricci_flow(mesh: &SurfaceMesh, targets: &CurvatureTargets, options: &Ricc
     let mut times_ms = vec![clock.elapsed_ms()];
     let (mut flow_flips, mut halvings, mut iterations) = (0, 0, 0);
     let mut solver = NewtonSolver::new();
+    // Rebuilt only after steps whose flips changed the connectivity.
+    let mut pattern: Option<HessianPattern> = None;
     let mut pattern_changed = true;
-    let index = reduced_index(pinned);
 
     while !(current.residual < options.tolerance) {
         if iterations >= options.max_iterations || !current.residual.is_finite() {
@@ -249,15 +251,20 @@ pub fn ricci_flow(mesh: &SurfaceMesh, targets: &CurvatureTargets, options: &Ricc
         }
         iterations += 1;
         // Newton step: H δu = −(K − K̄) on the vertices other than `pinned`.
-        let hessian = state.hessian(&u, n - 1, &index).to_csc::<usize>();
-        let rhs: Vec<f64> = connectivity.vertices().filter(|&v| v != pinned).map(|v| -current.gradient[v]).collect();
-        let reduced = solver.solve(&hessian, &rhs, pattern_changed)?;
-        let mut direction = VertexData::filled(n, 0.0);
-        for v in connectivity.vertices() {
-            if let Some(i) = index(v) {
-                direction[v] = reduced[i];
-            }
+        if pattern_changed {
+            pattern = None;
         }
+        let pattern = pattern.get_or_insert_with(|| HessianPattern::new(&state.mesh, pinned));
+        let hessian = pattern.assemble(&state.cotan_weights(&u));
+        let rhs: Vec<f64> = connectivity.vertices().filter(|&v| v != pinned).map(|v| -current.gradient[v]).collect();
+        // Forcing term of the inexact Newton step (see `linear`): a linear
+        // residual of at most 0.1·‖g‖∞·‖g‖₂, below the quadratic term it
+        // competes with, but never asked below a hundredth of the tolerance.
+        let norm = rhs.iter().map(|g| g * g).sum::<f64>().sqrt();
+        let eta = (1e-2_f64).min(0.1 * current.residual).max(1e-2 * options.tolerance / norm);
+        let reduced = solver.solve(&hessian, &rhs, pattern_changed, eta)?;
+        // The pinned vertex has no row (index out of range): δu = 0 there.
+        let direction = pattern.index.map(|&i| reduced.get(i).copied().unwrap_or(0.0));
         let slope: f64 = direction.as_slice().iter().zip(current.gradient.as_slice()).map(|(d, g)| d * g).sum();
         if !(slope < 0.0) {
             return Err(not_converged(iterations, current.residual));
@@ -314,6 +321,8 @@ pub fn ricci_flow(mesh: &SurfaceMesh, targets: &CurvatureTargets, options: &Ricc
         flow_flips,
         flips: initial_flips + flow_flips,
         symbolic_analyses: solver.analyses,
+        factorizations: solver.factorizations,
+        cg_iterations: solver.cg_iterations,
         line_search_halvings: halvings,
         u_min,
         u_max,
