@@ -5,7 +5,8 @@
 // and the wasm/native ratio (table on stderr, JSON on stdout).
 //
 //   node bench/run.mjs [--runs N] [--warmup W] [--scaling] [--scaling-levels 1,2,3,5]
-//                      [--scaling-runs R] [--scaling-mesh MESH] [--native-only] [MESH...]
+//                      [--scaling-runs R]
+//                      [--scaling-warmup W] [--scaling-mesh MESH] [--native-only] [MESH...]
 //
 // Expects both builds (bench/run.sh makes them). The build folder is
 // $CARGO_TARGET_DIR, or ./target.
@@ -15,7 +16,7 @@ import { basename, dirname, join, resolve } from 'node:path';
 import { loadavg } from 'node:os';
 
 const argv = process.argv.slice(2);
-const opt = { runs: '5', warmup: '1', scalingRuns: '3', levels: '1,2,3,5', scaling: false, nativeOnly: false,
+const opt = { runs: '5', warmup: '1', scalingRuns: '3', scalingWarmup: '1', levels: '1,2,3,5', scaling: false, nativeOnly: false,
   scalingMesh: '../shared/meshes/fandisk.off' };
 const meshes = [];
 while (argv.length) {
@@ -25,6 +26,7 @@ while (argv.length) {
   else if (a === '--scaling') opt.scaling = true;
   else if (a === '--scaling-levels') { opt.scaling = true; opt.levels = argv.shift(); }
   else if (a === '--scaling-runs') opt.scalingRuns = argv.shift();
+  else if (a === '--scaling-warmup') opt.scalingWarmup = argv.shift();
   else if (a === '--scaling-mesh') { opt.scaling = true; opt.scalingMesh = argv.shift(); }
   else if (a === '--native-only') opt.nativeOnly = true;
   else if (a.startsWith('--')) { console.error(`unknown option ${a}`); process.exit(2); }
@@ -137,8 +139,8 @@ out.results = series(meshes.map((path) => ({ path, k: 1, name: basename(path) })
 
 if (opt.scaling) {
   const specs = opt.levels.split(',').map(Number).map((k) => ({ path: opt.scalingMesh, k, name: `${basename(opt.scalingMesh)} k=${k}` }));
-  console.error(`\nscaling series: ${basename(opt.scalingMesh)} split k×k per triangle, ${opt.scalingRuns} runs, no warm-up`);
-  const results = series(specs, opt.scalingRuns, '0');
+  console.error(`\nscaling series: ${basename(opt.scalingMesh)} split k×k per triangle, ${opt.scalingRuns} runs after ${opt.scalingWarmup} warm-up`);
+  const results = series(specs, opt.scalingRuns, opt.scalingWarmup);
   const exponents = {};
   for (const build of opt.nativeOnly ? ['native'] : ['native', 'wasm']) {
     exponents[build] = {};

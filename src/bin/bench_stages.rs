@@ -19,7 +19,8 @@
 //! `--scaling` adds the same shape at growing sizes: `--scaling-mesh`
 //! (default fandisk) split `k × k` per triangle for each `k` of
 //! `--scaling-levels` (default 1,2,3,5: about 14k, 58k, 130k and 361k
-//! triangles for fandisk), and prints the fitted exponent per stage (least
+//! triangles for fandisk), `--scaling-runs` times (default 3) after
+//! `--scaling-warmup` untimed runs (default 1), and prints the fitted exponent per stage (least
 //! squares of ln t against ln F).
 
 use ricciquad::io::{read_mesh, Format};
@@ -52,6 +53,7 @@ struct Settings {
     runs: usize,
     warmup: usize,
     scaling_runs: usize,
+    scaling_warmup: usize,
     meshes: Vec<MeshSpec>,
     scaling: Vec<MeshSpec>,
     /// `--one`: measure `meshes[0]` in this process and print one JSON line.
@@ -344,7 +346,7 @@ fn default_meshes() -> Vec<MeshSpec> {
 }
 
 fn parse_args() -> Result<Settings, Error> {
-    let mut settings = Settings { runs: 5, warmup: 1, scaling_runs: 3, meshes: Vec::new(), scaling: Vec::new(), one: false };
+    let mut settings = Settings { runs: 5, warmup: 1, scaling_runs: 3, scaling_warmup: 1, meshes: Vec::new(), scaling: Vec::new(), one: false };
     let mut scaling = false;
     let mut scaling_mesh = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/meshes/fandisk.off").to_string();
     let mut levels = vec![1, 2, 3, 5];
@@ -360,6 +362,7 @@ fn parse_args() -> Result<Settings, Error> {
             "--runs" => settings.runs = count("--runs", args.next())?.max(1),
             "--warmup" => settings.warmup = count("--warmup", args.next())?,
             "--scaling-runs" => settings.scaling_runs = count("--scaling-runs", args.next())?.max(1),
+            "--scaling-warmup" => settings.scaling_warmup = count("--scaling-warmup", args.next())?,
             "--subdivide" => subdivide = count("--subdivide", args.next())?.max(1),
             "--scaling" => scaling = true,
             "--scaling-mesh" => {
@@ -423,13 +426,13 @@ fn main() {
         .collect();
     let mut out = json!({ "runs": settings.runs, "warmup": settings.warmup, "stages": names, "results": results });
     if !settings.scaling.is_empty() {
-        eprintln!("\nscaling series ({} runs, no warm-up):", settings.scaling_runs);
+        eprintln!("\nscaling series ({} runs after {} warm-up):", settings.scaling_runs, settings.scaling_warmup);
         print_header(&names);
         let series: Vec<Value> = settings
             .scaling
             .iter()
             .map(|spec| {
-                let r = measure_isolated(spec, settings.scaling_runs, 0);
+                let r = measure_isolated(spec, settings.scaling_runs, settings.scaling_warmup);
                 print_rows(std::slice::from_ref(&r), &names);
                 r
             })
