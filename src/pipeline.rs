@@ -149,15 +149,22 @@ impl FeatureSummary {
     }
 }
 
+/// What stages 1–5 report about one component.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct StageReports {
+    pub features: FeatureSummary,
+    pub cross_field: FieldSummary,
+    pub ricci: RicciDiagnostics,
+    pub param: ParamDiagnostics,
+}
+
 /// The report of one remeshed component.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ComponentReport {
     /// Faces of the input component.
     pub input_faces: usize,
-    pub features: FeatureSummary,
-    pub cross_field: FieldSummary,
-    pub ricci: RicciDiagnostics,
-    pub param: ParamDiagnostics,
+    #[serde(flatten)]
+    pub stages: StageReports,
     pub quad: QualityReport,
     pub timings_ms: StageTimings,
 }
@@ -176,11 +183,10 @@ pub struct RemeshReport {
     pub input: MeshInfo,
     /// What repair changed, when it ran.
     pub repair: Option<RepairReport>,
-    /// Stage reports of the largest component (the only one, usually).
-    pub features: FeatureSummary,
-    pub cross_field: FieldSummary,
-    pub ricci: RicciDiagnostics,
-    pub param: ParamDiagnostics,
+    /// Stage reports of the largest component (the only one, usually),
+    /// flattened into this record: `features`, `cross_field`, `ricci`, `param`.
+    #[serde(flatten)]
+    pub stages: StageReports,
     /// Quality of the whole merged output.
     pub quad: QualityReport,
     /// Stage times summed over components, and the total.
@@ -297,14 +303,10 @@ pub fn remesh(
         timings.report += report_clock.elapsed_ms();
     }
     timings.total = clock.elapsed_ms();
-    let first = &reports[0];
     let report = RemeshReport {
         input,
         repair: None,
-        features: first.features,
-        cross_field: first.cross_field.clone(),
-        ricci: first.ricci.clone(),
-        param: first.param.clone(),
+        stages: reports[0].stages.clone(),
         quad,
         timings_ms: timings,
         components: reports,
@@ -370,10 +372,12 @@ fn remesh_component(
 
     let report = ComponentReport {
         input_faces: mesh.face_count(),
-        features: FeatureSummary::of(&features),
-        cross_field: field.summary(),
-        ricci: metric.diagnostics.clone(),
-        param: param.diagnostics.clone(),
+        stages: StageReports {
+            features: FeatureSummary::of(&features),
+            cross_field: field.summary(),
+            ricci: metric.diagnostics.clone(),
+            param: param.diagnostics.clone(),
+        },
         quad,
         timings_ms: timings,
     };

@@ -52,27 +52,8 @@ fn cube(n: u32) -> SurfaceMesh {
 }
 
 /// A torus of revolution (radii 3 and 1) on an m × k grid.
-fn torus(m: u32, k: u32) -> SurfaceMesh {
-    let mut positions = Vec::new();
-    for i in 0..m {
-        for j in 0..k {
-            let (a, b) = (i as f64 / m as f64 * std::f64::consts::TAU, j as f64 / k as f64 * std::f64::consts::TAU);
-            positions.push([(3.0 + b.cos()) * a.cos(), (3.0 + b.cos()) * a.sin(), b.sin()]);
-        }
-    }
-    let id = |i: u32, j: u32| (i % m) * k + (j % k);
-    let mut triangles = Vec::new();
-    for i in 0..m {
-        for j in 0..k {
-            triangles.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
-            triangles.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
-        }
-    }
-    orient(&positions, &mut triangles, |c| {
-        let r = (c.x * c.x + c.y * c.y).sqrt();
-        Vec3::new(3.0 * c.x / r, 3.0 * c.y / r, 0.0)
-    });
-    SurfaceMesh::new(&IndexedMesh { positions, triangles }).unwrap()
+fn torus(m: usize, k: usize) -> SurfaceMesh {
+    SurfaceMesh::new(&ricciquad::mesh::shapes::torus(m, k, 3.0, 1.0)).unwrap()
 }
 
 /// A flat annulus (radii 1 and 2) on an m × k polar grid: two boundary loops.

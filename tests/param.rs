@@ -162,27 +162,8 @@ fn cube_sphere_has_eight_cones_and_no_flips() {
 
 #[test]
 fn torus_without_cones_is_seamless_and_unflipped() {
-    let (m, k) = (36u32, 12u32);
-    let mut positions = Vec::new();
-    for i in 0..m {
-        for j in 0..k {
-            let (a, b) = (i as f64 / m as f64 * std::f64::consts::TAU, j as f64 / k as f64 * std::f64::consts::TAU);
-            positions.push([(3.0 + b.cos()) * a.cos(), (3.0 + b.cos()) * a.sin(), b.sin()]);
-        }
-    }
-    let id = |i: u32, j: u32| (i % m) * k + (j % k);
-    let mut triangles = Vec::new();
-    for i in 0..m {
-        for j in 0..k {
-            triangles.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
-            triangles.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
-        }
-    }
-    orient(&positions, &mut triangles, |c| {
-        let r = (c.x * c.x + c.y * c.y).sqrt();
-        Vec3::new(3.0 * c.x / r, 3.0 * c.y / r, 0.0)
-    });
-    let mesh = SurfaceMesh::new(&IndexedMesh { positions, triangles }).unwrap();
+    let (m, k) = (36, 12);
+    let mesh = SurfaceMesh::new(&ricciquad::mesh::shapes::torus(m, k, 3.0, 1.0)).unwrap();
     let frames = FaceFrames::new(&mesh, mesh.positions());
     let theta = FaceData::from_vec(
         mesh.faces()
@@ -195,7 +176,7 @@ fn torus_without_cones_is_seamless_and_unflipped() {
     let p = run(&mesh, &theta, &ParamOptions::default().with_target_faces(300));
     assert!(p.cones.is_empty(), "{:?}", p.cones);
     assert_eq!(p.diagnostics.checks.flipped_triangles, 0, "{:?}", p.diagnostics.checks);
-    assert!(p.cut.edges().count() >= k as usize);
+    assert!(p.cut.edges().count() >= k);
     eprintln!("torus: {:?}", p.diagnostics.checks);
 }
 

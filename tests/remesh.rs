@@ -144,7 +144,7 @@ fn check(name: &str, mesh: &SurfaceMesh, genus: i64, loops: usize) {
         polys.faces.len(),
         hausdorff.relative,
         kept.fraction,
-        result.report.param.checks.flipped_triangles
+        result.report.stages.param.checks.flipped_triangles
     );
 }
 
