@@ -141,6 +141,44 @@ console.log(JSON.stringify(summary));
   assert.ok(summary.afterFree, 'the JS arrays survive free()');
 }
 
+test('(a) Node: every file of tests/data/bad gets its expected error code from remesh (issue 8)', () => {
+  const dir = join(ROOT, 'tests', 'data', 'bad');
+  const expected = readFileSync(join(dir, 'EXPECTED'), 'utf8')
+    .split('\n')
+    .filter((line) => line.trim() && !line.startsWith('#'))
+    .map((line) => line.trim().split(/\s+/));
+  const script = `
+import { readFileSync } from 'node:fs';
+import { init, remesh } from 'ricciquad';
+await init();
+const out = [];
+for (const [file] of ${JSON.stringify(expected)}) {
+  const bytes = readFileSync(${JSON.stringify(dir)} + '/' + file);
+  // As the command line does: the format from the file's extension, else sniffed.
+  const ext = file.split('.').pop();
+  const options = ['obj', 'off', 'stl', 'ply'].includes(ext) ? { format: ext } : {};
+  const start = performance.now();
+  try {
+    remesh(bytes, options);
+    out.push({ file, code: null, ms: performance.now() - start });
+  } catch (e) {
+    out.push({ file, code: e.code, isError: e instanceof Error, message: e.message, ms: performance.now() - start });
+  }
+}
+console.log(JSON.stringify(out));
+`;
+  writeFileSync(join(scratch, 'bad-corpus.mjs'), script);
+  const results = JSON.parse(run('node', ['bad-corpus.mjs'], scratch).trim().split('\n').pop());
+  assert.equal(results.length, expected.length);
+  for (const [i, [file, code]] of expected.entries()) {
+    const r = results[i];
+    assert.equal(r.code, code, `${file}: expected ${code}, got ${r.code} (${r.message})`);
+    assert.ok(r.isError && r.message.length > 0, `${file}: a JS Error with a message`);
+    assert.ok(r.ms < 5000, `${file}: answered in ${r.ms.toFixed(0)} ms`);
+  }
+  console.log(`# bad corpus through JS: ${results.length} files, slowest ${Math.max(...results.map((r) => r.ms)).toFixed(0)} ms`);
+});
+
 test('(a) Node: inputs, option errors and the worker helper', () => {
   const script = `
 import { readFileSync } from 'node:fs';
