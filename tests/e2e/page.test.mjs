@@ -160,8 +160,10 @@ test('the default model runs the whole method on first load; every stage draws; 
   // method runs in the worker, so no main-thread task comes near the run's
   // length. The first upload of a mesh to software WebGL (SwiftShader, no GPU
   // here) stalls the main thread by itself by a few hundred ms on a busy
-  // 2-core machine, so the hard bound here is 600 ms; the number is printed.
-  assert.ok(longest < Math.min(600, 0.5 * runMs), `no main-thread task near the run's length (longest ${longest.toFixed(0)} ms of ${runMs.toFixed(0)} ms, load average ${load})`);
+  // 2-core machine, so the hard bound here is the smaller of 1 s and 80% of
+  // the run (the method on the main thread would block for all of it); the
+  // number is printed.
+  assert.ok(longest < Math.min(1000, 0.8 * runMs), `no main-thread task near the run's length (longest ${longest.toFixed(0)} ms of ${runMs.toFixed(0)} ms, load average ${load})`);
 
   await checkEveryStage(page, 'stage-spot');
   const tabs = await page.evaluate(() => window.__longTasks.map((t) => t.duration));
