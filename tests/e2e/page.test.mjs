@@ -218,6 +218,28 @@ test('an uploaded mesh remeshes to all quads under strict validation; the OBJ do
   await page.close();
 });
 
+test('fandisk.off through the file input: the panel reads its counts, the canvas shows it, every stage draws', async (t) => {
+  const fandisk = join(SHARED, 'fandisk.off');
+  if (!existsSync(fandisk)) {
+    t.skip(`${SHARED} is missing`);
+    return;
+  }
+  const { page, problems } = await openPage();
+  await page.waitForFunction(() => Number(document.body.dataset.runs) >= 1, null, { timeout: 90_000 });
+  await page.setInputFiles('#file-input', fandisk);
+  await waitForRun(page, { runs: 2 });
+  assert.equal(await page.evaluate(() => document.body.dataset.model), 'fandisk.off');
+  const info = await readInfo(page);
+  assert.deepEqual([info.vertices, info.faces, info.genus], [7229, 14454, 0], 'the info panel reads fandisk');
+  await showStage(page, 'input');
+  const shown = await coverage(page, '#view');
+  assert.ok(shown > 0.05, `the canvas shows the mesh (${(100 * shown).toFixed(1)}% of pixels differ from the background)`);
+  await page.screenshot({ path: join(ARTIFACTS, 'page-fandisk.png') });
+  await checkEveryStage(page, 'stage-fandisk');
+  assert.deepEqual(problems, [], 'no page errors or console errors');
+  await page.close();
+});
+
 test('a broken upload shows the error next to the input, and the page keeps working', async () => {
   const { page } = await openPage();
   await waitForRun(page, { runs: 1 });
