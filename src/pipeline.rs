@@ -347,6 +347,11 @@ fn remesh_component(
     report_stage("ricci", metric.diagnostics.residuals.last().copied());
 
     let param = parameterize(&mesh, &features, &field, &metric, param_options)?;
+    if options.validate_output {
+        // The stage's own guarantees (seams R^k + integer t, integer cones and
+        // iso-values, to 1e-9), so a violation is reported where it arises.
+        param.validate(&mesh)?;
+    }
     timings.param = split();
     let sub = &param.diagnostics.timings;
     (timings.cut, timings.layout, timings.poisson, timings.quantization) =
