@@ -1,21 +1,12 @@
 //! Cut graph and cut mesh: the result is a disk through every cone, on
 //! constructed meshes of every topology class and on the shared meshes.
 
+mod common;
+
+use common::orient;
 use ricciquad::cut::{cut_to_disk, CutMesh};
 use ricciquad::mesh::{topology, IndexedMesh, SurfaceMesh, Vec3, VertexId};
 use std::collections::HashMap;
-
-/// Orients every triangle so that its normal points away from `inside(p)`.
-fn orient(positions: &[[f64; 3]], triangles: &mut [[u32; 3]], inside: impl Fn(Vec3) -> Vec3) {
-    for t in triangles.iter_mut() {
-        let p = t.map(|i| Vec3::from(positions[i as usize]));
-        let n = (p[1] - p[0]).cross(&(p[2] - p[0]));
-        let c = (p[0] + p[1] + p[2]) / 3.0;
-        if n.dot(&(c - inside(c))) < 0.0 {
-            t.swap(1, 2);
-        }
-    }
-}
 
 /// The surface of the cube [0, n]³, each face an n × n grid of split squares.
 fn cube(n: u32) -> SurfaceMesh {

@@ -3,22 +3,14 @@
 //! field), on a torus and a cube-sphere, and on the shared meshes once the
 //! upstream stages exist.
 
+mod common;
+
+use common::orient;
 use ricciquad::features::{detect_features, FeatureOptions};
 use ricciquad::mesh::{FaceData, IndexedMesh, SurfaceMesh, Vec3, VertexData};
 use ricciquad::param::comb::FaceFrames;
 use ricciquad::param::{parameterize_with_angles, ParamOptions, Parameterization};
 use std::collections::HashMap;
-
-fn orient(positions: &[[f64; 3]], triangles: &mut [[u32; 3]], inside: impl Fn(Vec3) -> Vec3) {
-    for t in triangles.iter_mut() {
-        let p = t.map(|i| Vec3::from(positions[i as usize]));
-        let n = (p[1] - p[0]).cross(&(p[2] - p[0]));
-        let c = (p[0] + p[1] + p[2]) / 3.0;
-        if n.dot(&(c - inside(c))) < 0.0 {
-            t.swap(1, 2);
-        }
-    }
-}
 
 /// The cube [0, n]³ as an n × n grid of split squares per side, and per
 /// triangle the axis (0, 1, 2) of its side's normal.

@@ -72,3 +72,20 @@ impl XorShift {
         (0..n).map(|_| self.next() as u8).collect()
     }
 }
+
+/// Orients every triangle so that its normal points away from `inside(p)`.
+pub fn orient(
+    positions: &[[f64; 3]],
+    triangles: &mut [[u32; 3]],
+    inside: impl Fn(ricciquad::mesh::Vec3) -> ricciquad::mesh::Vec3,
+) {
+    use ricciquad::mesh::Vec3;
+    for t in triangles.iter_mut() {
+        let p = t.map(|i| Vec3::from(positions[i as usize]));
+        let n = (p[1] - p[0]).cross(&(p[2] - p[0]));
+        let c = (p[0] + p[1] + p[2]) / 3.0;
+        if n.dot(&(c - inside(c))) < 0.0 {
+            t.swap(1, 2);
+        }
+    }
+}
