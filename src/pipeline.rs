@@ -365,6 +365,7 @@ fn remesh_component(
         transition: &param.transition,
     };
     let extraction = extract(&map)?;
+    if std::env::var_os("RQ_DEBUG").is_some() { eprintln!("{:?}", extraction.defects); }
     timings.extraction = split();
     report_stage("extraction", None);
 

@@ -67,6 +67,7 @@
 pub mod cg;
 pub mod comb;
 pub mod constraints;
+pub mod injective;
 pub mod layout;
 pub mod poisson;
 pub mod quantize;
@@ -81,7 +82,8 @@ use crate::features::Features;
 use crate::field::CrossField;
 use crate::ricci::ConformalMetric;
 use crate::mesh::{
-    angle_defects, corner_angles, EdgeData, EdgeId, FaceData, FaceId, HalfedgeData, SurfaceMesh, VertexData, VertexId,
+    angle_defects, corner_angles, EdgeData, EdgeId, FaceData, FaceId, HalfedgeData, HalfedgeId, SurfaceMesh, VertexData,
+    VertexId,
 };
 use cg::{conjugate_gradient, CgTrace};
 use crate::clock::Stopwatch;
@@ -226,6 +228,10 @@ pub struct CgComparison {
 pub struct ParamChecks {
     /// Faces whose uv triangle has signed area ≤ 0.
     pub flipped_triangles: usize,
+    /// Interior vertices whose uv corner angles do not add up to 2π − q·π/2
+    /// (q the cone index, 0 elsewhere): the one-ring covers the plane more or
+    /// less than once, a fold that no signed area shows.
+    pub winding_errors: usize,
     /// Max over seam corners of |uv_B − (R^k uv_A + t)|, and over uncut edges of |uv_B − uv_A|.
     pub seam_error: f64,
     /// Max distance to the nearest integer of translations, cone uv and iso-values.
@@ -366,11 +372,12 @@ pub fn parameterize_with_angles(
     let theta_combed = FaceData::from_vec(mesh.faces().map(|f| theta[f] + k_face[f] as f64 * FRAC_PI_2).collect());
     let face_lengths = layout::conformal_face_lengths(mesh, &lengths, u);
     let immersion = layout::immerse(&cut_mesh, &face_lengths);
+    let shapes = flat_shapes(mesh, &frames, &face_lengths);
     timings.layout_ms = watch.elapsed_ms();
 
     // 3. Energy terms and constraints.
     let watch = Stopwatch::start();
-    let (terms, scale) = face_terms(mesh, &frames, &cut_mesh, &theta_combed, &face_lengths, options);
+    let (terms, scale) = face_terms(mesh, &frames, &cut_mesh, &theta_combed, &shapes, options);
     let seam_rotation: Vec<u8> = cut_mesh.seams.iter().map(|s| (4 - r_edge[s.edge]) % 4).collect();
     let vertex_vars = 2 * cut_mesh.vertex_count();
     let mut elim = Eliminator::new(vertex_vars);
@@ -426,6 +433,13 @@ pub fn parameterize_with_angles(
     timings.solve_ms = watch.elapsed_ms();
     let flipped_continuous = {
         let values = all_values(&mut elim, &reduced, &y);
+        if std::env::var_os("RQ_DEBUG").is_some() {
+            let mut idx = VertexData::filled(mesh.vertex_count(), 0i32);
+            for c in &cones { idx[c.vertex] = c.index_quarters; }
+            let corner = |h: HalfedgeId| { let cv = cut_mesh.corner_vertex[h] as usize; [values[2*cv], values[2*cv+1]] };
+            let bad: Vec<VertexId> = mesh.vertices().filter(|&v| !winds_once(mesh, v, idx[v], corner)).collect();
+            eprintln!("continuous winding errors {} at {:?}", bad.len(), bad.iter().map(|v| (v.0, idx[*v])).collect::<Vec<_>>());
+        }
         mesh.faces().filter(|&f| signed_uv_area(&terms, &values, f) <= 0.0).count()
     };
 
@@ -449,8 +463,18 @@ pub fn parameterize_with_angles(
         let integer_free: Vec<u32> = (0..elim.len() as u32).filter(|&v| elim.is_free(v) && elim.is_integer(v)).collect();
         let columns: Vec<usize> = integer_free.iter().map(|&v| reduced.column[v as usize] as usize).collect();
         let y_int: Vec<f64> = columns.iter().map(|&c| y[c]).collect();
-        let rounded =
-            quantize::round_by_conditioning(&columns, &y_int, |e| solver.solve_again(e), reduced.rhs.len())?;
+        let mut position = vec![u32::MAX; elim.len()];
+        for (k, &v) in integer_free.iter().enumerate() {
+            position[v as usize] = k as u32;
+        }
+        let guard = quantize::CollisionGuard::new(&terms, &reduced.expressions, &position, &values);
+        let rounded = quantize::round_by_conditioning(
+            &columns,
+            &y_int,
+            |e| solver.solve_again(e),
+            reduced.rhs.len(),
+            &guard,
+        )?;
         for (&v, &value) in integer_free.iter().zip(&rounded) {
             if elim.add_row(&[(v, 1.0)], value)? {
                 rounded_variables += 1;
@@ -485,7 +509,18 @@ pub fn parameterize_with_angles(
         values = all_values(&mut elim, &reduced, &y);
         stiffening_iterations += 1;
     }
-    // 5b. Local fold removal inside one-ring kernels (see [`untangle`]).
+    // 5b. Global fold removal by the barrier energy (see [`injective`]).
+    if mesh.faces().any(|f| signed_uv_area(&terms, &values, f) <= 0.0) {
+        let expressions: Vec<constraints::Affine> = (0..vertex_vars as u32).map(|v| elim.resolve(v)).collect();
+        let mut cone_index = VertexData::filled(mesh.vertex_count(), 0i32);
+        for c in &cones {
+            cone_index[c.vertex] = c.index_quarters;
+        }
+        let stats = injective::remove_folds(mesh, &cut_mesh, &terms, &expressions, &cone_index, &mut values);
+        if std::env::var_os("RQ_DEBUG").is_some() { eprintln!("{stats:?}"); }
+        values = (0..elim.len() as u32).map(|v| elim.resolve(v).eval(&values)).collect();
+    }
+    // 5c. Local fold removal inside one-ring kernels (see [`untangle`]).
     let mut untangle_sweeps = 0;
     if options.untangle_sweeps > 0 && mesh.faces().any(|f| signed_uv_area(&terms, &values, f) <= 0.0) {
         let cone_index: Vec<(VertexId, i32)> = cones.iter().map(|c| (c.vertex, c.index_quarters)).collect();
@@ -536,6 +571,20 @@ pub fn parameterize_with_angles(
             field_cone_mismatch: 0,
         },
     };
+    if std::env::var_os("RQ_DEBUG").is_some() {
+        for f in mesh.faces() {
+            let hs = mesh.face_halfedges(f);
+            let w = hs.map(|h| result.uv[h]);
+            let a = (w[1][0]-w[0][0])*(w[2][1]-w[0][1])-(w[1][1]-w[0][1])*(w[2][0]-w[0][0]);
+            if a > 0.0 { continue; }
+            let vs = mesh.face_vertices(f);
+            let info: Vec<String> = vs.iter().map(|&v| {
+                let isos: Vec<String> = result.iso_edges.iter().filter(|i| i.face == f || mesh.edge_vertices(i.edge).contains(&v)).filter(|i| mesh.edge_vertices(i.edge).contains(&v)).map(|i| format!("c{}{}={}", i.curve, ["u","v"][i.coordinate as usize], i.value)).collect::<std::collections::BTreeSet<_>>().into_iter().collect();
+                format!("{v}{}:{:?}", if result.cones.iter().any(|c| c.vertex==v) {"*"} else {""}, isos)
+            }).collect();
+            eprintln!("F{f} area {a:.2e} uv {w:?} {}", info.join(" "));
+        }
+    }
     result.diagnostics.checks = result.measure(mesh);
     result.diagnostics.timings.total_ms = total.elapsed_ms();
     Ok(result)
@@ -574,13 +623,12 @@ fn face_terms(
     frames: &FaceFrames,
     cut: &CutMesh,
     theta: &FaceData<f64>,
-    flat_lengths: &FaceData<[f64; 3]>,
+    shapes: &FaceData<[[f64; 2]; 2]>,
     options: &ParamOptions,
 ) -> (FaceTerms, f64) {
     let mut corners = Vec::with_capacity(mesh.face_count());
     let mut gradients = Vec::with_capacity(mesh.face_count());
     let mut areas = Vec::with_capacity(mesh.face_count());
-    let mut shape = Vec::with_capacity(mesh.face_count());
     let mut density = Vec::with_capacity(mesh.face_count());
     for f in mesh.faces() {
         let hs = mesh.face_halfedges(f);
@@ -595,9 +643,8 @@ fn face_terms(
         };
         gradients.push([grad(0), grad(1), grad(2)]);
         areas.push(0.5 * twice_area);
-        let a = flat_map(q, flat_lengths[f]);
+        let a = shapes[f];
         density.push((a[0][0] * a[1][1] - a[0][1] * a[1][0]).abs().sqrt());
-        shape.push(a);
     }
     let area: f64 = areas.iter().sum();
     let rms = (areas.iter().zip(&density).map(|(a, d)| a * d * d).sum::<f64>() / area).sqrt();
@@ -612,7 +659,7 @@ fn face_terms(
             let (c, si) = (theta[f].cos(), theta[f].sin());
             // J = s·R(−θ̃)·A: rows are the target gradients of u and v.
             let r = [[c, si], [-si, c]];
-            let a = shape[f.idx()];
+            let a = shapes[f];
             let mut j = [[0.0; 2]; 2];
             for i in 0..2 {
                 for k in 0..2 {
@@ -629,6 +676,20 @@ fn face_terms(
         targets: FaceData::from_vec(targets),
     };
     (terms, scale)
+}
+
+/// Per face the linear map from its frame coordinates to the flat metric's
+/// triangle ([`flat_map`]).
+fn flat_shapes(mesh: &SurfaceMesh, frames: &FaceFrames, flat_lengths: &FaceData<[f64; 3]>) -> FaceData<[[f64; 2]; 2]> {
+    FaceData::from_vec(
+        mesh.faces()
+            .map(|f| {
+                let p = mesh.face_vertices(f).map(|v| mesh.positions()[v]);
+                let q = [[0.0, 0.0], frames.coords(f, p[1] - p[0]), frames.coords(f, p[2] - p[0])];
+                flat_map(q, flat_lengths[f])
+            })
+            .collect(),
+    )
 }
 
 /// The linear map from a face's frame coordinates (`q`, corner 0 at the
@@ -674,6 +735,26 @@ fn iso_variables(mesh: &SurfaceMesh, cut: &CutMesh, iso: &IsoEdge) -> [u32; 2] {
     let side = if mesh.face(h) == Some(iso.face) { h } else { mesh.twin(h) };
     let (p, q) = (cut.corner_vertex[side], cut.corner_vertex[mesh.next(side)]);
     [2 * p + iso.coordinate as u32, 2 * q + iso.coordinate as u32]
+}
+
+/// True when the uv corner angles at interior vertex `v` add up to
+/// 2π − q·π/2 for its cone index `q` (boundary vertices: always true);
+/// `corner_uv(h)` is the uv of the corner at `tail(h)` in `face(h)`.
+/// Positive triangles around a point can also cover the plane twice, or a
+/// valence-5 cone's fan only a quarter turn: folds no signed area shows.
+pub(crate) fn winds_once(mesh: &SurfaceMesh, v: VertexId, index_quarters: i32, corner_uv: impl Fn(HalfedgeId) -> [f64; 2]) -> bool {
+    if mesh.is_boundary_vertex(v) {
+        return true;
+    }
+    let total: f64 = mesh
+        .outgoing(v)
+        .map(|h| {
+            let (p, a, b) = (corner_uv(h), corner_uv(mesh.next(h)), corner_uv(mesh.prev(h)));
+            let (x, y) = ([a[0] - p[0], a[1] - p[1]], [b[0] - p[0], b[1] - p[1]]);
+            (x[0] * y[1] - x[1] * y[0]).atan2(x[0] * y[0] + x[1] * y[1])
+        })
+        .sum();
+    (total - (std::f64::consts::TAU - FRAC_PI_2 * index_quarters as f64)).abs() < 1.0
 }
 
 /// Twice the signed uv area of face `f` under `values`.
@@ -773,6 +854,7 @@ impl Parameterization {
                 checks.feature_error = checks.feature_error.max((self.uv[corner][iso.coordinate as usize] - iso.value).abs());
             }
         }
+        checks.winding_errors = self.winding_errors(mesh).len();
         // Flips and distortion from the per-face Jacobian in the face frame.
         let frames = FaceFrames::new(mesh, mesh.positions());
         let mut jacobians = Vec::with_capacity(mesh.face_count());
@@ -822,6 +904,16 @@ impl Parameterization {
             checks.area_distortion_mean = area_d / area_sum;
         }
         checks
+    }
+
+    /// The interior vertices whose one-ring does not cover the plane exactly
+    /// as its cone index says (see [`ParamChecks::winding_errors`]).
+    pub fn winding_errors(&self, mesh: &SurfaceMesh) -> Vec<VertexId> {
+        let mut index = VertexData::filled(mesh.vertex_count(), 0i32);
+        for c in &self.cones {
+            index[c.vertex] = c.index_quarters;
+        }
+        mesh.vertices().filter(|&v| !winds_once(mesh, v, index[v], |h| self.uv[h])).collect()
     }
 
     /// Checks the exact constraints: transitions `R^k x + t` with integer `t`,
