@@ -20,7 +20,7 @@ use crate::features::{detect_features, FeatureOptions, Features};
 use crate::field::{compute_cross_field, CrossField, FieldOptions, FieldSummary};
 use crate::mesh::{topology, SurfaceMesh, VertexId};
 use crate::param::{parameterize, ParamDiagnostics, ParamOptions, Parameterization};
-use crate::quad::{
+use crate::quad::{ExtractionDefects, 
     extract, motorcycle_graph, poly_topology, quality_report, Extraction, GridMap, MotorcycleGraph, QualityReport,
     QuadMesh,
 };
@@ -166,6 +166,9 @@ pub struct ComponentReport {
     #[serde(flatten)]
     pub stages: StageReports,
     pub quad: QualityReport,
+    /// What the extraction could not make perfect, and the local all-quad
+    /// repair of its non-quad faces ([`crate::quad::make_all_quads`]).
+    pub extraction: ExtractionDefects,
     pub timings_ms: StageTimings,
 }
 
@@ -364,8 +367,9 @@ fn remesh_component(
         uv: &param.uv,
         transition: &param.transition,
     };
-    let extraction = extract(&map)?;
+    let mut extraction = extract(&map)?;
     if std::env::var_os("RQ_DEBUG").is_some() { eprintln!("{:?}", extraction.defects); }
+    extraction.make_all_quads(&features.is_feature);
     timings.extraction = split();
     report_stage("extraction", None);
 
@@ -385,6 +389,7 @@ fn remesh_component(
             param: param.diagnostics.clone(),
         },
         quad,
+        extraction: extraction.defects.clone(),
         timings_ms: timings,
     };
     let stages = ComponentStages {

@@ -36,11 +36,13 @@ const THETA: f64 = 1.0 / 128.0;
 /// Rings of faces around every flipped face whose vertices may move.
 const REGION_RINGS: usize = 8;
 /// Outer ε iterations at most.
-const MAX_OUTER: usize = 40;
+const MAX_OUTER: usize = 100;
 /// L-BFGS iterations per outer iteration at most.
-const MAX_INNER: usize = 200;
+const MAX_INNER: usize = 100;
 /// L-BFGS memory.
 const MEMORY: usize = 8;
+/// Points of the path `x(t)` checked for folds when choosing the region.
+const HOMOTOPY_SAMPLES: usize = 16;
 
 /// What [`remove_folds`] did.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -203,48 +205,14 @@ pub fn remove_folds(
         return stats;
     }
     let region = grow_region(mesh, &flipped, REGION_RINGS);
-    // Moving variables: the free variables used by the corners of region
-    // vertices that are not on the region's rim (so faces outside never move).
-    let mut in_region = vec![false; mesh.face_count()];
-    for &f in &region {
-        in_region[f.idx()] = true;
-    }
-    let inner_vertex = |v: VertexId| mesh.outgoing(v).all(|h| mesh.face(h).is_none_or(|f| in_region[f.idx()]));
-    let mut moving = vec![u32::MAX; values.len()];
-    let mut variables: Vec<u32> = Vec::new();
-    let mut held = vec![false; values.len()];
-    for f in mesh.faces() {
-        for (k, &cv) in terms.corners[f].iter().enumerate() {
-            let v = mesh.face_vertices(f)[k];
-            let inside = in_region[f.idx()] && inner_vertex(v);
-            for e in &expressions[2 * cv as usize..2 * cv as usize + 2] {
-                for &(var, _) in &e.terms {
-                    if !inside {
-                        held[var as usize] = true;
-                    }
-                }
-            }
-        }
-    }
-    for &f in &region {
-        for &cv in &terms.corners[f] {
-            for e in &expressions[2 * cv as usize..2 * cv as usize + 2] {
-                for &(var, _) in &e.terms {
-                    if !held[var as usize] && moving[var as usize] == u32::MAX {
-                        moving[var as usize] = variables.len() as u32;
-                        variables.push(var);
-                    }
-                }
-            }
-        }
-    }
+    let (moving, variables) = moving_variables(mesh, terms, expressions, &region, values.len(), |_| true);
     stats.region_faces = region.len();
     stats.variables = variables.len();
     if variables.is_empty() {
         stats.flipped_after = stats.flipped_before;
         return stats;
     }
-    let problem = build_problem(cut, terms, expressions, values, &region, &moving);
+    let problem = build_problem_from(terms, expressions, values, &region, &moving);
     let mut x: Vec<f64> = variables.iter().map(|&v| values[v as usize]).collect();
     let (outer, inner) = minimize(&problem, &mut x);
     stats.outer_iterations = outer;
@@ -262,6 +230,184 @@ pub fn remove_folds(
         }
     }
     stats
+}
+
+/// What [`round_by_homotopy`] did.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct HomotopyStats {
+    /// Steps in `t` taken.
+    pub steps: usize,
+    /// L-BFGS iterations in total.
+    pub inner_iterations: usize,
+    /// Faces in the optimized region.
+    pub region_faces: usize,
+    /// Whether the end (`t = 1`) was reached with every region face positive.
+    pub reached: bool,
+}
+
+/// Moves the map from the continuous solution `start` to the rounded one
+/// `end` (both by variable index, over the *continuous* stage's free
+/// variables, in which `expressions` are written) along `x(t) = start +
+/// t·(end − start)` — the least-squares solution for integer values moved
+/// linearly — while keeping every face positive: the real variables of the
+/// vertices near faces that fold somewhere on that path are re-optimized
+/// at every step by the barrier energy with ε = 0 (infinite for folds), so
+/// no face ever passes through zero area and no one-ring can change how
+/// often it winds (which removing folds after the fact cannot promise).
+/// Everything else follows `x(t)`. The integer variables (`is_integer`) are
+/// never moved: they reach exactly their rounded values.
+///
+/// Returns the values at `t = 1` (the region's real variables optimized,
+/// the rest equal to `end`), or `None` when the start itself has folds in
+/// the region that the ε-barrier cannot remove, or a step fails to stay positive.
+pub fn round_by_homotopy(
+    mesh: &SurfaceMesh,
+    terms: &FaceTerms,
+    expressions: &[Affine],
+    is_integer: &[bool],
+    start: &[f64],
+    end: &[f64],
+    extra_seeds: &[FaceId],
+) -> (Option<Vec<f64>>, HomotopyStats) {
+    let mut stats = HomotopyStats::default();
+    let at = |t: f64| -> Vec<f64> { start.iter().zip(end).map(|(a, b)| a + t * (b - a)).collect() };
+    let signed = |f: FaceId, values: &[f64]| {
+        let p = terms.corners[f].map(|cv| {
+            let r = 2 * cv as usize;
+            [expressions[r].eval(values), expressions[r + 1].eval(values)]
+        });
+        (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0])
+    };
+    let mut seed = vec![false; mesh.face_count()];
+    for &f in extra_seeds {
+        seed[f.idx()] = true;
+    }
+    for k in 0..=HOMOTOPY_SAMPLES {
+        let values = at(k as f64 / HOMOTOPY_SAMPLES as f64);
+        for f in mesh.faces() {
+            if !seed[f.idx()] && signed(f, &values) <= 0.0 {
+                seed[f.idx()] = true;
+            }
+        }
+    }
+    let seeds: Vec<FaceId> = mesh.faces().filter(|f| seed[f.idx()]).collect();
+    if seeds.is_empty() {
+        stats.reached = true;
+        return (Some(end.to_vec()), stats);
+    }
+    let region = grow_region(mesh, &seeds, REGION_RINGS);
+    stats.region_faces = region.len();
+    let (moving, variables) =
+        moving_variables(mesh, terms, expressions, &region, start.len(), |v| !is_integer[v as usize]);
+    if variables.is_empty() {
+        return (None, stats);
+    }
+    // t = 0: unfold what the continuous solution folds, if anything. Its
+    // integer variables are not integers yet, so they may move too: the path
+    // then starts from the unfolded map.
+    let mut start = start.to_vec();
+    {
+        let (moving_all, all) = moving_variables(mesh, terms, expressions, &region, start.len(), |_| true);
+        let problem = build_problem_from(terms, expressions, &start, &region, &moving_all);
+        let mut x: Vec<f64> = all.iter().map(|&v| start[v as usize]).collect();
+        if problem.min_det(&x) <= 0.0 {
+            let (_, inner) = minimize(&problem, &mut x);
+            stats.inner_iterations += inner;
+            if problem.min_det(&x) <= 0.0 {
+                return (None, stats);
+            }
+            for (&v, &value) in all.iter().zip(&x) {
+                start[v as usize] = value;
+            }
+        }
+    }
+    let at = |t: f64| -> Vec<f64> { start.iter().zip(end).map(|(a, b)| a + t * (b - a)).collect() };
+    let mut x: Vec<f64> = variables.iter().map(|&v| start[v as usize]).collect();
+    let delta: Vec<f64> = variables.iter().map(|&v| end[v as usize] - start[v as usize]).collect();
+    let (mut t, mut dt) = (0.0f64, 1.0 / 8.0);
+    while t < 1.0 {
+        let next = (t + dt).min(1.0);
+        let problem = build_problem_from(terms, expressions, &at(next), &region, &moving);
+        // Predictor: follow the least-squares motion; else stay.
+        let predicted: Vec<f64> = x.iter().zip(&delta).map(|(xi, di)| xi + (next - t) * di).collect();
+        let candidate = if problem.min_det(&predicted) > 0.0 {
+            Some(predicted)
+        } else if problem.min_det(&x) > 0.0 {
+            Some(x.clone())
+        } else {
+            None
+        };
+        match candidate {
+            Some(c) => {
+                x = c;
+                stats.inner_iterations += lbfgs(&problem, &mut x, 0.0, MAX_INNER);
+                stats.steps += 1;
+                t = next;
+                dt = (2.0 * dt).min(0.25);
+            }
+            None => {
+                dt *= 0.5;
+                if dt < 1.0 / 4096.0 {
+                    return (None, stats);
+                }
+            }
+        }
+    }
+    let mut out = end.to_vec();
+    for (&v, &value) in variables.iter().zip(&x) {
+        out[v as usize] = value;
+    }
+    stats.reached = true;
+    (Some(out), stats)
+}
+
+/// The variables that may move when optimizing `region`: those used by
+/// corners of region vertices whose whole star is in the region (so faces
+/// outside never change), and for which `movable` holds. Returns the
+/// index of every variable among the moving ones (`u32::MAX`: held) and
+/// the moving variables in that order.
+fn moving_variables(
+    mesh: &SurfaceMesh,
+    terms: &FaceTerms,
+    expressions: &[Affine],
+    region: &[FaceId],
+    variable_count: usize,
+    movable: impl Fn(u32) -> bool,
+) -> (Vec<u32>, Vec<u32>) {
+    let mut in_region = vec![false; mesh.face_count()];
+    for &f in region {
+        in_region[f.idx()] = true;
+    }
+    let inner_vertex = |v: VertexId| mesh.outgoing(v).all(|h| mesh.face(h).is_none_or(|f| in_region[f.idx()]));
+    let mut held = vec![false; variable_count];
+    for f in mesh.faces() {
+        let inside_face = in_region[f.idx()];
+        for (k, &cv) in terms.corners[f].iter().enumerate() {
+            let inside = inside_face && inner_vertex(mesh.face_vertices(f)[k]);
+            for e in &expressions[2 * cv as usize..2 * cv as usize + 2] {
+                for &(var, _) in &e.terms {
+                    if !inside || !movable(var) {
+                        held[var as usize] = true;
+                    }
+                }
+            }
+        }
+    }
+    let mut moving = vec![u32::MAX; variable_count];
+    let mut variables: Vec<u32> = Vec::new();
+    for &f in region {
+        for &cv in &terms.corners[f] {
+            for e in &expressions[2 * cv as usize..2 * cv as usize + 2] {
+                for &(var, _) in &e.terms {
+                    if !held[var as usize] && moving[var as usize] == u32::MAX {
+                        moving[var as usize] = variables.len() as u32;
+                        variables.push(var);
+                    }
+                }
+            }
+        }
+    }
+    (moving, variables)
 }
 
 /// The faces within `rings` face rings (through shared vertices) of `seeds`.
@@ -292,15 +438,14 @@ fn grow_region(mesh: &SurfaceMesh, seeds: &[FaceId], rings: usize) -> Vec<FaceId
     region
 }
 
-fn build_problem(
-    cut: &CutMesh,
+fn build_problem_from(
     terms: &FaceTerms,
     expressions: &[Affine],
     values: &[f64],
     region: &[FaceId],
     moving: &[u32],
 ) -> Problem {
-    let mut row_of = vec![u32::MAX; cut.vertex_count()];
+    let mut row_of = vec![u32::MAX; expressions.len() / 2];
     let mut rows = Vec::new();
     let mut constants = Vec::new();
     let mut faces = Vec::with_capacity(region.len());
@@ -356,6 +501,7 @@ fn minimize(problem: &Problem, x: &mut [f64]) -> (usize, usize) {
         inner += lbfgs(problem, x, eps, MAX_INNER);
         let energy = problem.energy(x, eps, None);
         d_min = problem.min_det(x);
+        if std::env::var_os("RQ_DEBUG2").is_some() { eprintln!("outer {outer} eps {eps:.3e} dmin {d_min:.3e} E {energy:.6e} inner {inner} negatives {}", { let uv = problem.uv(x); problem.faces.iter().filter(|f| det(problem.jacobian(f, &uv)) <= 0.0).count() }); }
         if d_min > 0.0 {
             // Unfolded: one more pass with the (now finite) barrier improves the shapes.
             inner += lbfgs(problem, x, eps.min(1e-3 * d_min), MAX_INNER);
@@ -364,7 +510,9 @@ fn minimize(problem: &Problem, x: &mut [f64]) -> (usize, usize) {
         // ε update of the paper above: a larger relative decrease σ shrinks ε faster.
         let sigma = (1.0 - energy / energy_prev).max(0.1);
         let mu = (1.0 - sigma) * chi(d_min, eps).0;
-        eps = if d_min < mu { 2.0 * (mu * (mu - d_min)).sqrt() } else { 1e-10 };
+        // At least halved: when the energy rises as ε falls (σ at its floor)
+        // the rule alone shrinks ε by only a few percent per round.
+        eps = if d_min < mu { (2.0 * (mu * (mu - d_min)).sqrt()).min(0.5 * eps) } else { 1e-10 };
         energy_prev = problem.energy(x, eps, None);
     }
     (outer, inner)
@@ -435,7 +583,7 @@ fn lbfgs(problem: &Problem, x: &mut [f64], eps: f64, max_iterations: usize) -> u
                 grad.copy_from_slice(&trial_grad);
                 let decrease = energy - e;
                 energy = e;
-                if decrease <= 1e-14 * energy.abs() {
+                if decrease <= 1e-10 * energy.abs() {
                     return iteration + 1;
                 }
                 break;

@@ -370,7 +370,8 @@ pub fn parameterize_with_angles(
         return Err(Error::Internal { stage: "param", message: format!("combed field jumps across uncut edge {e}") });
     }
     let theta_combed = FaceData::from_vec(mesh.faces().map(|f| theta[f] + k_face[f] as f64 * FRAC_PI_2).collect());
-    let face_lengths = layout::conformal_face_lengths(mesh, &lengths, u);
+    let zero_u = VertexData::filled(mesh.vertex_count(), 0.0);
+    let face_lengths = layout::conformal_face_lengths(mesh, &lengths, if std::env::var_os("RQ_NOU").is_some() { &zero_u } else { u });
     let immersion = layout::immerse(&cut_mesh, &face_lengths);
     let shapes = flat_shapes(mesh, &frames, &face_lengths);
     timings.layout_ms = watch.elapsed_ms();
@@ -438,7 +439,10 @@ pub fn parameterize_with_angles(
             for c in &cones { idx[c.vertex] = c.index_quarters; }
             let corner = |h: HalfedgeId| { let cv = cut_mesh.corner_vertex[h] as usize; [values[2*cv], values[2*cv+1]] };
             let bad: Vec<VertexId> = mesh.vertices().filter(|&v| !winds_once(mesh, v, idx[v], corner)).collect();
-            eprintln!("continuous winding errors {} at {:?}", bad.len(), bad.iter().map(|v| (v.0, idx[*v])).collect::<Vec<_>>());
+            if let Ok(w) = std::env::var("RQ_RING") { let w: u32 = w.parse().unwrap(); let v = VertexId(w);
+                for h in mesh.outgoing(v) { if let Some(f) = mesh.face(h) { let p = terms.corners[f].map(|cv| [values[2*cv as usize], values[2*cv as usize+1]]);
+                  let verts = mesh.face_vertices(f); eprintln!("ring {w} face {f} verts {:?} seam-edge {} uv {:?} area {:.3e} cut {:?}", verts.map(|x| x.0), cut.is_cut[mesh.edge(h)], p, signed_uv_area(&terms, &values, f), terms.corners[f]); } } }
+            eprintln!("continuous winding errors {} at {:?}", bad.len(), bad.iter().map(|v| (v.0, idx[*v], mesh.outgoing(*v).filter(|&h| features.is_feature[mesh.edge(h)]).count(), mesh.outgoing(*v).map(|h| mesh.head(h)).filter(|w| idx[*w] != 0).count())).collect::<Vec<_>>());
         }
         mesh.faces().filter(|&f| signed_uv_area(&terms, &values, f) <= 0.0).count()
     };
@@ -480,9 +484,24 @@ pub fn parameterize_with_angles(
                 rounded_variables += 1;
             }
         }
-        let reduced = assemble(&terms, &mut elim, vertex_vars, &weights);
-        y = solver.solve(&reduced)?;
-        values = all_values(&mut elim, &reduced, &y);
+        let continuous = std::mem::take(&mut values);
+        let rounded_reduced = assemble(&terms, &mut elim, vertex_vars, &weights);
+        y = solver.solve(&rounded_reduced)?;
+        values = all_values(&mut elim, &rounded_reduced, &y);
+        // 4b. Where the rounded solution folds, reach it from the continuous
+        // one without ever passing a face through zero area (see [`injective`]).
+        let miswound = winding_errors_of(mesh, &cut_mesh, &cones, &values);
+        let folded = mesh.faces().any(|f| signed_uv_area(&terms, &values, f) <= 0.0);
+        if folded || !miswound.is_empty() {
+            let is_integer: Vec<bool> = (0..elim.len() as u32).map(|v| elim.is_integer(v)).collect();
+            let seeds: Vec<FaceId> = miswound.iter().flat_map(|&v| mesh.outgoing(v).filter_map(|h| mesh.face(h))).collect();
+            let (reached, stats) =
+                injective::round_by_homotopy(mesh, &terms, &reduced.expressions, &is_integer, &continuous, &values, &seeds);
+            if std::env::var_os("RQ_DEBUG").is_some() { eprintln!("homotopy {stats:?}"); }
+            if let Some(reached) = reached {
+                values = (0..elim.len() as u32).map(|v| elim.resolve(v).eval(&reached)).collect();
+            }
+        }
     }
     timings.quantize_ms = watch.elapsed_ms();
     let flipped_rounded = mesh.faces().filter(|&f| signed_uv_area(&terms, &values, f) <= 0.0).count();
@@ -755,6 +774,20 @@ pub(crate) fn winds_once(mesh: &SurfaceMesh, v: VertexId, index_quarters: i32, c
         })
         .sum();
     (total - (std::f64::consts::TAU - FRAC_PI_2 * index_quarters as f64)).abs() < 1.0
+}
+
+/// The interior vertices whose one-ring winds wrongly under the cut-vertex
+/// coordinates `values` (see [`winds_once`]).
+fn winding_errors_of(mesh: &SurfaceMesh, cut: &CutMesh, cones: &[Cone], values: &[f64]) -> Vec<VertexId> {
+    let mut index = VertexData::filled(mesh.vertex_count(), 0i32);
+    for c in cones {
+        index[c.vertex] = c.index_quarters;
+    }
+    let corner = |h: HalfedgeId| {
+        let cv = cut.corner_vertex[h] as usize;
+        [values[2 * cv], values[2 * cv + 1]]
+    };
+    mesh.vertices().filter(|&v| !winds_once(mesh, v, index[v], corner)).collect()
 }
 
 /// Twice the signed uv area of face `f` under `values`.

@@ -102,6 +102,8 @@ pub enum GridPointSource {
     Edge { edge: EdgeId, t: f64 },
     /// Inside a face, at `uv` in that face's chart.
     Face { face: FaceId, uv: [f64; 2] },
+    /// Added by [`Extraction::make_all_quads`] (an edge midpoint).
+    Inserted,
 }
 
 /// What extraction could not make perfect; every count is 0 for a valid
@@ -134,6 +136,8 @@ pub struct ExtractionDefects {
     pub open_faces: usize,
     /// Faces that are not quadrilaterals (kept in [`QuadMesh::polygons`]).
     pub non_quads: usize,
+    /// What [`Extraction::make_all_quads`] changed (all zero when it did not run).
+    pub repair: super::AllQuadRepair,
 }
 
 impl ExtractionDefects {
@@ -163,6 +167,39 @@ impl Extraction {
     /// [`motorcycle_graph`](super::motorcycle_graph).
     pub fn quad_edges_along(&self, marked: &EdgeData<bool>) -> Vec<[u32; 2]> {
         self.along_input_edges.iter().filter(|(_, e)| marked[*e]).map(|(q, _)| *q).collect()
+    }
+
+    /// Makes every face a quad by local surgery ([`make_all_quads`](super::make_all_quads)),
+    /// keeping chords off the quad edges along input edges marked in
+    /// `barrier` (the features) where possible; records what was done in
+    /// [`ExtractionDefects::repair`].
+    pub fn make_all_quads(&mut self, barrier: &EdgeData<bool>) {
+        if self.mesh.polygons.is_empty() {
+            return;
+        }
+        let walls: std::collections::HashSet<(u32, u32)> =
+            self.quad_edges_along(barrier).iter().map(|&[a, b]| (a.min(b), a.max(b))).collect();
+        let mut faces: Vec<Vec<u32>> = self.mesh.faces().map(|f| f.to_vec()).collect();
+        let mut split: Vec<(u32, u32, u32)> = Vec::new();
+        let repair = super::make_all_quads(&mut self.mesh.positions, &mut faces, &walls, |a, b, m| split.push((a, b, m)));
+        for (a, b, m) in split {
+            self.sources.push(GridPointSource::Inserted);
+            if let Some(k) = self.along_input_edges.iter().position(|(q, _)| (q[0], q[1]) == (a, b) || (q[0], q[1]) == (b, a)) {
+                let ([p, q], e) = self.along_input_edges[k];
+                self.along_input_edges[k] = ([p, m], e);
+                self.along_input_edges.push(([m, q], e));
+            }
+        }
+        self.mesh.quads.clear();
+        self.mesh.polygons.clear();
+        for f in faces {
+            match <[u32; 4]>::try_from(f.as_slice()) {
+                Ok(q) => self.mesh.quads.push(q),
+                Err(_) => self.mesh.polygons.push(f),
+            }
+        }
+        self.defects.non_quads = self.mesh.polygons.len();
+        self.defects.repair = repair;
     }
 }
 

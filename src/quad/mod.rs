@@ -59,6 +59,7 @@
 //! assert!(result.mesh.polygons.is_empty());
 //! ```
 
+mod all_quads;
 mod extract;
 mod motorcycle;
 mod report;
@@ -66,6 +67,7 @@ mod spatial;
 mod topology;
 mod untangle;
 
+pub use all_quads::{make_all_quads, AllQuadRepair};
 pub use extract::{extract, Extraction, ExtractionDefects, GridMap, GridPointSource, QuadError, Transition};
 pub use motorcycle::{motorcycle_graph, MotorcycleGraph, Separatrix, Stop};
 pub use report::{

@@ -1,0 +1,307 @@
+//! Turning the few non-quad faces of an extraction into quads by local
+//! surgery, so that a map with small residual defects still yields an
+//! all-quad mesh (cf. the quad-dominant → pure-quad step of Jakob, Tarini,
+//! Panozzo, Sorkine-Hornung 2015, "Instant field-aligned meshes", §6 — done
+//! here only where a defect is, not over the whole mesh).
+//!
+//! 1. **Darts.** A face that runs `… a, b, a …` has a dangling edge to a
+//!    vertex `b` of valence 1 — a cone whose other separatrices the
+//!    extraction lost. `b` is taken out of the boundary and becomes the
+//!    centre of the face: the quads `(b, p₀, p₁, p₂), (b, p₂, p₃, p₄), …`.
+//! 2. **Odd faces** come in pairs (Σ degrees = 2E). Two of them are joined
+//!    by the shortest path of faces between them (not crossing feature or
+//!    boundary edges where possible); every edge the path crosses gets a
+//!    midpoint, which adds one corner to each of the two odd faces and two
+//!    to every face in between: all of them become even.
+//! 3. **Even faces** with more than four corners are split by the diagonal
+//!    between opposite corners (`p_i`, `p_{i+3}`) that cuts off the best quad,
+//!    until only quads remain; a face with a designated centre is fanned
+//!    around it instead.
+//!
+//! Every operation keeps the mesh manifold, its orientation, its genus and
+//! its boundary; the vertex count only grows by the midpoints.
+
+use std::collections::{HashMap, HashSet, VecDeque};
+
+/// What [`make_all_quads`] did.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+pub struct AllQuadRepair {
+    /// Non-quad faces before.
+    pub non_quads_before: usize,
+    /// Darts (dangling edges) folded into their face as its centre.
+    pub darts: usize,
+    /// Pairs of odd faces joined by a chord of midpoints.
+    pub chords: usize,
+    /// Vertices added (midpoints).
+    pub added_vertices: usize,
+    /// Non-quad faces left (0 unless a face had fewer than three distinct corners).
+    pub non_quads_after: usize,
+}
+
+type Edge = (u32, u32);
+
+fn key(a: u32, b: u32) -> Edge {
+    (a.min(b), a.max(b))
+}
+
+/// Converts every face of `faces` to quads (see the module docs), adding
+/// vertices to `positions`. `barrier` holds edges a chord should not cross
+/// (features, as unordered vertex pairs); `on_split(a, b, m)` is told about
+/// every edge `a–b` that gets the midpoint `m`.
+pub fn make_all_quads(
+    positions: &mut Vec<[f64; 3]>,
+    faces: &mut Vec<Vec<u32>>,
+    barrier: &HashSet<Edge>,
+    mut on_split: impl FnMut(u32, u32, u32),
+) -> AllQuadRepair {
+    let mut stats = AllQuadRepair { non_quads_before: faces.iter().filter(|f| f.len() != 4).count(), ..Default::default() };
+    if stats.non_quads_before == 0 {
+        return stats;
+    }
+    // Per face: its centre (a dart tip) and the corner the tip hangs from.
+    let mut centre: HashMap<usize, (u32, u32)> = HashMap::new();
+    for (i, face) in faces.iter_mut().enumerate() {
+        while let Some(dart) = remove_dart(face) {
+            stats.darts += 1;
+            centre.insert(i, dart);
+        }
+    }
+    // A dart walked as a face of its own, `[base, tip]`: the tip goes to the
+    // centre of a non-quad face around its base.
+    let mut dropped = vec![false; faces.len()];
+    for i in 0..faces.len() {
+        if faces[i].len() != 2 {
+            continue;
+        }
+        let uses = |v: u32| faces.iter().filter(|f| f.contains(&v)).count();
+        let (tip, base) = if uses(faces[i][1]) == 1 { (faces[i][1], faces[i][0]) } else { (faces[i][0], faces[i][1]) };
+        if uses(tip) != 1 {
+            continue;
+        }
+        let host = (0..faces.len()).find(|&j| j != i && faces[j].len() > 4 && !centre.contains_key(&j) && faces[j].contains(&base));
+        if let Some(j) = host {
+            centre.insert(j, (tip, base));
+            dropped[i] = true;
+            stats.darts += 1;
+        }
+    }
+    let mut index = 0;
+    faces.retain(|_| {
+        index += 1;
+        !dropped[index - 1]
+    });
+    let centre: HashMap<usize, (u32, u32)> = {
+        let mut new_index = vec![usize::MAX; dropped.len()];
+        let mut k = 0;
+        for (i, &d) in dropped.iter().enumerate() {
+            if !d {
+                new_index[i] = k;
+                k += 1;
+            }
+        }
+        centre.into_iter().map(|(i, c)| (new_index[i], c)).collect()
+    };
+    // Odd faces, paired by chords.
+    loop {
+        let odd: Vec<usize> = (0..faces.len()).filter(|&i| faces[i].len() % 2 == 1).collect();
+        let Some(&from) = odd.first() else { break };
+        let path = shortest_chord(faces, from, barrier).or_else(|| shortest_chord(faces, from, &HashSet::new()));
+        let Some(path) = path else { break };
+        for &(a, b) in &path {
+            let m = positions.len() as u32;
+            let (pa, pb) = (positions[a as usize], positions[b as usize]);
+            positions.push(std::array::from_fn(|k| 0.5 * (pa[k] + pb[k])));
+            stats.added_vertices += 1;
+            insert_midpoint(faces, a, b, m);
+            on_split(a, b, m);
+        }
+        stats.chords += 1;
+    }
+    // Even faces to quads.
+    let mut out = Vec::with_capacity(faces.len() + 8);
+    for (i, face) in faces.drain(..).enumerate() {
+        match centre.get(&i) {
+            Some(&(tip, base)) if face.len() % 2 == 0 && face.len() >= 4 => fan(&face, tip, base, &mut out),
+            _ => split_even(positions, face, &mut out),
+        }
+    }
+    *faces = out;
+    stats.non_quads_after = faces.iter().filter(|f| f.len() != 4).count();
+    stats
+}
+
+/// Removes one dart `… a, b, a …` (cyclically) from `face`, returning its tip `b` and base `a`.
+fn remove_dart(face: &mut Vec<u32>) -> Option<(u32, u32)> {
+    let n = face.len();
+    if n < 4 {
+        return None;
+    }
+    let i = (0..n).find(|&i| face[i] == face[(i + 2) % n])?;
+    let tip = face[(i + 1) % n];
+    // Drop the tip and the second copy of a.
+    let a_second = (i + 2) % n;
+    let rest: Vec<u32> = (0..n).filter(|&k| k != (i + 1) % n && k != a_second).map(|k| face[k]).collect();
+    let base = face[i];
+    *face = rest;
+    Some((tip, base))
+}
+
+/// The edges crossed by the shortest dual path from odd face `from` to
+/// another odd face, never through a `barrier` edge or a boundary edge.
+fn shortest_chord(faces: &[Vec<u32>], from: usize, barrier: &HashSet<Edge>) -> Option<Vec<Edge>> {
+    let mut edge_faces: HashMap<Edge, Vec<usize>> = HashMap::new();
+    for (i, f) in faces.iter().enumerate() {
+        for k in 0..f.len() {
+            edge_faces.entry(key(f[k], f[(k + 1) % f.len()])).or_default().push(i);
+        }
+    }
+    let mut parent: HashMap<usize, (usize, Edge)> = HashMap::new();
+    let mut queue = VecDeque::from([from]);
+    let mut seen = HashSet::from([from]);
+    while let Some(i) = queue.pop_front() {
+        if i != from && faces[i].len() % 2 == 1 {
+            let mut path = Vec::new();
+            let mut j = i;
+            while j != from {
+                let (p, e) = parent[&j];
+                path.push(e);
+                j = p;
+            }
+            return Some(path);
+        }
+        let f = &faces[i];
+        for k in 0..f.len() {
+            let e = key(f[k], f[(k + 1) % f.len()]);
+            if barrier.contains(&e) {
+                continue;
+            }
+            let neighbours = &edge_faces[&e];
+            if neighbours.len() != 2 {
+                continue;
+            }
+            for &j in neighbours {
+                if j != i && seen.insert(j) {
+                    parent.insert(j, (i, e));
+                    queue.push_back(j);
+                }
+            }
+        }
+    }
+    None
+}
+
+/// Puts `m` between `a` and `b` in every face that has the edge `a–b`.
+fn insert_midpoint(faces: &mut [Vec<u32>], a: u32, b: u32, m: u32) {
+    for f in faces.iter_mut() {
+        let n = f.len();
+        if let Some(k) = (0..n).find(|&k| key(f[k], f[(k + 1) % n]) == key(a, b)) {
+            f.insert(k + 1, m);
+        }
+    }
+}
+
+/// The quads `(c, p_{2i}, p_{2i+1}, p_{2i+2})` of an even face around its
+/// centre `c`, counted from `base` (so that the edge `c–base` is one of them).
+fn fan(face: &[u32], c: u32, base: u32, out: &mut Vec<Vec<u32>>) {
+    let n = face.len();
+    let start = face.iter().position(|&v| v == base).unwrap_or(0);
+    for i in (0..n).step_by(2) {
+        out.push(vec![c, face[(start + i) % n], face[(start + i + 1) % n], face[(start + i + 2) % n]]);
+    }
+}
+
+/// Splits an even face into quads by diagonals `p_i – p_{i+3}`, each time
+/// cutting off the quad whose worst corner is best; odd or tiny faces are kept.
+fn split_even(positions: &[[f64; 3]], mut face: Vec<u32>, out: &mut Vec<Vec<u32>>) {
+    while face.len() > 4 && face.len() % 2 == 0 {
+        let n = face.len();
+        let best = (0..n)
+            .max_by(|&i, &j| {
+                let q = |s: usize| [face[s], face[(s + 1) % n], face[(s + 2) % n], face[(s + 3) % n]];
+                quad_quality(positions, q(i)).total_cmp(&quad_quality(positions, q(j)))
+            })
+            .expect("face has corners");
+        out.push((0..4).map(|k| face[(best + k) % n]).collect());
+        // Keep p_best and p_best+3, drop the two corners in between.
+        let drop = [(best + 1) % n, (best + 2) % n];
+        face = (0..n).filter(|k| !drop.contains(k)).map(|k| face[k]).collect();
+    }
+    out.push(face);
+}
+
+/// The smallest corner sine of a (possibly non-planar) quad, negative for a
+/// reflex corner relative to the quad's mean normal: a scaled-Jacobian proxy.
+fn quad_quality(positions: &[[f64; 3]], q: [u32; 4]) -> f64 {
+    let p = q.map(|v| positions[v as usize]);
+    let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+    let cross = |a: [f64; 3], b: [f64; 3]| [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+    let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let normal = cross(sub(p[2], p[0]), sub(p[3], p[1]));
+    let nn = dot(normal, normal).sqrt();
+    if !(nn > 0.0) {
+        return -1.0;
+    }
+    (0..4)
+        .map(|i| {
+            let (prev, here, next) = (p[(i + 3) % 4], p[i], p[(i + 1) % 4]);
+            let (a, b) = (sub(next, here), sub(prev, here));
+            let len = (dot(a, a) * dot(b, b)).sqrt();
+            if len > 0.0 {
+                dot(cross(a, b), normal) / (len * nn)
+            } else {
+                -1.0
+            }
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::quad::poly_topology;
+
+    /// A 3×3 grid of unit quads in the plane with the centre quad split into
+    /// two triangles: the repair must leave only quads, still a disk.
+    #[test]
+    fn two_triangles_become_quads() {
+        let mut positions: Vec<[f64; 3]> = (0..16).map(|i| [(i % 4) as f64, (i / 4) as f64, 0.0]).collect();
+        let v = |x: u32, y: u32| y * 4 + x;
+        let mut faces: Vec<Vec<u32>> = Vec::new();
+        for y in 0..3 {
+            for x in 0..3 {
+                if (x, y) == (1, 1) {
+                    faces.push(vec![v(1, 1), v(2, 1), v(2, 2)]);
+                    faces.push(vec![v(1, 1), v(2, 2), v(1, 2)]);
+                } else {
+                    faces.push(vec![v(x, y), v(x + 1, y), v(x + 1, y + 1), v(x, y + 1)]);
+                }
+            }
+        }
+        let before = poly_topology(positions.len(), faces.iter().map(|f| &f[..]));
+        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), |_, _, _| {});
+        assert_eq!(stats.non_quads_before, 2);
+        assert_eq!(stats.non_quads_after, 0, "{faces:?}");
+        assert!(faces.iter().all(|f| f.len() == 4));
+        let after = poly_topology(positions.len(), faces.iter().map(|f| &f[..]));
+        assert!(after.is_oriented_manifold());
+        assert_eq!(after.euler_characteristic, before.euler_characteristic);
+        assert_eq!(after.boundary_loops, before.boundary_loops);
+    }
+
+    /// A hexagon with a dart to its centre becomes three quads around it.
+    #[test]
+    fn a_dart_becomes_the_centre_of_its_face() {
+        let mut positions: Vec<[f64; 3]> = (0..6)
+            .map(|k| {
+                let a = k as f64 * std::f64::consts::PI / 3.0;
+                [a.cos(), a.sin(), 0.0]
+            })
+            .collect();
+        positions.push([0.0, 0.0, 0.0]);
+        let mut faces = vec![vec![0, 6, 0, 1, 2, 3, 4, 5]];
+        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), |_, _, _| {});
+        assert_eq!(stats.darts, 1);
+        assert_eq!(faces.len(), 3);
+        assert!(faces.iter().all(|f| f.len() == 4 && f.contains(&6)));
+    }
+}
