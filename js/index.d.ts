@@ -60,7 +60,8 @@ export interface InputOptions {
   replaceFeatures?: boolean;
   /**
    * Drop detected sharp curves with fewer edges than this; boundary curves
-   * are always kept (CLI `--min-curve-edges`). Default 0 (keep all).
+   * and curves with user edges are always kept (CLI `--min-curve-edges`).
+   * Default 6 (short curves on scanned meshes are noise); 0 keeps all.
    * Range: integer ≥ 0.
    */
   minCurveEdges?: number;

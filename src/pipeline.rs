@@ -18,7 +18,7 @@ use crate::clock::Stopwatch;
 use crate::error::Error;
 use crate::features::{detect_features, FeatureOptions, Features};
 use crate::field::{compute_cross_field, CrossField, FieldOptions, FieldSummary};
-use crate::mesh::{topology, SurfaceMesh, VertexId};
+use crate::mesh::{topology, EdgeData, SurfaceMesh, VertexId};
 use crate::param::{parameterize, ParamDiagnostics, ParamOptions, Parameterization};
 use crate::quad::{ExtractionDefects, 
     extract, motorcycle_graph, poly_topology, quality_report, Extraction, GridMap, MotorcycleGraph, QualityReport,
@@ -368,8 +368,8 @@ fn remesh_component(
         transition: &param.transition,
     };
     let mut extraction = extract(&map)?;
-    if std::env::var_os("RQ_DEBUG").is_some() { eprintln!("{:?}", extraction.defects); }
-    extraction.make_all_quads(&features.is_feature);
+    let boundary = EdgeData::from_vec(mesh.edges().map(|e| mesh.is_boundary_edge(e)).collect());
+    extraction.make_all_quads(&features.is_feature, &boundary);
     timings.extraction = split();
     report_stage("extraction", None);
 

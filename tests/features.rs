@@ -111,9 +111,20 @@ fn bad_feature_input_is_an_error() {
 
 #[test]
 fn short_curves_are_dropped_on_request() {
+    // A cube's edge curves have 3 edges each but are long: always kept.
     let mesh = SurfaceMesh::new(&shapes::cube(3)).unwrap();
     let f = features_of(&mesh, &FeatureOptions::default().with_min_curve_edges(4));
-    assert!(f.edges.is_empty(), "every cube edge curve has 3 < 4 edges");
+    assert_eq!(f.edges.len(), 12 * 3, "long curves are kept whatever their edge count");
+    // A small sharp bump on a flat grid is noise: its few short creases go.
+    let mut bumped = shapes::square_grid(30);
+    let centre = bumped.positions.iter().position(|p| (p[0] - 0.5).abs() < 1e-9 && (p[1] - 0.5).abs() < 1e-9).unwrap();
+    bumped.positions[centre][2] = 0.05;
+    let bumped = SurfaceMesh::new(&bumped).unwrap();
+    let all = features_of(&bumped, &FeatureOptions::default().with_min_curve_edges(0));
+    let sharp = |f: &Features| f.edges.iter().filter(|&&e| !bumped.is_boundary_edge(e)).count();
+    assert!(sharp(&all) > 0, "the bump has sharp edges");
+    let kept = features_of(&bumped, &FeatureOptions::default());
+    assert_eq!(sharp(&kept), 0, "short sharp curves are dropped by default");
     let square = SurfaceMesh::new(&shapes::square_grid(2)).unwrap();
     let f = features_of(&square, &FeatureOptions::default().with_min_curve_edges(10));
     assert_eq!(f.edges.len(), 8, "boundary curves are always kept");

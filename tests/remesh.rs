@@ -4,8 +4,12 @@
 //! the re-read polygons with this file's own edge, orientation and Euler
 //! counts — nothing from the extraction's data structures.
 //!
-//! Listed: the cube, sphere.obj, torus.off. Not yet (still folds or low
-//! scaled Jacobian after quantization): fandisk and the other shared meshes.
+//! Two levels: `valid` (all quads, manifold, oriented, the input's genus and
+//! boundary loops) holds on every shared mesh but joint.off and block.obj
+//! (CAD parts whose feature curves meet at narrow wedges the integer grid
+//! collapses); `acceptable` adds the quality bounds of the issue (minimum
+//! scaled Jacobian, no flipped quads, Hausdorff distance, features kept) and
+//! holds on the cube, sphere.obj, torus.off and eight.off today.
 
 mod common;
 
@@ -97,7 +101,9 @@ fn input_normals(mesh: &SurfaceMesh) -> Vec<(Vec3, Vec3)> {
         .collect()
 }
 
-fn check(name: &str, mesh: &SurfaceMesh, genus: i64, loops: usize) {
+/// Remeshes with the CLI's defaults and checks the output topology on the
+/// re-read OBJ; returns the re-read polygons and the run's parameterization flips.
+fn valid(name: &str, mesh: &SurfaceMesh, genus: i64, loops: usize) -> (Polygons, usize) {
     let mut options = RemeshOptions::default();
     options.param = options.param.with_target_faces(mesh.vertex_count());
     let result = remesh(mesh, &options, &mut |_| {}).unwrap_or_else(|e| panic!("{name}: {e}"));
@@ -111,7 +117,13 @@ fn check(name: &str, mesh: &SurfaceMesh, genus: i64, loops: usize) {
     assert_eq!(misoriented, 0, "{name}: inconsistently oriented edges");
     assert_eq!(components, 1, "{name}: components");
     assert_eq!((out_genus, out_loops), (genus, loops), "{name}: genus and boundary loops");
+    (polys, result.report.stages.param.checks.flipped_triangles)
+}
 
+/// The issue's quality bounds on a valid output.
+fn acceptable(name: &str, mesh: &SurfaceMesh, genus: i64, loops: usize) {
+    let (polys, param_flips) = valid(name, mesh, genus, loops);
+    let options = RemeshOptions::default();
     let pos = |i: u32| Vec3::from(polys.positions[i as usize]);
     let quads: Vec<[u32; 4]> = polys.faces.iter().map(|f| [f[0], f[1], f[2], f[3]]).collect();
     let min_sj = quads.iter().map(|q| scaled_jacobian(&q.map(pos))).fold(f64::INFINITY, f64::min);
@@ -144,24 +156,44 @@ fn check(name: &str, mesh: &SurfaceMesh, genus: i64, loops: usize) {
         polys.faces.len(),
         hausdorff.relative,
         kept.fraction,
-        result.report.stages.param.checks.flipped_triangles
+        param_flips
     );
 }
 
 #[test]
 fn cube_remeshes_to_a_valid_quad_mesh() {
     let mesh = SurfaceMesh::new(&shapes::cube(8)).unwrap();
-    check("cube", &mesh, 0, 0);
+    acceptable("cube", &mesh, 0, 0);
 }
 
 #[test]
 fn sphere_remeshes_to_a_valid_quad_mesh() {
     let Some(mesh) = common::load_shared("sphere.obj") else { return };
-    check("sphere.obj", &mesh, 0, 0);
+    acceptable("sphere.obj", &mesh, 0, 0);
 }
 
 #[test]
 fn torus_remeshes_to_a_valid_quad_mesh() {
     let Some(mesh) = common::load_shared("torus.off") else { return };
-    check("torus.off", &mesh, 1, 0);
+    acceptable("torus.off", &mesh, 1, 0);
+}
+
+#[test]
+fn eight_remeshes_to_an_acceptable_quad_mesh() {
+    let Some(mesh) = common::load_shared("eight.off") else { return };
+    acceptable("eight.off", &mesh, 2, 0);
+}
+
+/// Every shared mesh but the two CAD parts named in the module docs gives an
+/// all-quad manifold with the input's genus and boundary loops.
+#[test]
+fn shared_meshes_remesh_to_valid_quad_meshes() {
+    for &(file, _, _, genus, loops) in common::SHARED_MESHES {
+        if matches!(file, "joint.off" | "block.obj") {
+            continue;
+        }
+        let Some(mesh) = common::load_shared(file) else { return };
+        let (polys, param_flips) = valid(file, &mesh, genus, loops);
+        eprintln!("{file}: {} quads, valid, param flips {param_flips}", polys.faces.len());
+    }
 }

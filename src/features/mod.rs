@@ -31,6 +31,9 @@ use crate::error::Error;
 use crate::mesh::{dihedral_angles, EdgeData, EdgeId, SurfaceMesh, VertexData, VertexId};
 use serde::Serialize;
 
+/// A dropped short curve is also shorter than this fraction of the bounding-box diagonal.
+pub const SHORT_CURVE_FRACTION: f64 = 0.1;
+
 /// How features are found.
 #[derive(Clone, Debug, PartialEq)]
 #[non_exhaustive]
@@ -39,8 +42,15 @@ pub struct FeatureOptions {
     /// sharp, and turning angle above which a curve vertex is a corner.
     /// Default 35; valid range (0, 180).
     pub angle_degrees: f64,
-    /// Detected sharp curves with fewer edges than this are dropped (boundary
-    /// curves are always kept). Default 0: keep all.
+    /// Detected sharp curves with fewer edges than this that are also
+    /// shorter than [`SHORT_CURVE_FRACTION`] of the bounding-box diagonal
+    /// are dropped; boundary curves and curves with user edges are always
+    /// kept, and so are the long edges of a coarse CAD part. Default 6: on
+    /// scanned and organic meshes the dihedral test also fires on noise, in
+    /// short runs of 1–5 edges, and every such curve pins the cross field and
+    /// becomes a hard iso-line the integer grid cannot follow (measured on
+    /// the shared meshes: the parameterization's folds drop from hundreds to
+    /// a few). 0 keeps every curve.
     pub min_curve_edges: usize,
     /// User-supplied feature edges as vertex-index pairs (0-based).
     pub user_edges: Option<Vec<[u32; 2]>>,
@@ -50,9 +60,9 @@ pub struct FeatureOptions {
 }
 
 impl FeatureOptions {
-    /// The defaults: 35°, no curve dropped, no user edges.
+    /// The defaults: 35°, curves of fewer than 6 edges dropped, no user edges.
     pub const DEFAULT: FeatureOptions =
-        FeatureOptions { angle_degrees: 35.0, min_curve_edges: 0, user_edges: None, replace_detected: false };
+        FeatureOptions { angle_degrees: 35.0, min_curve_edges: 6, user_edges: None, replace_detected: false };
 
     /// Sets [`Self::angle_degrees`].
     pub fn with_angle_degrees(mut self, degrees: f64) -> Self {
@@ -153,6 +163,7 @@ pub fn detect_features(mesh: &SurfaceMesh, options: &FeatureOptions) -> Result<F
     let mut is_sharp = EdgeData::from_vec(
         mesh.edges().map(|e| detect_sharp && !mesh.is_boundary_edge(e) && dihedral[e] > threshold).collect(),
     );
+    let mut is_user = EdgeData::filled(mesh.edge_count(), false);
     if let Some(user) = &options.user_edges {
         for &[i, j] in user {
             let e = find_edge(mesh, i, j).ok_or_else(|| {
@@ -160,6 +171,7 @@ pub fn detect_features(mesh: &SurfaceMesh, options: &FeatureOptions) -> Result<F
             })?;
             if !mesh.is_boundary_edge(e) {
                 is_sharp[e] = true;
+                is_user[e] = true;
             }
         }
     }
@@ -168,7 +180,14 @@ pub fn detect_features(mesh: &SurfaceMesh, options: &FeatureOptions) -> Result<F
 
     let (mut corners, mut curves) = trace_curves(mesh, &is_feature, threshold);
     if options.min_curve_edges > 0 {
-        let short = |c: &FeatureCurve| !c.on_boundary && c.edges.len() < options.min_curve_edges;
+        let diagonal = mesh.bbox_diagonal();
+        let lengths = mesh.edge_lengths();
+        let short = |c: &FeatureCurve| {
+            !c.on_boundary
+                && c.edges.len() < options.min_curve_edges
+                && c.edges.iter().map(|&e| lengths[e]).sum::<f64>() < SHORT_CURVE_FRACTION * diagonal
+                && !c.edges.iter().any(|&e| is_user[e])
+        };
         if curves.iter().any(short) {
             for curve in curves.iter().filter(|c| short(c)) {
                 for &e in &curve.edges {

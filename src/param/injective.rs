@@ -39,13 +39,15 @@ const REGION_RINGS: usize = 8;
 const MAX_OUTER: usize = 100;
 /// L-BFGS iterations per outer iteration at most.
 const MAX_INNER: usize = 100;
+/// Outer rounds without progress of the worst determinant before giving up.
+const STALL_ROUNDS: usize = 8;
 /// L-BFGS memory.
 const MEMORY: usize = 8;
 /// Points of the path `x(t)` checked for folds when choosing the region.
 const HOMOTOPY_SAMPLES: usize = 16;
 
 /// What [`remove_folds`] did.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
 pub struct InjectiveStats {
     /// Flipped (or degenerate) faces before.
     pub flipped_before: usize,
@@ -59,6 +61,10 @@ pub struct InjectiveStats {
     pub region_faces: usize,
     /// Free variables that moved.
     pub variables: usize,
+    /// Interior vertices whose one-ring winds wrongly, before and after.
+    pub miswound_before: usize,
+    /// See `miswound_before`.
+    pub miswound_after: usize,
 }
 
 /// One face's part of the problem.
@@ -198,13 +204,14 @@ pub fn remove_folds(
         };
         mesh.vertices().filter(|&v| !winds_once(mesh, v, cone_index[v], corner)).count()
     };
-    if std::env::var_os("RQ_DEBUG").is_some() { eprintln!("winding errors before {}", miswound(values)); }
-    let flipped: Vec<FaceId> = mesh.faces().filter(|&f| signed(f, values) <= 0.0).collect();
+    let forced: Vec<bool> = mesh.faces().map(|f| forced_degenerate(terms, expressions, f)).collect();
+    stats.miswound_before = miswound(values);
+    let flipped: Vec<FaceId> = mesh.faces().filter(|&f| !forced[f.idx()] && signed(f, values) <= 0.0).collect();
     stats.flipped_before = flipped.len();
     if flipped.is_empty() {
         return stats;
     }
-    let region = grow_region(mesh, &flipped, REGION_RINGS);
+    let region: Vec<FaceId> = grow_region(mesh, &flipped, REGION_RINGS).into_iter().filter(|f| !forced[f.idx()]).collect();
     let (moving, variables) = moving_variables(mesh, terms, expressions, &region, values.len(), |_| true);
     stats.region_faces = region.len();
     stats.variables = variables.len();
@@ -221,19 +228,12 @@ pub fn remove_folds(
         values[v as usize] = value;
     }
     stats.flipped_after = mesh.faces().filter(|&f| signed(f, values) <= 0.0).count();
-    if std::env::var_os("RQ_DEBUG").is_some() { eprintln!("winding errors after {}", miswound(values)); }
-    if std::env::var_os("RQ_DEBUG").is_some() {
-        for f in mesh.faces().filter(|&f| signed(f, values) <= 0.0) {
-            let free: Vec<usize> = terms.corners[f].iter().map(|&cv| (0..2).map(|k| expressions[2*cv as usize+k].terms.iter().filter(|t| moving[t.0 as usize]!=u32::MAX).count()).sum()).collect();
-            let verts = mesh.face_vertices(f);
-            eprintln!("flipped {f}: verts {verts:?} moving vars per corner {free:?} area {:.3e}", signed(f, values));
-        }
-    }
+    stats.miswound_after = miswound(values);
     stats
 }
 
 /// What [`round_by_homotopy`] did.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
 pub struct HomotopyStats {
     /// Steps in `t` taken.
     pub steps: usize,
@@ -282,10 +282,11 @@ pub fn round_by_homotopy(
     for &f in extra_seeds {
         seed[f.idx()] = true;
     }
+    let forced: Vec<bool> = mesh.faces().map(|f| forced_degenerate(terms, expressions, f)).collect();
     for k in 0..=HOMOTOPY_SAMPLES {
         let values = at(k as f64 / HOMOTOPY_SAMPLES as f64);
         for f in mesh.faces() {
-            if !seed[f.idx()] && signed(f, &values) <= 0.0 {
+            if !seed[f.idx()] && !forced[f.idx()] && signed(f, &values) <= 0.0 {
                 seed[f.idx()] = true;
             }
         }
@@ -295,7 +296,7 @@ pub fn round_by_homotopy(
         stats.reached = true;
         return (Some(end.to_vec()), stats);
     }
-    let region = grow_region(mesh, &seeds, REGION_RINGS);
+    let region: Vec<FaceId> = grow_region(mesh, &seeds, REGION_RINGS).into_iter().filter(|f| !forced[f.idx()]).collect();
     stats.region_faces = region.len();
     let (moving, variables) =
         moving_variables(mesh, terms, expressions, &region, start.len(), |v| !is_integer[v as usize]);
@@ -410,6 +411,28 @@ fn moving_variables(
     (moving, variables)
 }
 
+/// True when a coordinate of face `f` is the same affine function at all
+/// three corners (e.g. three vertices on one feature iso-line): its uv area
+/// is zero whatever the variables do, so no optimization can open it and it
+/// is left out of the barrier (the extraction skips it).
+fn forced_degenerate(terms: &FaceTerms, expressions: &[Affine], f: FaceId) -> bool {
+    let normalized = |e: &Affine| {
+        let mut t = e.terms.clone();
+        t.sort_by_key(|&(v, _)| v);
+        (t, e.constant)
+    };
+    let corners = terms.corners[f];
+    (0..2).any(|c| {
+        let first = normalized(&expressions[2 * corners[0] as usize + c]);
+        corners[1..].iter().all(|&cv| {
+            let (t, k) = normalized(&expressions[2 * cv as usize + c]);
+            (k - first.1).abs() < 1e-12
+                && t.len() == first.0.len()
+                && t.iter().zip(&first.0).all(|(a, b)| a.0 == b.0 && (a.1 - b.1).abs() < 1e-12)
+        })
+    })
+}
+
 /// The faces within `rings` face rings (through shared vertices) of `seeds`.
 fn grow_region(mesh: &SurfaceMesh, seeds: &[FaceId], rings: usize) -> Vec<FaceId> {
     let mut depth = vec![usize::MAX; mesh.face_count()];
@@ -496,12 +519,19 @@ fn minimize(problem: &Problem, x: &mut [f64]) -> (usize, usize) {
     let mut eps = initial_epsilon(d_min);
     let mut energy_prev = problem.energy(x, eps, None);
     let (mut outer, mut inner) = (0, 0);
+    let (mut best, mut best_at) = (d_min, 0);
     while outer < MAX_OUTER {
         outer += 1;
         inner += lbfgs(problem, x, eps, MAX_INNER);
         let energy = problem.energy(x, eps, None);
         d_min = problem.min_det(x);
-        if std::env::var_os("RQ_DEBUG2").is_some() { eprintln!("outer {outer} eps {eps:.3e} dmin {d_min:.3e} E {energy:.6e} inner {inner} negatives {}", { let uv = problem.uv(x); problem.faces.iter().filter(|f| det(problem.jacobian(f, &uv)) <= 0.0).count() }); }
+        if d_min > best + 1e-3 * best.abs() {
+            (best, best_at) = (d_min, outer);
+        } else if outer - best_at >= STALL_ROUNDS {
+            // The worst fold is no longer opening: it is pinned by held
+            // variables (cones, iso-lines), more rounds would not help.
+            break;
+        }
         if d_min > 0.0 {
             // Unfolded: one more pass with the (now finite) barrier improves the shapes.
             inner += lbfgs(problem, x, eps.min(1e-3 * d_min), MAX_INNER);
@@ -613,7 +643,7 @@ mod tests {
         // Reference right triangles: g = ∇φ of the unit right triangle (0,0),(1,0),(0,1).
         let g = [[-1.0, -1.0], [1.0, 0.0], [0.0, 1.0]];
         // Face A = (0, 1, 2); face B = (1, 3, 2) wants 3 at (1, 1): its reference is (1,0),(1,1),(0,1).
-        let g_b = [[1.0, -1.0], [0.0, 1.0], [-1.0, 0.0]];
+        let g_b = [[0.0, -1.0], [1.0, 1.0], [-1.0, 0.0]];
         let faces = vec![
             FaceTerm { corners: [0, 1, 2], g, weight: 0.5 },
             FaceTerm { corners: [1, 3, 2], g: g_b, weight: 0.5 },

@@ -5,7 +5,7 @@
 //!  cross field θ ─► period jumps, indices ─► cones ─► cut (crate::cut) ─► comb θ̃
 //!  Ricci u ──────► conformal lengths ─► immersion (layout) ─► CG start value
 //!  θ̃, e^u, scale ─► Poisson + seam/feature/gauge constraints ─► continuous uv
-//!                 ─► greedy rounding (MIQ) ─► stiffening ─► integer-grid map
+//!                 ─► greedy rounding (MIQ) ─► fold-free path / barrier ─► integer-grid map
 //! ```
 //!
 //! 1. **Cones and cut.** The period jumps of the field across every edge
@@ -27,12 +27,19 @@
 //!    (translations, cone coordinates, iso-values) are rounded greedily one
 //!    at a time, least energy increase first, each rounding updating the
 //!    others exactly as a re-solve would (Bommes, Zimmer, Kobbelt 2009, §4,
-//!    done by sequential conditioning on one factorization). Rounded values
-//!    are substituted as constants and the map solved once more, so the
-//!    integer constraints hold exactly in the final map. Optionally faces
-//!    that flipped are stiffened and the map re-solved (ibid. §5); then the
-//!    remaining folds are removed locally ([`untangle`]) by moving single
-//!    vertices into their one-ring kernels, which keeps every constraint.
+//!    done by sequential conditioning on one factorization); a rounding that
+//!    would make two nearby cones coincide, or put a cone on a nearby
+//!    feature iso-line, goes to the other neighbouring integer
+//!    ([`quantize::CollisionGuard`]). Rounded values are substituted as
+//!    constants and the map solved once more, so the integer constraints
+//!    hold exactly in the final map.
+//! 6. **Fold-free rounding** ([`injective`]): where that map folds (or a
+//!    one-ring winds wrongly), it is reached instead from the continuous
+//!    solution along a path on which a barrier energy keeps every face
+//!    positive; folds still left are opened by the ε-regularized barrier
+//!    over a region around them, then by single-vertex moves into their
+//!    one-ring kernels ([`untangle`]). All of these move only real
+//!    variables, so every constraint stays exact.
 //!
 //! **Target map and grid density.** The Ricci metric `e^{u}|dx|` is flat, so
 //! its developing map has `|∇φ| = e^{u}`: where `u` is large the flat picture
@@ -269,6 +276,11 @@ pub struct ParamDiagnostics {
     pub timings: ParamTimings,
     /// The CG comparison, when asked for.
     pub cg: Option<CgComparison>,
+    /// The fold-free path from the continuous to the rounded map, when the
+    /// rounded least-squares map folded ([`injective::round_by_homotopy`]).
+    pub homotopy: Option<injective::HomotopyStats>,
+    /// The barrier fold removal, when folds were left ([`injective::remove_folds`]).
+    pub fold_removal: Option<injective::InjectiveStats>,
     /// Interior cones found here but not among the field's singularities, or
     /// vice versa (0 when both agree; set by [`parameterize`]).
     pub field_cone_mismatch: usize,
@@ -370,8 +382,7 @@ pub fn parameterize_with_angles(
         return Err(Error::Internal { stage: "param", message: format!("combed field jumps across uncut edge {e}") });
     }
     let theta_combed = FaceData::from_vec(mesh.faces().map(|f| theta[f] + k_face[f] as f64 * FRAC_PI_2).collect());
-    let zero_u = VertexData::filled(mesh.vertex_count(), 0.0);
-    let face_lengths = layout::conformal_face_lengths(mesh, &lengths, if std::env::var_os("RQ_NOU").is_some() { &zero_u } else { u });
+    let face_lengths = layout::conformal_face_lengths(mesh, &lengths, u);
     let immersion = layout::immerse(&cut_mesh, &face_lengths);
     let shapes = flat_shapes(mesh, &frames, &face_lengths);
     timings.layout_ms = watch.elapsed_ms();
@@ -434,16 +445,6 @@ pub fn parameterize_with_angles(
     timings.solve_ms = watch.elapsed_ms();
     let flipped_continuous = {
         let values = all_values(&mut elim, &reduced, &y);
-        if std::env::var_os("RQ_DEBUG").is_some() {
-            let mut idx = VertexData::filled(mesh.vertex_count(), 0i32);
-            for c in &cones { idx[c.vertex] = c.index_quarters; }
-            let corner = |h: HalfedgeId| { let cv = cut_mesh.corner_vertex[h] as usize; [values[2*cv], values[2*cv+1]] };
-            let bad: Vec<VertexId> = mesh.vertices().filter(|&v| !winds_once(mesh, v, idx[v], corner)).collect();
-            if let Ok(w) = std::env::var("RQ_RING") { let w: u32 = w.parse().unwrap(); let v = VertexId(w);
-                for h in mesh.outgoing(v) { if let Some(f) = mesh.face(h) { let p = terms.corners[f].map(|cv| [values[2*cv as usize], values[2*cv as usize+1]]);
-                  let verts = mesh.face_vertices(f); eprintln!("ring {w} face {f} verts {:?} seam-edge {} uv {:?} area {:.3e} cut {:?}", verts.map(|x| x.0), cut.is_cut[mesh.edge(h)], p, signed_uv_area(&terms, &values, f), terms.corners[f]); } } }
-            eprintln!("continuous winding errors {} at {:?}", bad.len(), bad.iter().map(|v| (v.0, idx[*v], mesh.outgoing(*v).filter(|&h| features.is_feature[mesh.edge(h)]).count(), mesh.outgoing(*v).map(|h| mesh.head(h)).filter(|w| idx[*w] != 0).count())).collect::<Vec<_>>());
-        }
         mesh.faces().filter(|&f| signed_uv_area(&terms, &values, f) <= 0.0).count()
     };
 
@@ -463,6 +464,7 @@ pub fn parameterize_with_angles(
     let watch = Stopwatch::start();
     let mut values = all_values(&mut elim, &reduced, &y);
     let mut rounded_variables = 0;
+    let mut homotopy = None;
     if options.quantize {
         let integer_free: Vec<u32> = (0..elim.len() as u32).filter(|&v| elim.is_free(v) && elim.is_integer(v)).collect();
         let columns: Vec<usize> = integer_free.iter().map(|&v| reduced.column[v as usize] as usize).collect();
@@ -497,7 +499,7 @@ pub fn parameterize_with_angles(
             let seeds: Vec<FaceId> = miswound.iter().flat_map(|&v| mesh.outgoing(v).filter_map(|h| mesh.face(h))).collect();
             let (reached, stats) =
                 injective::round_by_homotopy(mesh, &terms, &reduced.expressions, &is_integer, &continuous, &values, &seeds);
-            if std::env::var_os("RQ_DEBUG").is_some() { eprintln!("homotopy {stats:?}"); }
+            homotopy = Some(stats);
             if let Some(reached) = reached {
                 values = (0..elim.len() as u32).map(|v| elim.resolve(v).eval(&reached)).collect();
             }
@@ -529,6 +531,7 @@ pub fn parameterize_with_angles(
         stiffening_iterations += 1;
     }
     // 5b. Global fold removal by the barrier energy (see [`injective`]).
+    let mut fold_removal = None;
     if mesh.faces().any(|f| signed_uv_area(&terms, &values, f) <= 0.0) {
         let expressions: Vec<constraints::Affine> = (0..vertex_vars as u32).map(|v| elim.resolve(v)).collect();
         let mut cone_index = VertexData::filled(mesh.vertex_count(), 0i32);
@@ -536,7 +539,7 @@ pub fn parameterize_with_angles(
             cone_index[c.vertex] = c.index_quarters;
         }
         let stats = injective::remove_folds(mesh, &cut_mesh, &terms, &expressions, &cone_index, &mut values);
-        if std::env::var_os("RQ_DEBUG").is_some() { eprintln!("{stats:?}"); }
+        fold_removal = Some(stats);
         values = (0..elim.len() as u32).map(|v| elim.resolve(v).eval(&values)).collect();
     }
     // 5c. Local fold removal inside one-ring kernels (see [`untangle`]).
@@ -588,22 +591,10 @@ pub fn parameterize_with_angles(
             timings,
             cg,
             field_cone_mismatch: 0,
+            homotopy,
+            fold_removal,
         },
     };
-    if std::env::var_os("RQ_DEBUG").is_some() {
-        for f in mesh.faces() {
-            let hs = mesh.face_halfedges(f);
-            let w = hs.map(|h| result.uv[h]);
-            let a = (w[1][0]-w[0][0])*(w[2][1]-w[0][1])-(w[1][1]-w[0][1])*(w[2][0]-w[0][0]);
-            if a > 0.0 { continue; }
-            let vs = mesh.face_vertices(f);
-            let info: Vec<String> = vs.iter().map(|&v| {
-                let isos: Vec<String> = result.iso_edges.iter().filter(|i| i.face == f || mesh.edge_vertices(i.edge).contains(&v)).filter(|i| mesh.edge_vertices(i.edge).contains(&v)).map(|i| format!("c{}{}={}", i.curve, ["u","v"][i.coordinate as usize], i.value)).collect::<std::collections::BTreeSet<_>>().into_iter().collect();
-                format!("{v}{}:{:?}", if result.cones.iter().any(|c| c.vertex==v) {"*"} else {""}, isos)
-            }).collect();
-            eprintln!("F{f} area {a:.2e} uv {w:?} {}", info.join(" "));
-        }
-    }
     result.diagnostics.checks = result.measure(mesh);
     result.diagnostics.timings.total_ms = total.elapsed_ms();
     Ok(result)

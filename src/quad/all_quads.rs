@@ -30,6 +30,8 @@ pub struct AllQuadRepair {
     pub non_quads_before: usize,
     /// Darts (dangling edges) folded into their face as its centre.
     pub darts: usize,
+    /// Holes closed by a polygon before the conversion.
+    pub holes: usize,
     /// Pairs of odd faces joined by a chord of midpoints.
     pub chords: usize,
     /// Vertices added (midpoints).
@@ -47,15 +49,20 @@ fn key(a: u32, b: u32) -> Edge {
 /// Converts every face of `faces` to quads (see the module docs), adding
 /// vertices to `positions`. `barrier` holds edges a chord should not cross
 /// (features, as unordered vertex pairs); `on_split(a, b, m)` is told about
-/// every edge `a–b` that gets the midpoint `m`.
+/// every edge `a–b` that gets the midpoint `m`. Boundary loops of `faces`
+/// that do not run mostly along `is_boundary` edges (the input's boundary)
+/// are holes the extraction left (face walks it had to drop): each is first
+/// closed by one polygon.
 pub fn make_all_quads(
     positions: &mut Vec<[f64; 3]>,
     faces: &mut Vec<Vec<u32>>,
     barrier: &HashSet<Edge>,
+    is_boundary: &HashSet<Edge>,
     mut on_split: impl FnMut(u32, u32, u32),
 ) -> AllQuadRepair {
     let mut stats = AllQuadRepair { non_quads_before: faces.iter().filter(|f| f.len() != 4).count(), ..Default::default() };
-    if stats.non_quads_before == 0 {
+    stats.holes = fill_holes(faces, is_boundary);
+    if stats.non_quads_before == 0 && stats.holes == 0 {
         return stats;
     }
     // Per face: its centre (a dart tip) and the corner the tip hangs from.
@@ -78,7 +85,8 @@ pub fn make_all_quads(
         if uses(tip) != 1 {
             continue;
         }
-        let host = (0..faces.len()).find(|&j| j != i && faces[j].len() > 4 && !centre.contains_key(&j) && faces[j].contains(&base));
+        let hosts = |min: usize| (0..faces.len()).find(|&j| j != i && faces[j].len() >= min && !centre.contains_key(&j) && faces[j].contains(&base));
+        let host = hosts(5).or_else(|| hosts(4));
         if let Some(j) = host {
             centre.insert(j, (tip, base));
             dropped[i] = true;
@@ -117,17 +125,85 @@ pub fn make_all_quads(
         }
         stats.chords += 1;
     }
-    // Even faces to quads.
+    // Even faces to quads. A diagonal must not duplicate an existing edge.
+    let mut edges: HashSet<Edge> = HashSet::new();
+    for f in faces.iter() {
+        for k in 0..f.len() {
+            edges.insert(key(f[k], f[(k + 1) % f.len()]));
+        }
+    }
     let mut out = Vec::with_capacity(faces.len() + 8);
     for (i, face) in faces.drain(..).enumerate() {
         match centre.get(&i) {
             Some(&(tip, base)) if face.len() % 2 == 0 && face.len() >= 4 => fan(&face, tip, base, &mut out),
-            _ => split_even(positions, face, &mut out),
+            _ => split_even(positions, face, &mut edges, &mut out),
         }
     }
     *faces = out;
     stats.non_quads_after = faces.iter().filter(|f| f.len() != 4).count();
     stats
+}
+
+/// Closes every boundary loop that is not mostly along `is_boundary` edges
+/// with one polygon (the loop reversed, so orientations agree). A loop
+/// through a vertex twice (a pinch) is split there into simple loops, each
+/// closed on its own, which also makes the pinch vertex manifold again.
+/// Returns the number of polygons added.
+fn fill_holes(faces: &mut Vec<Vec<u32>>, is_boundary: &HashSet<Edge>) -> usize {
+    let mut directed: HashSet<Edge> = HashSet::new();
+    for f in faces.iter() {
+        for k in 0..f.len() {
+            directed.insert((f[k], f[(k + 1) % f.len()]));
+        }
+    }
+    let mut next: HashMap<u32, Vec<u32>> = HashMap::new();
+    for &(a, b) in &directed {
+        if !directed.contains(&(b, a)) {
+            next.entry(a).or_default().push(b);
+        }
+    }
+    for successors in next.values_mut() {
+        successors.sort_unstable();
+    }
+    let mut starts: Vec<u32> = next.keys().copied().collect();
+    starts.sort_unstable();
+    let mut added = 0;
+    for start in starts {
+        // Walk unused boundary edges; whenever the walk revisits a vertex,
+        // the part since its first visit is a simple loop.
+        let mut walk: Vec<u32> = vec![start];
+        loop {
+            let v = *walk.last().expect("walk is never empty");
+            let Some(w) = next.get_mut(&v).and_then(Vec::pop) else { break };
+            match walk.iter().position(|&x| x == w) {
+                Some(i) => {
+                    let lap: Vec<u32> = walk.drain(i + 1..).collect();
+                    let mut lap = [vec![w], lap].concat();
+                    if close_hole(&mut lap, is_boundary) {
+                        faces.push(lap);
+                        added += 1;
+                    }
+                }
+                None => walk.push(w),
+            }
+        }
+    }
+    added
+}
+
+/// Whether the boundary loop `lap` is a hole (fewer than half of its edges
+/// along the input's boundary, at least three corners); if so, reverses it
+/// into the polygon that closes it.
+fn close_hole(lap: &mut Vec<u32>, is_boundary: &HashSet<Edge>) -> bool {
+    if lap.len() < 3 {
+        return false;
+    }
+    let along = (0..lap.len()).filter(|&k| is_boundary.contains(&key(lap[k], lap[(k + 1) % lap.len()]))).count();
+    if 2 * along > lap.len() {
+        return false;
+    }
+    lap.reverse();
+    true
 }
 
 /// Removes one dart `… a, b, a …` (cyclically) from `face`, returning its tip `b` and base `a`.
@@ -212,15 +288,17 @@ fn fan(face: &[u32], c: u32, base: u32, out: &mut Vec<Vec<u32>>) {
 
 /// Splits an even face into quads by diagonals `p_i – p_{i+3}`, each time
 /// cutting off the quad whose worst corner is best; odd or tiny faces are kept.
-fn split_even(positions: &[[f64; 3]], mut face: Vec<u32>, out: &mut Vec<Vec<u32>>) {
+fn split_even(positions: &[[f64; 3]], mut face: Vec<u32>, edges: &mut HashSet<Edge>, out: &mut Vec<Vec<u32>>) {
     while face.len() > 4 && face.len() % 2 == 0 {
         let n = face.len();
-        let best = (0..n)
-            .max_by(|&i, &j| {
-                let q = |s: usize| [face[s], face[(s + 1) % n], face[(s + 2) % n], face[(s + 3) % n]];
-                quad_quality(positions, q(i)).total_cmp(&quad_quality(positions, q(j)))
-            })
-            .expect("face has corners");
+        let q = |s: usize| [face[s], face[(s + 1) % n], face[(s + 2) % n], face[(s + 3) % n]];
+        let Some(best) = (0..n)
+            .filter(|&i| face[i] != face[(i + 3) % n] && !edges.contains(&key(face[i], face[(i + 3) % n])))
+            .max_by(|&i, &j| quad_quality(positions, q(i)).total_cmp(&quad_quality(positions, q(j))))
+        else {
+            break;
+        };
+        edges.insert(key(face[best], face[(best + 3) % n]));
         out.push((0..4).map(|k| face[(best + k) % n]).collect());
         // Keep p_best and p_best+3, drop the two corners in between.
         let drop = [(best + 1) % n, (best + 2) % n];
@@ -260,6 +338,33 @@ mod tests {
     use super::*;
     use crate::quad::poly_topology;
 
+    /// The edges with one face: the input boundary the repair must keep.
+    fn boundary_edges(faces: &[Vec<u32>]) -> HashSet<Edge> {
+        let mut count: HashMap<Edge, usize> = HashMap::new();
+        for f in faces {
+            for k in 0..f.len() {
+                let (a, b) = (f[k], f[(k + 1) % f.len()]);
+                if a != b {
+                    *count.entry(key(a, b)).or_default() += 1;
+                }
+            }
+        }
+        count.into_iter().filter(|&(_, c)| c == 1).map(|(e, _)| e).collect()
+    }
+
+    /// A closed cube missing one face: the hole is closed by a quad.
+    #[test]
+    fn a_hole_is_closed() {
+        let mut positions: Vec<[f64; 3]> = (0..8).map(|i| [(i & 1) as f64, ((i >> 1) & 1) as f64, (i >> 2) as f64]).collect();
+        let mut faces: Vec<Vec<u32>> =
+            vec![vec![0, 2, 3, 1], vec![4, 5, 7, 6], vec![0, 1, 5, 4], vec![2, 6, 7, 3], vec![0, 4, 6, 2]];
+        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &HashSet::new(), |_, _, _| {});
+        assert_eq!(stats.holes, 1);
+        let t = poly_topology(positions.len(), faces.iter().map(|f| &f[..]));
+        assert!(t.is_oriented_manifold());
+        assert_eq!((t.boundary_loops, t.euler_characteristic), (0, 2));
+    }
+
     /// A 3×3 grid of unit quads in the plane with the centre quad split into
     /// two triangles: the repair must leave only quads, still a disk.
     #[test]
@@ -278,7 +383,8 @@ mod tests {
             }
         }
         let before = poly_topology(positions.len(), faces.iter().map(|f| &f[..]));
-        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), |_, _, _| {});
+        let rim = boundary_edges(&faces);
+        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &rim, |_, _, _| {});
         assert_eq!(stats.non_quads_before, 2);
         assert_eq!(stats.non_quads_after, 0, "{faces:?}");
         assert!(faces.iter().all(|f| f.len() == 4));
@@ -299,7 +405,8 @@ mod tests {
             .collect();
         positions.push([0.0, 0.0, 0.0]);
         let mut faces = vec![vec![0, 6, 0, 1, 2, 3, 4, 5]];
-        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), |_, _, _| {});
+        let rim = boundary_edges(&faces);
+        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &rim, |_, _, _| {});
         assert_eq!(stats.darts, 1);
         assert_eq!(faces.len(), 3);
         assert!(faces.iter().all(|f| f.len() == 4 && f.contains(&6)));

@@ -171,17 +171,21 @@ impl Extraction {
 
     /// Makes every face a quad by local surgery ([`make_all_quads`](super::make_all_quads)),
     /// keeping chords off the quad edges along input edges marked in
-    /// `barrier` (the features) where possible; records what was done in
+    /// `barrier` (the features) where possible and closing holes first
+    /// (boundary loops not along the input's `boundary` edges); records what was done in
     /// [`ExtractionDefects::repair`].
-    pub fn make_all_quads(&mut self, barrier: &EdgeData<bool>) {
-        if self.mesh.polygons.is_empty() {
-            return;
-        }
-        let walls: std::collections::HashSet<(u32, u32)> =
-            self.quad_edges_along(barrier).iter().map(|&[a, b]| (a.min(b), a.max(b))).collect();
+    pub fn make_all_quads(&mut self, barrier: &EdgeData<bool>, boundary: &EdgeData<bool>) {
+        let pairs = |marked: &EdgeData<bool>| -> std::collections::HashSet<(u32, u32)> {
+            self.quad_edges_along(marked).iter().map(|&[a, b]| (a.min(b), a.max(b))).collect()
+        };
+        let (walls, rim) = (pairs(barrier), pairs(boundary));
         let mut faces: Vec<Vec<u32>> = self.mesh.faces().map(|f| f.to_vec()).collect();
         let mut split: Vec<(u32, u32, u32)> = Vec::new();
-        let repair = super::make_all_quads(&mut self.mesh.positions, &mut faces, &walls, |a, b, m| split.push((a, b, m)));
+        let repair =
+            super::make_all_quads(&mut self.mesh.positions, &mut faces, &walls, &rim, |a, b, m| split.push((a, b, m)));
+        if repair == super::AllQuadRepair::default() {
+            return;
+        }
         for (a, b, m) in split {
             self.sources.push(GridPointSource::Inserted);
             if let Some(k) = self.along_input_edges.iter().position(|(q, _)| (q[0], q[1]) == (a, b) || (q[0], q[1]) == (b, a)) {

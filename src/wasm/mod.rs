@@ -65,7 +65,7 @@ export interface MeshOptions {
   features?: string;
   /** With `features`: replace the detected sharp edges instead of adding to them (CLI `--replace-features`). Default false. */
   replaceFeatures?: boolean;
-  /** Drop detected sharp curves with fewer edges than this (CLI `--min-curve-edges K`). Default 0: keep all. */
+  /** Drop detected sharp curves with fewer edges than this (CLI `--min-curve-edges K`). Default 6; 0 keeps all. */
   minCurveEdges?: number;
   /** Repair the input (weld duplicates, drop degenerate/duplicate/non-manifold faces, orient) instead of rejecting it (CLI `--repair`). Default false. */
   repair?: boolean;

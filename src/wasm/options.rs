@@ -6,7 +6,7 @@
 //! | `featureAngle` | number | `--feature-angle` | 35 (degrees)       |
 //! | `features`     | string | `--features FILE` | none (the file's text) |
 //! | `replaceFeatures` | boolean | `--replace-features` | false: user edges add to detected ones |
-//! | `minCurveEdges` | integer ≥ 0 | `--min-curve-edges K` | 0: keep every curve |
+//! | `minCurveEdges` | integer ≥ 0 | `--min-curve-edges K` | 6 (0: keep every curve) |
 //! | `repair`       | boolean | `--repair`        | false: invalid input is an error |
 //!
 //!
