@@ -31,7 +31,7 @@ use crate::error::Error;
 use crate::mesh::{dihedral_angles, EdgeData, EdgeId, SurfaceMesh, VertexData, VertexId};
 use serde::Serialize;
 
-/// A dropped short curve is also shorter than this fraction of the bounding-box diagonal.
+/// A dropped short curve is also shorter than this fraction of √(surface area).
 pub const SHORT_CURVE_FRACTION: f64 = 0.1;
 
 /// How features are found.
@@ -43,8 +43,8 @@ pub struct FeatureOptions {
     /// Default 35; valid range (0, 180).
     pub angle_degrees: f64,
     /// Detected sharp curves with fewer edges than this that are also
-    /// shorter than [`SHORT_CURVE_FRACTION`] of the bounding-box diagonal
-    /// are dropped; boundary curves and curves with user edges are always
+    /// shorter than [`SHORT_CURVE_FRACTION`] of √(surface area) are
+    /// dropped; boundary curves and curves with user edges are always
     /// kept, and so are the long edges of a coarse CAD part. Default 6: on
     /// scanned and organic meshes the dihedral test also fires on noise, in
     /// short runs of 1–5 edges, and every such curve pins the cross field and
@@ -180,12 +180,13 @@ pub fn detect_features(mesh: &SurfaceMesh, options: &FeatureOptions) -> Result<F
 
     let (mut corners, mut curves) = trace_curves(mesh, &is_feature, threshold);
     if options.min_curve_edges > 0 {
-        let diagonal = mesh.bbox_diagonal();
         let lengths = mesh.edge_lengths();
+        // √area, not the bounding box: invariant under rigid motions.
+        let size = crate::mesh::face_areas(mesh.connectivity(), &lengths).as_slice().iter().sum::<f64>().sqrt();
         let short = |c: &FeatureCurve| {
             !c.on_boundary
                 && c.edges.len() < options.min_curve_edges
-                && c.edges.iter().map(|&e| lengths[e]).sum::<f64>() < SHORT_CURVE_FRACTION * diagonal
+                && c.edges.iter().map(|&e| lengths[e]).sum::<f64>() < SHORT_CURVE_FRACTION * size
                 && !c.edges.iter().any(|&e| is_user[e])
         };
         if curves.iter().any(short) {

@@ -30,13 +30,6 @@ const ISSUE_MESH = existsSync(SHARED_FANDISK)
   ? { path: SHARED_FANDISK, file: 'fandisk.off', format: 'off', faces: 7000 }
   : { path: join(ROOT, 'www', 'models', 'spot.obj'), file: 'spot.obj', format: 'obj', faces: 3000 };
 if (ISSUE_MESH.file !== 'fandisk.off') console.log('note: ../shared/meshes is missing; the issue contract runs on www/models/spot.obj');
-// TEMPORARY: today the extraction still leaves a few non-quad faces on
-// fandisk (and spot), so `remesh` fails its output validation there
-// ("N faces are not quads", code "internal"). Until that is fixed the
-// strict tests run on a generated torus, which passes, and the issue's
-// mesh runs the same contract as a `todo` test: reported, not failing the
-// suite. Remove ISSUE_TODO once fandisk remeshes to all quads.
-const ISSUE_TODO = 'fandisk does not yet remesh to all quads (extraction leaves a few non-quads)';
 // Generated, so it needs no shared files; a clean genus-1 mesh of 2304 vertices.
 const MESH = { file: 'torus.off', format: 'off', faces: 2000 };
 
@@ -89,7 +82,7 @@ test('the tarball holds only runtime files', () => {
 });
 
 test('(a) Node ESM: the contract of the issue, all quads (generated torus)', () => contract(MESH));
-test(`(a) Node ESM: the contract of the issue on ${ISSUE_MESH.file}`, { todo: ISSUE_TODO }, () => contract(ISSUE_MESH));
+test(`(a) Node ESM: the contract of the issue on ${ISSUE_MESH.file}`, () => contract(ISSUE_MESH));
 
 /** The issue's contract verbatim on `MESH`, with its checks. */
 function contract(MESH) {
