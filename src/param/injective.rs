@@ -34,13 +34,13 @@ use crate::mesh::{FaceId, SurfaceMesh, VertexData, VertexId};
 /// Weight of the area term against the conformal term (2D value of the paper above).
 const THETA: f64 = 1.0 / 128.0;
 /// Rings of faces around every flipped face whose vertices may move.
-const REGION_RINGS: usize = 8;
+const REGION_RINGS: usize = 5;
 /// Outer ε iterations at most.
 const MAX_OUTER: usize = 100;
 /// L-BFGS iterations per outer iteration at most.
-const MAX_INNER: usize = 100;
+const MAX_INNER: usize = 60;
 /// Outer rounds without progress of the worst determinant before giving up.
-const STALL_ROUNDS: usize = 8;
+const STALL_ROUNDS: usize = 5;
 /// L-BFGS memory.
 const MEMORY: usize = 8;
 /// Points of the path `x(t)` checked for folds when choosing the region.
