@@ -370,6 +370,7 @@ fn remesh_component(
     let mut extraction = extract(&map)?;
     let boundary = EdgeData::from_vec(mesh.edges().map(|e| mesh.is_boundary_edge(e)).collect());
     extraction.make_all_quads(&features.is_feature, &boundary);
+    extraction.relax_bad_quads(&mesh, &features.is_feature);
     timings.extraction = split();
     report_stage("extraction", None);
 

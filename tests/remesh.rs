@@ -9,7 +9,8 @@
 //! (CAD parts whose feature curves meet at narrow wedges the integer grid
 //! collapses); `acceptable` adds the quality bounds of the issue (minimum
 //! scaled Jacobian, no flipped quads, Hausdorff distance, features kept) and
-//! holds on the cube, sphere.obj, torus.off and eight.off today.
+//! holds on the cube, sphere.obj, torus.off, eight.off, rockerarm.obj and
+//! beetle.off today.
 
 mod common;
 
@@ -196,4 +197,16 @@ fn shared_meshes_remesh_to_valid_quad_meshes() {
         let (polys, param_flips) = valid(file, &mesh, genus, loops);
         eprintln!("{file}: {} quads, valid, param flips {param_flips}", polys.faces.len());
     }
+}
+
+#[test]
+fn rockerarm_remeshes_to_an_acceptable_quad_mesh() {
+    let Some(mesh) = common::load_shared("rockerarm.obj") else { return };
+    acceptable("rockerarm.obj", &mesh, 1, 0);
+}
+
+#[test]
+fn beetle_remeshes_to_an_acceptable_quad_mesh() {
+    let Some(mesh) = common::load_shared("beetle.off") else { return };
+    acceptable("beetle.off", &mesh, 0, 11);
 }

@@ -307,30 +307,9 @@ fn split_even(positions: &[[f64; 3]], mut face: Vec<u32>, edges: &mut HashSet<Ed
     out.push(face);
 }
 
-/// The smallest corner sine of a (possibly non-planar) quad, negative for a
-/// reflex corner relative to the quad's mean normal: a scaled-Jacobian proxy.
+/// The scaled Jacobian of the quad `q` (the quality report's measure).
 fn quad_quality(positions: &[[f64; 3]], q: [u32; 4]) -> f64 {
-    let p = q.map(|v| positions[v as usize]);
-    let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
-    let cross = |a: [f64; 3], b: [f64; 3]| [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
-    let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-    let normal = cross(sub(p[2], p[0]), sub(p[3], p[1]));
-    let nn = dot(normal, normal).sqrt();
-    if !(nn > 0.0) {
-        return -1.0;
-    }
-    (0..4)
-        .map(|i| {
-            let (prev, here, next) = (p[(i + 3) % 4], p[i], p[(i + 1) % 4]);
-            let (a, b) = (sub(next, here), sub(prev, here));
-            let len = (dot(a, a) * dot(b, b)).sqrt();
-            if len > 0.0 {
-                dot(cross(a, b), normal) / (len * nn)
-            } else {
-                -1.0
-            }
-        })
-        .fold(f64::INFINITY, f64::min)
+    super::scaled_jacobian(&q.map(|v| crate::mesh::Vec3::from(positions[v as usize])))
 }
 
 #[cfg(test)]

@@ -138,6 +138,8 @@ pub struct ExtractionDefects {
     pub non_quads: usize,
     /// What [`Extraction::make_all_quads`] changed (all zero when it did not run).
     pub repair: super::AllQuadRepair,
+    /// What [`Extraction::relax_bad_quads`] changed.
+    pub relaxation: super::Relaxation,
 }
 
 impl ExtractionDefects {
@@ -167,6 +169,40 @@ impl Extraction {
     /// [`motorcycle_graph`](super::motorcycle_graph).
     pub fn quad_edges_along(&self, marked: &EdgeData<bool>) -> Vec<[u32; 2]> {
         self.along_input_edges.iter().filter(|(_, e)| marked[*e]).map(|(q, _)| *q).collect()
+    }
+
+    /// Relaxes badly shaped quads ([`relax_bad_quads`](super::relax_bad_quads)),
+    /// keeping every vertex on a quad edge along a marked input edge (the
+    /// features, boundary included), on the quad mesh's boundary or on a
+    /// non-quad face fixed; records what was done in [`ExtractionDefects::relaxation`].
+    pub fn relax_bad_quads(&mut self, input: &crate::mesh::SurfaceMesh, features: &EdgeData<bool>) {
+        let mut fixed = vec![false; self.mesh.positions.len()];
+        for [a, b] in self.quad_edges_along(features) {
+            fixed[a as usize] = true;
+            fixed[b as usize] = true;
+        }
+        for p in &self.mesh.polygons {
+            for &v in p {
+                fixed[v as usize] = true;
+            }
+        }
+        let topology_edges = {
+            let mut count: HashMap<(u32, u32), u32> = HashMap::new();
+            for f in self.mesh.faces() {
+                for k in 0..f.len() {
+                    let (a, b) = (f[k], f[(k + 1) % f.len()]);
+                    *count.entry((a.min(b), a.max(b))).or_default() += 1;
+                }
+            }
+            count
+        };
+        for (&(a, b), &c) in &topology_edges {
+            if c == 1 {
+                fixed[a as usize] = true;
+                fixed[b as usize] = true;
+            }
+        }
+        self.defects.relaxation = super::relax_bad_quads(&mut self.mesh, input, &fixed);
     }
 
     /// Makes every face a quad by local surgery ([`make_all_quads`](super::make_all_quads)),

@@ -62,6 +62,7 @@
 mod all_quads;
 mod extract;
 mod motorcycle;
+mod relax;
 mod report;
 mod spatial;
 mod topology;
@@ -69,6 +70,7 @@ mod untangle;
 
 pub use all_quads::{make_all_quads, AllQuadRepair};
 pub use extract::{extract, Extraction, ExtractionDefects, GridMap, GridPointSource, QuadError, Transition};
+pub use relax::{relax_bad_quads, Relaxation};
 pub use motorcycle::{motorcycle_graph, MotorcycleGraph, Separatrix, Stop};
 pub use report::{
     aspect_ratio, corner_angle_deviations, feature_preservation, hausdorff_distance, quad_normal, quality_report,

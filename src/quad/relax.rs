@@ -1,0 +1,172 @@
+//! Local relaxation of badly shaped quads: the quads a residual fold of the
+//! map leaves near cones (reflex corners, scaled Jacobian ≤ 0) are mended
+//! by moving their free vertices towards the average of their neighbours
+//! and back onto the input surface, one vertex at a time, and only when the
+//! worst scaled Jacobian around that vertex gets better.
+//!
+//! Because a move is accepted only if it improves the worst incident quad
+//! (a quad turned against the input's normal counting as worst of all),
+//! the minimum scaled Jacobian of the region never decreases, and vertices
+//! on feature or boundary quad edges never move, so the features the
+//! extraction placed on quad edges stay there.
+
+use super::report::{quad_normal, scaled_jacobian};
+use super::spatial::PrimitiveGrid;
+use super::QuadMesh;
+use crate::mesh::{SurfaceMesh, Vec3};
+
+/// Quads below this scaled Jacobian are relaxed.
+const RELAX_BELOW: f64 = 0.3;
+/// Rings of quads around them whose vertices may move too.
+const RELAX_RINGS: usize = 2;
+/// Gauss–Seidel sweeps over the region.
+const RELAX_SWEEPS: usize = 30;
+
+/// What [`relax_bad_quads`] did.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+pub struct Relaxation {
+    /// Quads below the threshold before.
+    pub bad_before: usize,
+    /// Quads below the threshold after.
+    pub bad_after: usize,
+    /// Accepted vertex moves.
+    pub moves: usize,
+}
+
+/// Relaxes the quads of `mesh` with a scaled Jacobian below 0.3 (see the
+/// module docs). `fixed[v]` marks vertices that must not move (feature and
+/// boundary vertices); `input` is the surface moved vertices are projected on.
+pub fn relax_bad_quads(mesh: &mut QuadMesh, input: &SurfaceMesh, fixed: &[bool]) -> Relaxation {
+    let sj = |positions: &[[f64; 3]], q: &[u32; 4]| scaled_jacobian(&q.map(|v| Vec3::from(positions[v as usize])));
+    let bad: Vec<usize> = (0..mesh.quads.len()).filter(|&i| sj(&mesh.positions, &mesh.quads[i]) < RELAX_BELOW).collect();
+    let mut stats = Relaxation { bad_before: bad.len(), ..Default::default() };
+    if bad.is_empty() {
+        return stats;
+    }
+    let n = mesh.positions.len();
+    let mut quads_of: Vec<Vec<u32>> = vec![Vec::new(); n];
+    for (i, q) in mesh.quads.iter().enumerate() {
+        for &v in q {
+            quads_of[v as usize].push(i as u32);
+        }
+    }
+    // Region: the bad quads grown by RELAX_RINGS rings through shared vertices.
+    let mut in_region = vec![false; mesh.quads.len()];
+    let mut frontier = bad.clone();
+    for &i in &bad {
+        in_region[i] = true;
+    }
+    for _ in 0..RELAX_RINGS {
+        let mut next = Vec::new();
+        for &i in &frontier {
+            for &v in &mesh.quads[i] {
+                for &j in &quads_of[v as usize] {
+                    if !in_region[j as usize] {
+                        in_region[j as usize] = true;
+                        next.push(j as usize);
+                    }
+                }
+            }
+        }
+        frontier = next;
+    }
+    let mut movable: Vec<u32> = Vec::new();
+    let mut seen = vec![false; n];
+    for (i, q) in mesh.quads.iter().enumerate() {
+        if !in_region[i] {
+            continue;
+        }
+        for &v in q {
+            // Only vertices whose whole star is quads (no polygon, no boundary).
+            if !seen[v as usize] && !fixed[v as usize] {
+                seen[v as usize] = true;
+                movable.push(v);
+            }
+        }
+    }
+    let p = input.positions();
+    let triangles: Vec<[Vec3; 3]> = input.faces().map(|f| input.face_vertices(f).map(|v| p[v])).collect();
+    let surface = PrimitiveGrid::triangles(triangles.clone());
+    // The input's normal at every region quad: a move must not turn a quad
+    // against the surface, which its own scaled Jacobian cannot tell.
+    let mut reference = vec![Vec3::zeros(); mesh.quads.len()];
+    for (i, q) in mesh.quads.iter().enumerate().filter(|&(i, _)| in_region[i]) {
+        let centre = q.iter().map(|&v| Vec3::from(mesh.positions[v as usize])).sum::<Vec3>() / 4.0;
+        if let Some(hit) = surface.closest(&centre) {
+            let [a, b, c] = triangles[hit.index];
+            reference[i] = (b - a).cross(&(c - a)).normalize();
+        }
+    }
+    let quality = |positions: &[[f64; 3]], i: u32| {
+        let q = mesh.quads[i as usize];
+        let corners = q.map(|v| Vec3::from(positions[v as usize]));
+        if quad_normal(&corners).dot(&reference[i as usize]) <= 0.0 {
+            return -2.0;
+        }
+        sj(positions, &q)
+    };
+    let worst = |positions: &[[f64; 3]], v: u32| {
+        quads_of[v as usize].iter().map(|&i| quality(positions, i)).fold(f64::INFINITY, f64::min)
+    };
+    for _ in 0..RELAX_SWEEPS {
+        let mut moved = false;
+        for &v in &movable {
+            // Umbrella: the mean of the corners next to v in its quads.
+            let mut sum = Vec3::zeros();
+            let mut count = 0.0;
+            for &i in &quads_of[v as usize] {
+                let q = mesh.quads[i as usize];
+                let k = q.iter().position(|&w| w == v).expect("v is a corner");
+                for w in [q[(k + 1) % 4], q[(k + 3) % 4]] {
+                    sum += Vec3::from(mesh.positions[w as usize]);
+                    count += 1.0;
+                }
+            }
+            if count == 0.0 {
+                continue;
+            }
+            let Some(target) = surface.closest(&(sum / count)) else { continue };
+            let before = worst(&mesh.positions, v);
+            let old = mesh.positions[v as usize];
+            mesh.positions[v as usize] = [target.point.x, target.point.y, target.point.z];
+            if worst(&mesh.positions, v) > before + 1e-9 {
+                stats.moves += 1;
+                moved = true;
+            } else {
+                mesh.positions[v as usize] = old;
+            }
+        }
+        if !moved {
+            break;
+        }
+    }
+    stats.bad_after = mesh.quads.iter().filter(|q| sj(&mesh.positions, q) < RELAX_BELOW).count();
+    stats
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::shapes;
+
+    /// A 4×4 quad grid on the unit square with its centre vertex dragged
+    /// across a neighbour: the relaxation must make every quad good again
+    /// without moving the fixed boundary.
+    #[test]
+    fn a_dragged_vertex_is_relaxed_back() {
+        let input = SurfaceMesh::new(&shapes::square_grid(8)).unwrap();
+        let v = |x: u32, y: u32| y * 5 + x;
+        let mut positions: Vec<[f64; 3]> = (0..25).map(|i| [(i % 5) as f64 / 4.0, (i / 5) as f64 / 4.0, 0.0]).collect();
+        positions[v(2, 2) as usize] = [0.8, 0.55, 0.0];
+        let quads: Vec<[u32; 4]> =
+            (0..4).flat_map(|y| (0..4).map(move |x| [v(x, y), v(x + 1, y), v(x + 1, y + 1), v(x, y + 1)])).collect();
+        let mut mesh = QuadMesh { positions, quads, polygons: Vec::new() };
+        let fixed: Vec<bool> = (0..25).map(|i| i % 5 == 0 || i % 5 == 4 || i / 5 == 0 || i / 5 == 4).collect();
+        let boundary_before: Vec<[f64; 3]> = (0..25).filter(|&i| fixed[i]).map(|i| mesh.positions[i]).collect();
+        let stats = relax_bad_quads(&mut mesh, &input, &fixed);
+        assert!(stats.bad_before > 0 && stats.moves > 0);
+        assert_eq!(stats.bad_after, 0, "{stats:?}");
+        let boundary_after: Vec<[f64; 3]> = (0..25).filter(|&i| fixed[i]).map(|i| mesh.positions[i]).collect();
+        assert_eq!(boundary_before, boundary_after);
+    }
+}
