@@ -210,3 +210,4 @@ fn beetle_remeshes_to_an_acceptable_quad_mesh() {
     let Some(mesh) = common::load_shared("beetle.off") else { return };
     acceptable("beetle.off", &mesh, 0, 11);
 }
+

@@ -18,8 +18,11 @@
 //!    until only quads remain; a face with a designated centre is fanned
 //!    around it instead.
 //!
+//! 4. **Valence-2 vertices** inside the surface (two quads folded flat
+//!    around them) are dissolved, their two quads merged into one.
+//!
 //! Every operation keeps the mesh manifold, its orientation, its genus and
-//! its boundary; the vertex count only grows by the midpoints.
+//! its boundary; dissolved vertices are left unreferenced for the caller to drop.
 
 use std::collections::{HashMap, HashSet, VecDeque};
 
@@ -36,6 +39,8 @@ pub struct AllQuadRepair {
     pub chords: usize,
     /// Vertices added (midpoints).
     pub added_vertices: usize,
+    /// Interior vertices of valence 2 removed (their two quads merged).
+    pub dissolved: usize,
     /// Non-quad faces left (0 unless a face had fewer than three distinct corners).
     pub non_quads_after: usize,
 }
@@ -63,6 +68,7 @@ pub fn make_all_quads(
     let mut stats = AllQuadRepair { non_quads_before: faces.iter().filter(|f| f.len() != 4).count(), ..Default::default() };
     stats.holes = fill_holes(faces, is_boundary);
     if stats.non_quads_before == 0 && stats.holes == 0 {
+        stats.dissolved = dissolve_valence_two(faces, barrier);
         return stats;
     }
     // Per face: its centre (a dart tip) and the corner the tip hangs from.
@@ -140,8 +146,52 @@ pub fn make_all_quads(
         }
     }
     *faces = out;
+    stats.dissolved = dissolve_valence_two(faces, barrier);
     stats.non_quads_after = faces.iter().filter(|f| f.len() != 4).count();
     stats
+}
+
+/// Removes every interior vertex that only two quads share (its corners
+/// there are flat, scaled Jacobian ≈ 0): `[v, a, x, b]` and `[v, b, y, a]`
+/// become `[a, x, b, y]`. Vertices on a `barrier` edge stay (a feature
+/// would lose its edges). The removed vertices are left unreferenced.
+/// Returns how many were removed.
+fn dissolve_valence_two(faces: &mut Vec<Vec<u32>>, barrier: &HashSet<Edge>) -> usize {
+    let mut faces_of: HashMap<u32, Vec<usize>> = HashMap::new();
+    for (i, f) in faces.iter().enumerate() {
+        for &v in f {
+            faces_of.entry(v).or_default().push(i);
+        }
+    }
+    let mut candidates: Vec<u32> = faces_of.iter().filter(|(_, fs)| fs.len() == 2).map(|(&v, _)| v).collect();
+    candidates.sort_unstable();
+    let mut dropped = vec![false; faces.len()];
+    let mut removed = 0;
+    for v in candidates {
+        let fs = &faces_of[&v];
+        let (i, j) = (fs[0], fs[1]);
+        if dropped[i] || dropped[j] || faces[i].len() != 4 || faces[j].len() != 4 {
+            continue;
+        }
+        let rotate_to = |f: &[u32]| {
+            let k = f.iter().position(|&w| w == v).expect("v is a corner");
+            [f[k], f[(k + 1) % 4], f[(k + 2) % 4], f[(k + 3) % 4]]
+        };
+        let ([_, a, x, b], [_, b2, y, a2]) = (rotate_to(&faces[i]), rotate_to(&faces[j]));
+        // Interior and manifold at v: the two quads share both edges of v.
+        if (a, b) != (a2, b2) || x == y || barrier.contains(&key(v, a)) || barrier.contains(&key(v, b)) {
+            continue;
+        }
+        faces[i] = vec![a, x, b, y];
+        dropped[j] = true;
+        removed += 1;
+    }
+    let mut k = 0;
+    faces.retain(|_| {
+        k += 1;
+        !dropped[k - 1]
+    });
+    removed
 }
 
 /// Closes every boundary loop that is not mostly along `is_boundary` edges
@@ -329,6 +379,30 @@ mod tests {
             }
         }
         count.into_iter().filter(|&(_, c)| c == 1).map(|(e, _)| e).collect()
+    }
+
+    /// Two quads folded flat around an interior vertex of valence 2 (inside
+    /// a grid) become one quad, and the vertex is no longer used.
+    #[test]
+    fn a_valence_two_vertex_is_dissolved() {
+        let v = |x: u32, y: u32| y * 4 + x;
+        let mut faces: Vec<Vec<u32>> = Vec::new();
+        for y in 0..3 {
+            for x in 0..3 {
+                if (x, y) != (1, 1) {
+                    faces.push(vec![v(x, y), v(x + 1, y), v(x + 1, y + 1), v(x, y + 1)]);
+                }
+            }
+        }
+        // The centre cell split through an extra vertex 16 joined to two opposite corners.
+        faces.push(vec![16, v(1, 1), v(2, 1), v(2, 2)]);
+        faces.push(vec![16, v(2, 2), v(1, 2), v(1, 1)]);
+        assert_eq!(dissolve_valence_two(&mut faces, &HashSet::new()), 1);
+        assert_eq!(faces.len(), 9);
+        assert!(faces.iter().all(|f| f.len() == 4 && !f.contains(&16)));
+        let t = poly_topology(17, faces.iter().map(|f| &f[..]));
+        assert!(t.is_oriented_manifold());
+        assert_eq!((t.euler_characteristic, t.boundary_loops), (1, 1));
     }
 
     /// A closed cube missing one face: the hole is closed by a quad.

@@ -240,6 +240,42 @@ impl Extraction {
         }
         self.defects.non_quads = self.mesh.polygons.len();
         self.defects.repair = repair;
+        self.drop_unreferenced_vertices();
+    }
+
+    /// Renumbers the vertices that faces use (the repair can leave some
+    /// unreferenced), keeping `sources` and `along_input_edges` in step.
+    fn drop_unreferenced_vertices(&mut self) {
+        let mut used = vec![false; self.mesh.positions.len()];
+        for f in self.mesh.faces() {
+            for &v in f {
+                used[v as usize] = true;
+            }
+        }
+        if used.iter().all(|&u| u) {
+            return;
+        }
+        let mut index = vec![NONE; used.len()];
+        let mut next = 0u32;
+        for (v, &u) in used.iter().enumerate() {
+            if u {
+                index[v] = next;
+                next += 1;
+            }
+        }
+        let keep = |v: usize| used[v];
+        self.mesh.positions = self.mesh.positions.iter().enumerate().filter(|&(v, _)| keep(v)).map(|(_, p)| *p).collect();
+        self.sources = self.sources.iter().enumerate().filter(|&(v, _)| keep(v)).map(|(_, s)| *s).collect();
+        for q in &mut self.mesh.quads {
+            *q = q.map(|v| index[v as usize]);
+        }
+        for p in &mut self.mesh.polygons {
+            p.iter_mut().for_each(|v| *v = index[*v as usize]);
+        }
+        self.along_input_edges.retain(|([a, b], _)| used[*a as usize] && used[*b as usize]);
+        for ([a, b], _) in &mut self.along_input_edges {
+            (*a, *b) = (index[*a as usize], index[*b as usize]);
+        }
     }
 }
 
