@@ -43,6 +43,8 @@ const MAX_INNER: usize = 60;
 const STALL_ROUNDS: usize = 5;
 /// L-BFGS memory.
 const MEMORY: usize = 8;
+/// L-BFGS iterations at an intermediate step of the homotopy.
+const HOMOTOPY_INNER: usize = 15;
 /// Points of the path `x(t)` checked for folds when choosing the region.
 const HOMOTOPY_SAMPLES: usize = 16;
 
@@ -341,7 +343,9 @@ pub fn round_by_homotopy(
         match candidate {
             Some(c) => {
                 x = c;
-                stats.inner_iterations += lbfgs(&problem, &mut x, 0.0, MAX_INNER);
+                // Intermediate steps only have to stay positive; the last one converges.
+                let iterations = if next < 1.0 { HOMOTOPY_INNER } else { MAX_INNER };
+                stats.inner_iterations += lbfgs(&problem, &mut x, 0.0, iterations);
                 stats.steps += 1;
                 t = next;
                 dt = (2.0 * dt).min(0.25);
