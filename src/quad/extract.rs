@@ -171,38 +171,50 @@ impl Extraction {
         self.along_input_edges.iter().filter(|(_, e)| marked[*e]).map(|(q, _)| *q).collect()
     }
 
-    /// Relaxes badly shaped quads ([`relax_bad_quads`](super::relax_bad_quads)),
-    /// keeping every vertex on a quad edge along a marked input edge (the
-    /// features, boundary included), on the quad mesh's boundary or on a
-    /// non-quad face fixed; records what was done in [`ExtractionDefects::relaxation`].
+    /// Relaxes badly shaped quads ([`relax_bad_quads`](super::relax_bad_quads)):
+    /// vertices on quad edges along marked input edges (the features,
+    /// boundary included) slide along them, feature corners and vertices of
+    /// non-quad faces stay; records what was done in [`ExtractionDefects::relaxation`].
     pub fn relax_bad_quads(&mut self, input: &crate::mesh::SurfaceMesh, features: &EdgeData<bool>) {
-        let mut fixed = vec![false; self.mesh.positions.len()];
+        use super::Freedom;
+        let mut line: Vec<Vec<u32>> = vec![Vec::new(); self.mesh.positions.len()];
         for [a, b] in self.quad_edges_along(features) {
-            fixed[a as usize] = true;
-            fixed[b as usize] = true;
+            line[a as usize].push(b);
+            line[b as usize].push(a);
         }
+        let mut freedom: Vec<Freedom> = line
+            .iter()
+            .map(|l| match l.as_slice() {
+                [] => Freedom::Free,
+                &[a, b] => Freedom::Line([a, b]),
+                _ => Freedom::Fixed,
+            })
+            .collect();
         for p in &self.mesh.polygons {
             for &v in p {
-                fixed[v as usize] = true;
+                freedom[v as usize] = Freedom::Fixed;
             }
         }
-        let topology_edges = {
-            let mut count: HashMap<(u32, u32), u32> = HashMap::new();
-            for f in self.mesh.faces() {
-                for k in 0..f.len() {
-                    let (a, b) = (f[k], f[(k + 1) % f.len()]);
-                    *count.entry((a.min(b), a.max(b))).or_default() += 1;
+        // A boundary vertex whose boundary edges are not along input edges stays.
+        let mut count: HashMap<(u32, u32), u32> = HashMap::new();
+        for f in self.mesh.faces() {
+            for k in 0..f.len() {
+                let (a, b) = (f[k], f[(k + 1) % f.len()]);
+                *count.entry((a.min(b), a.max(b))).or_default() += 1;
+            }
+        }
+        for (&(a, b), &c) in &count {
+            if c == 1 {
+                for v in [a, b] {
+                    if freedom[v as usize] == Freedom::Free {
+                        freedom[v as usize] = Freedom::Fixed;
+                    }
                 }
             }
-            count
-        };
-        for (&(a, b), &c) in &topology_edges {
-            if c == 1 {
-                fixed[a as usize] = true;
-                fixed[b as usize] = true;
-            }
         }
-        self.defects.relaxation = super::relax_bad_quads(&mut self.mesh, input, &fixed);
+        let p = input.positions();
+        let segments = input.edges().filter(|&e| features[e]).map(|e| input.edge_vertices(e).map(|v| p[v])).collect();
+        self.defects.relaxation = super::relax_bad_quads(&mut self.mesh, input, &freedom, segments);
     }
 
     /// Makes every face a quad by local surgery ([`make_all_quads`](super::make_all_quads)),

@@ -70,7 +70,7 @@ mod untangle;
 
 pub use all_quads::{make_all_quads, AllQuadRepair};
 pub use extract::{extract, Extraction, ExtractionDefects, GridMap, GridPointSource, QuadError, Transition};
-pub use relax::{relax_bad_quads, Relaxation};
+pub use relax::{relax_bad_quads, Freedom, Relaxation};
 pub use motorcycle::{motorcycle_graph, MotorcycleGraph, Separatrix, Stop};
 pub use report::{
     aspect_ratio, corner_angle_deviations, feature_preservation, hausdorff_distance, quad_normal, quality_report,

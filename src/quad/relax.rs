@@ -6,9 +6,10 @@
 //!
 //! Because a move is accepted only if it improves the worst incident quad
 //! (a quad turned against the input's normal counting as worst of all),
-//! the minimum scaled Jacobian of the region never decreases, and vertices
-//! on feature or boundary quad edges never move, so the features the
-//! extraction placed on quad edges stay there.
+//! the minimum scaled Jacobian of the region never decreases. Vertices on a
+//! feature or boundary line only slide along it (projected back onto the
+//! input's feature edges), and feature corners never move, so the features
+//! the extraction placed on quad edges stay there.
 
 use super::report::{quad_normal, scaled_jacobian};
 use super::spatial::PrimitiveGrid;
@@ -33,10 +34,24 @@ pub struct Relaxation {
     pub moves: usize,
 }
 
+/// How a vertex may move.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Freedom {
+    /// Not at all (a feature corner, a vertex of a non-quad face).
+    Fixed,
+    /// Along the feature (or boundary) line through it, whose quad edges
+    /// join it to these two neighbours.
+    Line([u32; 2]),
+    /// Anywhere on the surface.
+    Free,
+}
+
 /// Relaxes the quads of `mesh` with a scaled Jacobian below 0.3 (see the
-/// module docs). `fixed[v]` marks vertices that must not move (feature and
-/// boundary vertices); `input` is the surface moved vertices are projected on.
-pub fn relax_bad_quads(mesh: &mut QuadMesh, input: &SurfaceMesh, fixed: &[bool]) -> Relaxation {
+/// module docs). `freedom[v]` says how vertex `v` may move; `input` is the
+/// surface free vertices are projected on, `feature_segments` the input's
+/// feature (and boundary) edges that line vertices are projected on.
+pub fn relax_bad_quads(mesh: &mut QuadMesh, input: &SurfaceMesh, freedom: &[Freedom], feature_segments: Vec<[Vec3; 2]>) -> Relaxation {
+    let fixed: Vec<bool> = freedom.iter().map(|f| *f == Freedom::Fixed).collect();
     let sj = |positions: &[[f64; 3]], q: &[u32; 4]| scaled_jacobian(&q.map(|v| Vec3::from(positions[v as usize])));
     let bad: Vec<usize> = (0..mesh.quads.len()).filter(|&i| sj(&mesh.positions, &mesh.quads[i]) < RELAX_BELOW).collect();
     let mut stats = Relaxation { bad_before: bad.len(), ..Default::default() };
@@ -87,6 +102,7 @@ pub fn relax_bad_quads(mesh: &mut QuadMesh, input: &SurfaceMesh, fixed: &[bool])
     let p = input.positions();
     let triangles: Vec<[Vec3; 3]> = input.faces().map(|f| input.face_vertices(f).map(|v| p[v])).collect();
     let surface = PrimitiveGrid::triangles(triangles.clone());
+    let lines = PrimitiveGrid::segments(feature_segments);
     // The input's normal at every region quad: a move must not turn a quad
     // against the surface, which its own scaled Jacobian cannot tell.
     let mut reference = vec![Vec3::zeros(); mesh.quads.len()];
@@ -111,24 +127,42 @@ pub fn relax_bad_quads(mesh: &mut QuadMesh, input: &SurfaceMesh, fixed: &[bool])
     for _ in 0..RELAX_SWEEPS {
         let mut moved = false;
         for &v in &movable {
-            // Umbrella: the mean of the corners next to v in its quads.
-            let mut sum = Vec3::zeros();
-            let mut count = 0.0;
-            for &i in &quads_of[v as usize] {
-                let q = mesh.quads[i as usize];
-                let k = q.iter().position(|&w| w == v).expect("v is a corner");
-                for w in [q[(k + 1) % 4], q[(k + 3) % 4]] {
-                    sum += Vec3::from(mesh.positions[w as usize]);
-                    count += 1.0;
+            let position = |w: u32| Vec3::from(mesh.positions[w as usize]);
+            let target = match freedom[v as usize] {
+                Freedom::Fixed => continue,
+                // Along the line: the midpoint of its two line neighbours, on
+                // the input's feature edges, if that is not a jump elsewhere.
+                Freedom::Line([a, b]) => {
+                    let middle = (position(a) + position(b)) / 2.0;
+                    let Some(hit) = lines.closest(&middle) else { continue };
+                    // Far from the middle: the nearest feature edge is another line's.
+                    if (hit.point - middle).norm() > 0.25 * (position(a) - position(b)).norm() {
+                        continue;
+                    }
+                    hit.point
                 }
-            }
-            if count == 0.0 {
-                continue;
-            }
-            let Some(target) = surface.closest(&(sum / count)) else { continue };
+                // Umbrella: the mean of the corners next to v in its quads, on the surface.
+                Freedom::Free => {
+                    let mut sum = Vec3::zeros();
+                    let mut count = 0.0;
+                    for &i in &quads_of[v as usize] {
+                        let q = mesh.quads[i as usize];
+                        let k = q.iter().position(|&w| w == v).expect("v is a corner");
+                        for w in [q[(k + 1) % 4], q[(k + 3) % 4]] {
+                            sum += position(w);
+                            count += 1.0;
+                        }
+                    }
+                    if count == 0.0 {
+                        continue;
+                    }
+                    let Some(hit) = surface.closest(&(sum / count)) else { continue };
+                    hit.point
+                }
+            };
             let before = worst(&mesh.positions, v);
             let old = mesh.positions[v as usize];
-            mesh.positions[v as usize] = [target.point.x, target.point.y, target.point.z];
+            mesh.positions[v as usize] = [target.x, target.y, target.z];
             if worst(&mesh.positions, v) > before + 1e-9 {
                 stats.moves += 1;
                 moved = true;
@@ -162,11 +196,40 @@ mod tests {
             (0..4).flat_map(|y| (0..4).map(move |x| [v(x, y), v(x + 1, y), v(x + 1, y + 1), v(x, y + 1)])).collect();
         let mut mesh = QuadMesh { positions, quads, polygons: Vec::new() };
         let fixed: Vec<bool> = (0..25).map(|i| i % 5 == 0 || i % 5 == 4 || i / 5 == 0 || i / 5 == 4).collect();
+        let freedom: Vec<Freedom> = fixed.iter().map(|&f| if f { Freedom::Fixed } else { Freedom::Free }).collect();
         let boundary_before: Vec<[f64; 3]> = (0..25).filter(|&i| fixed[i]).map(|i| mesh.positions[i]).collect();
-        let stats = relax_bad_quads(&mut mesh, &input, &fixed);
+        let stats = relax_bad_quads(&mut mesh, &input, &freedom, Vec::new());
         assert!(stats.bad_before > 0 && stats.moves > 0);
         assert_eq!(stats.bad_after, 0, "{stats:?}");
         let boundary_after: Vec<[f64; 3]> = (0..25).filter(|&i| fixed[i]).map(|i| mesh.positions[i]).collect();
         assert_eq!(boundary_before, boundary_after);
+    }
+}
+
+#[cfg(test)]
+mod line_tests {
+    use super::*;
+    use crate::mesh::shapes;
+
+    /// A boundary vertex dragged along its boundary line slides back along
+    /// it (and stays on it): its neighbours on the line pull it to the middle.
+    #[test]
+    fn a_line_vertex_slides_along_its_line() {
+        let input = SurfaceMesh::new(&shapes::square_grid(8)).unwrap();
+        let v = |x: u32, y: u32| y * 5 + x;
+        let mut positions: Vec<[f64; 3]> = (0..25).map(|i| [(i % 5) as f64 / 4.0, (i / 5) as f64 / 4.0, 0.0]).collect();
+        positions[v(2, 0) as usize] = [0.8, 0.0, 0.0];
+        let quads: Vec<[u32; 4]> =
+            (0..4).flat_map(|y| (0..4).map(move |x| [v(x, y), v(x + 1, y), v(x + 1, y + 1), v(x, y + 1)])).collect();
+        let mut mesh = QuadMesh { positions, quads, polygons: Vec::new() };
+        let mut freedom = vec![Freedom::Fixed; 25];
+        freedom[v(2, 0) as usize] = Freedom::Line([v(1, 0), v(3, 0)]);
+        let bottom = vec![[Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0)]];
+        let before = mesh.quads.iter().map(|q| scaled_jacobian(&q.map(|w| Vec3::from(mesh.positions[w as usize])))).fold(1.0, f64::min);
+        relax_bad_quads(&mut mesh, &input, &freedom, bottom);
+        let after = mesh.quads.iter().map(|q| scaled_jacobian(&q.map(|w| Vec3::from(mesh.positions[w as usize])))).fold(1.0, f64::min);
+        let p = mesh.positions[v(2, 0) as usize];
+        assert!(after > before, "{before} -> {after}");
+        assert!(p[1].abs() < 1e-12 && p[2].abs() < 1e-12 && p[0] < 0.75, "{p:?}");
     }
 }
