@@ -213,9 +213,10 @@ pub struct ParamTimings {
     pub layout_ms: f64,
     /// Building constraints and the first continuous solve.
     pub solve_ms: f64,
-    /// Rounding batches with their re-solves.
+    /// Rounding, its re-solve and the fold-free path to the rounded map.
     pub quantize_ms: f64,
-    /// Stiffening iterations.
+    /// Removing the folds left: stiffening (off by default), the barrier
+    /// over a region around them, single-vertex moves.
     pub stiffen_ms: f64,
     /// Everything, including the CG comparison.
     pub total_ms: f64,
@@ -268,7 +269,8 @@ pub struct ParamDiagnostics {
     pub untangle_sweeps: usize,
     /// Flipped triangles of the continuous (unrounded) solution.
     pub flipped_continuous: usize,
-    /// Flipped triangles after rounding, before stiffening.
+    /// Flipped triangles after rounding and the fold-free path, before the
+    /// remaining folds are removed.
     pub flipped_rounded: usize,
     /// Total length of the cut (input metric).
     pub cut_length: f64,
