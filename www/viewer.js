@@ -191,7 +191,26 @@ export class Viewer {
     this.frame = 0;
     this.#listen();
     new ResizeObserver(() => this.redraw()).observe(canvas);
+    this.#warmUp();
     this.redraw();
+  }
+
+  /**
+   * Draws a one-triangle scene once, now: drivers (and software WebGL
+   * above all) compile a program's pipeline at its first draw, which would
+   * otherwise stall the main thread when the first real mesh arrives.
+   */
+  #warmUp() {
+    const triangle = new Float32Array([0, 0, 0, 1, 0, 0, 0, 1, 0]);
+    const scene = {
+      surface: this.createSurface({ positions: triangle, triangles: new Uint32Array([0, 1, 2]) }),
+      lines: [this.createLines(triangle.subarray(0, 6), [0, 0, 0])],
+      points: [this.createPoints(triangle.subarray(0, 3), new Float32Array([0, 0, 0]))],
+    };
+    this.scene = scene;
+    this.drawNow();
+    this.scene = null;
+    this.disposeScene(scene);
   }
 
   /**
