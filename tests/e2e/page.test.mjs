@@ -158,9 +158,10 @@ test('the default model runs the whole method on first load; every stage draws; 
   console.log(`# longest main-thread task during the spot run: ${longest.toFixed(0)} ms of a ${runMs.toFixed(0)} ms run (${duringRun.length} tasks > 50 ms; load average ${load}; target < 100 ms)`);
   // The target is 100 ms (issue 7). What this asserts is the architecture: the
   // method runs in the worker, so no main-thread task comes near the run's
-  // length. The first upload of a mesh to software WebGL (SwiftShader, no GPU
-  // here) stalls the main thread by itself by a few hundred ms on a busy
-  // 2-core machine, so the hard bound here is the smaller of 1 s and 80% of
+  // length. The first draw of a mesh in software WebGL (SwiftShader, no GPU
+  // here) still stalls the main thread by 75–165 ms on this 2-core machine
+  // (the viewer compiles its pipelines with a warm-up draw at start, which
+  // took 200+ ms off it), so the hard bound here is the smaller of 1 s and 80% of
   // the run (the method on the main thread would block for all of it); the
   // number is printed.
   assert.ok(longest < Math.min(1000, 0.8 * runMs), `no main-thread task near the run's length (longest ${longest.toFixed(0)} ms of ${runMs.toFixed(0)} ms, load average ${load})`);
