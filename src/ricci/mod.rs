@@ -280,8 +280,13 @@ pub fn ricci_flow(mesh: &SurfaceMesh, targets: &CurvatureTargets, options: &Ricc
                 let eval = trial.evaluate(&trial_u, target);
                 let decrease = eval.energy - current.energy;
                 // Near the solution E changes by less than its rounding; then
-                // accept a step that shrinks the residual instead.
-                let rounding = 1e-14 * current.magnitude.max(eval.magnitude);
+                // accept a step that shrinks the residual instead. The
+                // rounding of a sum of n terms grows like √n·ε·Σ|term|
+                // (random-walk bound): with a fixed 1e-14·Σ|term| the full
+                // Newton steps of a 231k-face mesh were rejected as "energy
+                // went up" for 15 iterations, each halved 3–5 times.
+                let terms = connectivity.face_count().max(1) as f64;
+                let rounding = 1e-14_f64.max(4.0 * f64::EPSILON * terms.sqrt()) * current.magnitude.max(eval.magnitude);
                 let sufficient = decrease <= ARMIJO * step * slope;
                 let flat_but_better = decrease <= rounding && eval.residual < current.residual;
                 // Stay among metrics whose triangles all exist (the Hessian
