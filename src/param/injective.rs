@@ -35,6 +35,10 @@ use crate::mesh::{FaceId, SurfaceMesh, VertexData, VertexId};
 const THETA: f64 = 1.0 / 128.0;
 /// Rings of faces around every flipped face whose vertices may move.
 const REGION_RINGS: usize = 5;
+/// Outer ε rounds for unfolding the start of the homotopy: a fold there
+/// that a few rounds do not open is pinned (by cones and iso-lines), and
+/// the barrier after rounding gets the time instead.
+const START_OUTER: usize = 10;
 /// Outer ε iterations at most.
 const MAX_OUTER: usize = 100;
 /// L-BFGS iterations per outer iteration at most.
@@ -223,7 +227,7 @@ pub fn remove_folds(
     }
     let problem = build_problem_from(terms, expressions, values, &region, &moving);
     let mut x: Vec<f64> = variables.iter().map(|&v| values[v as usize]).collect();
-    let (outer, inner) = minimize(&problem, &mut x);
+    let (outer, inner) = minimize(&problem, &mut x, MAX_OUTER);
     stats.outer_iterations = outer;
     stats.inner_iterations = inner;
     for (&v, &value) in variables.iter().zip(&x) {
@@ -314,7 +318,7 @@ pub fn round_by_homotopy(
         let problem = build_problem_from(terms, expressions, &start, &region, &moving_all);
         let mut x: Vec<f64> = all.iter().map(|&v| start[v as usize]).collect();
         if problem.min_det(&x) <= 0.0 {
-            let (_, inner) = minimize(&problem, &mut x);
+            let (_, inner) = minimize(&problem, &mut x, START_OUTER);
             stats.inner_iterations += inner;
             if problem.min_det(&x) <= 0.0 {
                 return (None, stats);
@@ -517,14 +521,15 @@ fn build_problem_from(
     Problem { rows, constants, faces }
 }
 
-/// The outer ε loop around L-BFGS. Returns (outer, inner) iteration counts.
-fn minimize(problem: &Problem, x: &mut [f64]) -> (usize, usize) {
+/// The outer ε loop around L-BFGS, at most `max_outer` rounds. Returns
+/// (outer, inner) iteration counts.
+fn minimize(problem: &Problem, x: &mut [f64], max_outer: usize) -> (usize, usize) {
     let mut d_min = problem.min_det(x);
     let mut eps = initial_epsilon(d_min);
     let mut energy_prev = problem.energy(x, eps, None);
     let (mut outer, mut inner) = (0, 0);
     let (mut best, mut best_at) = (d_min, 0);
-    while outer < MAX_OUTER {
+    while outer < max_outer {
         outer += 1;
         inner += lbfgs(problem, x, eps, MAX_INNER);
         let energy = problem.energy(x, eps, None);
@@ -677,7 +682,7 @@ mod tests {
     fn unfolds_a_folded_vertex() {
         let (problem, mut x) = folded_pair();
         assert!(problem.min_det(&x) < 0.0);
-        minimize(&problem, &mut x);
+        minimize(&problem, &mut x, MAX_OUTER);
         assert!(problem.min_det(&x) > 0.0, "still folded at {x:?}");
         assert!((x[0] - 1.0).abs() < 1e-3 && (x[1] - 1.0).abs() < 1e-3, "{x:?}");
     }
