@@ -11,7 +11,7 @@
 //! input's feature edges), and feature corners never move, so the features
 //! the extraction placed on quad edges stay there.
 
-use super::report::{quad_normal, scaled_jacobian};
+use super::report::{input_grid, quad_normal, scaled_jacobian};
 use super::spatial::PrimitiveGrid;
 use super::QuadMesh;
 use crate::mesh::{SurfaceMesh, Vec3};
@@ -99,9 +99,8 @@ pub fn relax_bad_quads(mesh: &mut QuadMesh, input: &SurfaceMesh, freedom: &[Free
             }
         }
     }
-    let p = input.positions();
-    let triangles: Vec<[Vec3; 3]> = input.faces().map(|f| input.face_vertices(f).map(|v| p[v])).collect();
-    let surface = PrimitiveGrid::triangles(triangles.clone());
+    let surface = input_grid(input);
+    let normals = input.face_normals();
     let lines = PrimitiveGrid::segments(feature_segments);
     // The input's normal at every region quad: a move must not turn a quad
     // against the surface, which its own scaled Jacobian cannot tell.
@@ -109,8 +108,7 @@ pub fn relax_bad_quads(mesh: &mut QuadMesh, input: &SurfaceMesh, freedom: &[Free
     for (i, q) in mesh.quads.iter().enumerate().filter(|&(i, _)| in_region[i]) {
         let centre = q.iter().map(|&v| Vec3::from(mesh.positions[v as usize])).sum::<Vec3>() / 4.0;
         if let Some(hit) = surface.closest(&centre) {
-            let [a, b, c] = triangles[hit.index];
-            reference[i] = (b - a).cross(&(c - a)).normalize();
+            reference[i] = normals.as_slice()[hit.index];
         }
     }
     let quality = |positions: &[[f64; 3]], i: u32| {
@@ -183,18 +181,30 @@ mod tests {
     use super::*;
     use crate::mesh::shapes;
 
-    /// A 4×4 quad grid on the unit square with its centre vertex dragged
-    /// across a neighbour: the relaxation must make every quad good again
-    /// without moving the fixed boundary.
+    /// Vertex `(x, y)` of the 5 × 5 grid of [`grid`].
+    fn v(x: u32, y: u32) -> u32 {
+        y * 5 + x
+    }
+
+    /// A 4×4 quad grid on the unit square (the input: a triangulated unit
+    /// square) with vertex `(x, y)` moved to `moved`.
+    fn grid((x, y): (u32, u32), moved: [f64; 3]) -> (SurfaceMesh, QuadMesh) {
+        let input = SurfaceMesh::new(&shapes::square_grid(8)).unwrap();
+        let mut positions: Vec<[f64; 3]> = (0..25).map(|i| [(i % 5) as f64 / 4.0, (i / 5) as f64 / 4.0, 0.0]).collect();
+        positions[v(x, y) as usize] = moved;
+        let quads = (0..4).flat_map(|y| (0..4).map(move |x| [v(x, y), v(x + 1, y), v(x + 1, y + 1), v(x, y + 1)])).collect();
+        (input, QuadMesh { positions, quads, polygons: Vec::new() })
+    }
+
+    fn min_scaled_jacobian(mesh: &QuadMesh) -> f64 {
+        mesh.quads.iter().map(|q| scaled_jacobian(&q.map(|w| Vec3::from(mesh.positions[w as usize])))).fold(1.0, f64::min)
+    }
+
+    /// The centre vertex dragged across a neighbour: the relaxation must
+    /// make every quad good again without moving the fixed boundary.
     #[test]
     fn a_dragged_vertex_is_relaxed_back() {
-        let input = SurfaceMesh::new(&shapes::square_grid(8)).unwrap();
-        let v = |x: u32, y: u32| y * 5 + x;
-        let mut positions: Vec<[f64; 3]> = (0..25).map(|i| [(i % 5) as f64 / 4.0, (i / 5) as f64 / 4.0, 0.0]).collect();
-        positions[v(2, 2) as usize] = [0.8, 0.55, 0.0];
-        let quads: Vec<[u32; 4]> =
-            (0..4).flat_map(|y| (0..4).map(move |x| [v(x, y), v(x + 1, y), v(x + 1, y + 1), v(x, y + 1)])).collect();
-        let mut mesh = QuadMesh { positions, quads, polygons: Vec::new() };
+        let (input, mut mesh) = grid((2, 2), [0.8, 0.55, 0.0]);
         let fixed: Vec<bool> = (0..25).map(|i| i % 5 == 0 || i % 5 == 4 || i / 5 == 0 || i / 5 == 4).collect();
         let freedom: Vec<Freedom> = fixed.iter().map(|&f| if f { Freedom::Fixed } else { Freedom::Free }).collect();
         let boundary_before: Vec<[f64; 3]> = (0..25).filter(|&i| fixed[i]).map(|i| mesh.positions[i]).collect();
@@ -204,30 +214,18 @@ mod tests {
         let boundary_after: Vec<[f64; 3]> = (0..25).filter(|&i| fixed[i]).map(|i| mesh.positions[i]).collect();
         assert_eq!(boundary_before, boundary_after);
     }
-}
-
-#[cfg(test)]
-mod line_tests {
-    use super::*;
-    use crate::mesh::shapes;
 
     /// A boundary vertex dragged along its boundary line slides back along
     /// it (and stays on it): its neighbours on the line pull it to the middle.
     #[test]
     fn a_line_vertex_slides_along_its_line() {
-        let input = SurfaceMesh::new(&shapes::square_grid(8)).unwrap();
-        let v = |x: u32, y: u32| y * 5 + x;
-        let mut positions: Vec<[f64; 3]> = (0..25).map(|i| [(i % 5) as f64 / 4.0, (i / 5) as f64 / 4.0, 0.0]).collect();
-        positions[v(2, 0) as usize] = [0.8, 0.0, 0.0];
-        let quads: Vec<[u32; 4]> =
-            (0..4).flat_map(|y| (0..4).map(move |x| [v(x, y), v(x + 1, y), v(x + 1, y + 1), v(x, y + 1)])).collect();
-        let mut mesh = QuadMesh { positions, quads, polygons: Vec::new() };
+        let (input, mut mesh) = grid((2, 0), [0.8, 0.0, 0.0]);
         let mut freedom = vec![Freedom::Fixed; 25];
         freedom[v(2, 0) as usize] = Freedom::Line([v(1, 0), v(3, 0)]);
         let bottom = vec![[Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0)]];
-        let before = mesh.quads.iter().map(|q| scaled_jacobian(&q.map(|w| Vec3::from(mesh.positions[w as usize])))).fold(1.0, f64::min);
+        let before = min_scaled_jacobian(&mesh);
         relax_bad_quads(&mut mesh, &input, &freedom, bottom);
-        let after = mesh.quads.iter().map(|q| scaled_jacobian(&q.map(|w| Vec3::from(mesh.positions[w as usize])))).fold(1.0, f64::min);
+        let after = min_scaled_jacobian(&mesh);
         let p = mesh.positions[v(2, 0) as usize];
         assert!(after > before, "{before} -> {after}");
         assert!(p[1].abs() < 1e-12 && p[2].abs() < 1e-12 && p[0] < 0.75, "{p:?}");

@@ -250,7 +250,8 @@ fn hausdorff_with(
     }
 }
 
-fn input_grid(input: &SurfaceMesh) -> PrimitiveGrid {
+/// The closest-point grid over the input's faces (indices are face ids).
+pub(super) fn input_grid(input: &SurfaceMesh) -> PrimitiveGrid {
     let p = input.positions();
     PrimitiveGrid::triangles(input.faces().map(|f| input.face_vertices(f).map(|v| p[v])).collect())
 }
