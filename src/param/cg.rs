@@ -3,7 +3,7 @@
 //! paper's Fig. 9 compares this convergence from the Ricci-flow immersion
 //! and from zero.
 
-use crate::sparse::CsMat;
+use crate::sparse::{dot, symmetric_multiply, CsMat};
 use serde::Serialize;
 use crate::clock::Stopwatch;
 
@@ -20,21 +20,6 @@ pub struct CgTrace {
     pub times_ms: Vec<f64>,
 }
 
-/// `y = A x` for a CSC matrix in full symmetric storage (so `A = Aᵀ` and the
-/// column loop computes the product).
-pub fn multiply(a: &CsMat<f64>, x: &[f64], y: &mut [f64]) {
-    y.iter_mut().for_each(|v| *v = 0.0);
-    for (j, col) in a.outer_iterator().enumerate() {
-        let xj = x[j];
-        for (i, &v) in col.iter() {
-            y[i] += v * xj;
-        }
-    }
-}
-
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
 
 /// Solves `A x = b` from `x` (the starting value, overwritten with the
 /// result) until `‖r‖ ≤ tolerance·‖b‖` or `max_iterations`.
@@ -51,7 +36,7 @@ pub fn conjugate_gradient(a: &CsMat<f64>, b: &[f64], x: &mut [f64], tolerance: f
     }
     let b_norm = dot(b, b).sqrt().max(f64::MIN_POSITIVE);
     let mut r = vec![0.0; n];
-    multiply(a, x, &mut r);
+    symmetric_multiply(a, x, &mut r);
     for i in 0..n {
         r[i] = b[i] - r[i];
     }
@@ -65,7 +50,7 @@ pub fn conjugate_gradient(a: &CsMat<f64>, b: &[f64], x: &mut [f64], tolerance: f
             trace.converged = true;
             break;
         }
-        multiply(a, &p, &mut ap);
+        symmetric_multiply(a, &p, &mut ap);
         let pap = dot(&p, &ap);
         if pap <= 0.0 || !pap.is_finite() {
             break;

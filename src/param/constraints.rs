@@ -107,6 +107,12 @@ impl Eliminator {
         out
     }
 
+    /// Every variable's value, from the values of the free ones in
+    /// `values` (indexed by variable; dependent entries are ignored).
+    pub fn evaluate(&mut self, values: &[f64]) -> Vec<f64> {
+        (0..self.len() as u32).map(|v| self.resolve(v).eval(values)).collect()
+    }
+
     /// Adds the row `Σ a_j z_j = rhs`. Returns `true` when it eliminated a
     /// variable, `false` when it was redundant.
     ///

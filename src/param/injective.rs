@@ -28,8 +28,9 @@
 use super::constraints::Affine;
 use super::poisson::FaceTerms;
 use crate::cut::CutMesh;
-use super::winds_once;
-use crate::mesh::{FaceId, SurfaceMesh, VertexData, VertexId};
+use super::{signed_uv_area, winding_errors_of, Cone};
+use crate::mesh::{FaceId, SurfaceMesh, VertexId};
+use crate::sparse::dot;
 
 /// Weight of the area term against the conformal term (2D value of the paper above).
 const THETA: f64 = 1.0 / 128.0;
@@ -178,9 +179,6 @@ fn det(m: [[f64; 2]; 2]) -> f64 {
     m[0][0] * m[1][1] - m[0][1] * m[1][0]
 }
 
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
 
 /// Removes folds of the map given by `expressions` (every cut-vertex
 /// coordinate in free variables) at the free variables' `values`, moving
@@ -192,27 +190,15 @@ pub fn remove_folds(
     cut: &CutMesh,
     terms: &FaceTerms,
     expressions: &[Affine],
-    cone_index: &VertexData<i32>,
+    cones: &[Cone],
     values: &mut [f64],
 ) -> InjectiveStats {
     let mut stats = InjectiveStats::default();
-    let signed = |f: FaceId, values: &[f64]| {
-        let p = terms.corners[f].map(|cv| {
-            let r = 2 * cv as usize;
-            [expressions[r].eval(values), expressions[r + 1].eval(values)]
-        });
-        (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0])
-    };
-    let miswound = |values: &[f64]| {
-        let corner = |h| {
-            let r = 2 * cut.corner_vertex[h] as usize;
-            [expressions[r].eval(values), expressions[r + 1].eval(values)]
-        };
-        mesh.vertices().filter(|&v| !winds_once(mesh, v, cone_index[v], corner)).count()
-    };
+    let flipped_faces = |coords: &[f64]| -> Vec<FaceId> { mesh.faces().filter(|&f| signed_uv_area(terms, coords, f) <= 0.0).collect() };
+    let coords = coordinates(expressions, values);
     let forced: Vec<bool> = mesh.faces().map(|f| forced_degenerate(terms, expressions, f)).collect();
-    stats.miswound_before = miswound(values);
-    let flipped: Vec<FaceId> = mesh.faces().filter(|&f| !forced[f.idx()] && signed(f, values) <= 0.0).collect();
+    stats.miswound_before = winding_errors_of(mesh, cut, cones, &coords).len();
+    let flipped: Vec<FaceId> = flipped_faces(&coords).into_iter().filter(|f| !forced[f.idx()]).collect();
     stats.flipped_before = flipped.len();
     if flipped.is_empty() {
         return stats;
@@ -233,8 +219,9 @@ pub fn remove_folds(
     for (&v, &value) in variables.iter().zip(&x) {
         values[v as usize] = value;
     }
-    stats.flipped_after = mesh.faces().filter(|&f| signed(f, values) <= 0.0).count();
-    stats.miswound_after = miswound(values);
+    let coords = coordinates(expressions, values);
+    stats.flipped_after = flipped_faces(&coords).len();
+    stats.miswound_after = winding_errors_of(mesh, cut, cones, &coords).len();
     stats
 }
 
@@ -276,23 +263,18 @@ pub fn round_by_homotopy(
     extra_seeds: &[FaceId],
 ) -> (Option<Vec<f64>>, HomotopyStats) {
     let mut stats = HomotopyStats::default();
-    let at = |t: f64| -> Vec<f64> { start.iter().zip(end).map(|(a, b)| a + t * (b - a)).collect() };
-    let signed = |f: FaceId, values: &[f64]| {
-        let p = terms.corners[f].map(|cv| {
-            let r = 2 * cv as usize;
-            [expressions[r].eval(values), expressions[r + 1].eval(values)]
-        });
-        (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0])
-    };
     let mut seed = vec![false; mesh.face_count()];
     for &f in extra_seeds {
         seed[f.idx()] = true;
     }
     let forced: Vec<bool> = mesh.faces().map(|f| forced_degenerate(terms, expressions, f)).collect();
+    // The coordinates are affine in the variables: interpolate them directly.
+    let (from, to) = (coordinates(expressions, start), coordinates(expressions, end));
     for k in 0..=HOMOTOPY_SAMPLES {
-        let values = at(k as f64 / HOMOTOPY_SAMPLES as f64);
+        let t = k as f64 / HOMOTOPY_SAMPLES as f64;
+        let coords: Vec<f64> = from.iter().zip(&to).map(|(a, b)| a + t * (b - a)).collect();
         for f in mesh.faces() {
-            if !seed[f.idx()] && !forced[f.idx()] && signed(f, &values) <= 0.0 {
+            if !seed[f.idx()] && !forced[f.idx()] && signed_uv_area(terms, &coords, f) <= 0.0 {
                 seed[f.idx()] = true;
             }
         }
@@ -417,6 +399,11 @@ fn moving_variables(
         }
     }
     (moving, variables)
+}
+
+/// Every cut-vertex coordinate (`expressions`) at the variables' `values`.
+fn coordinates(expressions: &[Affine], values: &[f64]) -> Vec<f64> {
+    expressions.iter().map(|e| e.eval(values)).collect()
 }
 
 /// True when a coordinate of face `f` is the same affine function at all

@@ -386,12 +386,11 @@ pub fn parameterize_with_angles(
     let theta_combed = FaceData::from_vec(mesh.faces().map(|f| theta[f] + k_face[f] as f64 * FRAC_PI_2).collect());
     let face_lengths = layout::conformal_face_lengths(mesh, &lengths, u);
     let immersion = layout::immerse(&cut_mesh, &face_lengths);
-    let shapes = flat_shapes(mesh, &frames, &face_lengths);
     timings.layout_ms = watch.elapsed_ms();
 
     // 3. Energy terms and constraints.
     let watch = Stopwatch::start();
-    let (terms, scale) = face_terms(mesh, &frames, &cut_mesh, &theta_combed, &shapes, options);
+    let (terms, scale) = face_terms(mesh, &frames, &cut_mesh, &theta_combed, &face_lengths, options);
     let seam_rotation: Vec<u8> = cut_mesh.seams.iter().map(|s| (4 - r_edge[s.edge]) % 4).collect();
     let vertex_vars = 2 * cut_mesh.vertex_count();
     let mut elim = Eliminator::new(vertex_vars);
@@ -503,7 +502,7 @@ pub fn parameterize_with_angles(
                 injective::round_by_homotopy(mesh, &terms, &reduced.expressions, &is_integer, &continuous, &values, &seeds);
             homotopy = Some(stats);
             if let Some(reached) = reached {
-                values = (0..elim.len() as u32).map(|v| elim.resolve(v).eval(&reached)).collect();
+                values = elim.evaluate(&reached);
             }
         }
     }
@@ -532,27 +531,22 @@ pub fn parameterize_with_angles(
         values = all_values(&mut elim, &reduced, &y);
         stiffening_iterations += 1;
     }
-    // 5b. Global fold removal by the barrier energy (see [`injective`]).
+    // 5b. Folds still left: the barrier over a region around them (see
+    // [`injective`]), then moves of single vertices into their one-ring
+    // kernels (see [`untangle`]) for what it leaves.
     let mut fold_removal = None;
-    if mesh.faces().any(|f| signed_uv_area(&terms, &values, f) <= 0.0) {
-        let expressions: Vec<constraints::Affine> = (0..vertex_vars as u32).map(|v| elim.resolve(v)).collect();
-        let mut cone_index = VertexData::filled(mesh.vertex_count(), 0i32);
-        for c in &cones {
-            cone_index[c.vertex] = c.index_quarters;
-        }
-        let stats = injective::remove_folds(mesh, &cut_mesh, &terms, &expressions, &cone_index, &mut values);
-        fold_removal = Some(stats);
-        values = (0..elim.len() as u32).map(|v| elim.resolve(v).eval(&values)).collect();
-    }
-    // 5c. Local fold removal inside one-ring kernels (see [`untangle`]).
     let mut untangle_sweeps = 0;
-    if options.untangle_sweeps > 0 && mesh.faces().any(|f| signed_uv_area(&terms, &values, f) <= 0.0) {
-        let cone_index: Vec<(VertexId, i32)> = cones.iter().map(|c| (c.vertex, c.index_quarters)).collect();
+    let folded = |values: &[f64]| mesh.faces().any(|f| signed_uv_area(&terms, values, f) <= 0.0);
+    if folded(&values) {
         let expressions: Vec<constraints::Affine> = (0..vertex_vars as u32).map(|v| elim.resolve(v)).collect();
-        let untangler = untangle::Untangler::new(mesh, &cut_mesh, &terms, &weights, &expressions, elim.len(), &cone_index);
-        let stats = untangler.run(&mut values, options.untangle_sweeps);
-        untangle_sweeps = stats.sweeps;
-        values = (0..elim.len() as u32).map(|v| elim.resolve(v).eval(&values)).collect();
+        fold_removal = Some(injective::remove_folds(mesh, &cut_mesh, &terms, &expressions, &cones, &mut values));
+        values = elim.evaluate(&values);
+        if options.untangle_sweeps > 0 && folded(&values) {
+            let cone_index = cone_indices(mesh, &cones);
+            let untangler = untangle::Untangler::new(mesh, &cut_mesh, &terms, &weights, &expressions, elim.len(), &cone_index);
+            untangle_sweeps = untangler.run(&mut values, options.untangle_sweeps).sweeps;
+            values = elim.evaluate(&values);
+        }
     }
     timings.stiffen_ms = watch.elapsed_ms();
 
@@ -635,12 +629,13 @@ fn face_terms(
     frames: &FaceFrames,
     cut: &CutMesh,
     theta: &FaceData<f64>,
-    shapes: &FaceData<[[f64; 2]; 2]>,
+    flat_lengths: &FaceData<[f64; 3]>,
     options: &ParamOptions,
 ) -> (FaceTerms, f64) {
     let mut corners = Vec::with_capacity(mesh.face_count());
     let mut gradients = Vec::with_capacity(mesh.face_count());
     let mut areas = Vec::with_capacity(mesh.face_count());
+    let mut shape = Vec::with_capacity(mesh.face_count());
     let mut density = Vec::with_capacity(mesh.face_count());
     for f in mesh.faces() {
         let hs = mesh.face_halfedges(f);
@@ -655,8 +650,9 @@ fn face_terms(
         };
         gradients.push([grad(0), grad(1), grad(2)]);
         areas.push(0.5 * twice_area);
-        let a = shapes[f];
+        let a = flat_map(q, flat_lengths[f]);
         density.push((a[0][0] * a[1][1] - a[0][1] * a[1][0]).abs().sqrt());
+        shape.push(a);
     }
     let area: f64 = areas.iter().sum();
     let rms = (areas.iter().zip(&density).map(|(a, d)| a * d * d).sum::<f64>() / area).sqrt();
@@ -671,7 +667,7 @@ fn face_terms(
             let (c, si) = (theta[f].cos(), theta[f].sin());
             // J = s·R(−θ̃)·A: rows are the target gradients of u and v.
             let r = [[c, si], [-si, c]];
-            let a = shapes[f];
+            let a = shape[f.idx()];
             let mut j = [[0.0; 2]; 2];
             for i in 0..2 {
                 for k in 0..2 {
@@ -688,20 +684,6 @@ fn face_terms(
         targets: FaceData::from_vec(targets),
     };
     (terms, scale)
-}
-
-/// Per face the linear map from its frame coordinates to the flat metric's
-/// triangle ([`flat_map`]).
-fn flat_shapes(mesh: &SurfaceMesh, frames: &FaceFrames, flat_lengths: &FaceData<[f64; 3]>) -> FaceData<[[f64; 2]; 2]> {
-    FaceData::from_vec(
-        mesh.faces()
-            .map(|f| {
-                let p = mesh.face_vertices(f).map(|v| mesh.positions()[v]);
-                let q = [[0.0, 0.0], frames.coords(f, p[1] - p[0]), frames.coords(f, p[2] - p[0])];
-                flat_map(q, flat_lengths[f])
-            })
-            .collect(),
-    )
 }
 
 /// The linear map from a face's frame coordinates (`q`, corner 0 at the
@@ -769,13 +751,19 @@ pub(crate) fn winds_once(mesh: &SurfaceMesh, v: VertexId, index_quarters: i32, c
     (total - (std::f64::consts::TAU - FRAC_PI_2 * index_quarters as f64)).abs() < 1.0
 }
 
-/// The interior vertices whose one-ring winds wrongly under the cut-vertex
-/// coordinates `values` (see [`winds_once`]).
-fn winding_errors_of(mesh: &SurfaceMesh, cut: &CutMesh, cones: &[Cone], values: &[f64]) -> Vec<VertexId> {
+/// Every vertex's cone index in quarter turns (0 off the cones).
+fn cone_indices(mesh: &SurfaceMesh, cones: &[Cone]) -> VertexData<i32> {
     let mut index = VertexData::filled(mesh.vertex_count(), 0i32);
     for c in cones {
         index[c.vertex] = c.index_quarters;
     }
+    index
+}
+
+/// The interior vertices whose one-ring winds wrongly under the cut-vertex
+/// coordinates `values` (see [`winds_once`]).
+fn winding_errors_of(mesh: &SurfaceMesh, cut: &CutMesh, cones: &[Cone], values: &[f64]) -> Vec<VertexId> {
+    let index = cone_indices(mesh, cones);
     let corner = |h: HalfedgeId| {
         let cv = cut.corner_vertex[h] as usize;
         [values[2 * cv], values[2 * cv + 1]]
@@ -935,10 +923,7 @@ impl Parameterization {
     /// The interior vertices whose one-ring does not cover the plane exactly
     /// as its cone index says (see [`ParamChecks::winding_errors`]).
     pub fn winding_errors(&self, mesh: &SurfaceMesh) -> Vec<VertexId> {
-        let mut index = VertexData::filled(mesh.vertex_count(), 0i32);
-        for c in &self.cones {
-            index[c.vertex] = c.index_quarters;
-        }
+        let index = cone_indices(mesh, &self.cones);
         mesh.vertices().filter(|&v| !winds_once(mesh, v, index[v], |h| self.uv[h])).collect()
     }
 

@@ -183,5 +183,5 @@ pub fn all_values(elim: &mut Eliminator, reduced: &Reduced, y: &[f64]) -> Vec<f6
     for (col, &v) in reduced.free.iter().enumerate() {
         free_values[v as usize] = y[col];
     }
-    (0..elim.len() as u32).map(|v| elim.resolve(v).eval(&free_values)).collect()
+    elim.evaluate(&free_values)
 }

@@ -21,7 +21,8 @@
 use super::constraints::Affine;
 use super::poisson::FaceTerms;
 use crate::cut::CutMesh;
-use crate::mesh::{FaceData, FaceId, SurfaceMesh, VertexData, VertexId};
+use super::winds_once;
+use crate::mesh::{FaceData, FaceId, HalfedgeData, SurfaceMesh, VertexData, VertexId};
 
 /// Minimum signed area of a face, relative to its target area, that a move must keep.
 const MIN_RELATIVE_AREA: f64 = 0.1;
@@ -46,22 +47,24 @@ pub struct Untangler<'a> {
     local: VertexData<Vec<u32>>,
     /// Per face: its target uv area (twice, like the signed areas).
     reference: FaceData<f64>,
-    /// Per vertex: the total uv angle it must keep (2π minus its index's quarter turns).
-    expected_angle: VertexData<f64>,
+    /// Per vertex: its cone index in quarter turns (its one-ring must keep
+    /// the uv angle 2π minus that many quarter turns).
+    cone_index: &'a VertexData<i32>,
+    /// Per corner (halfedge): its cut-mesh vertex.
+    corner_vertex: &'a HalfedgeData<u32>,
 }
 
 impl<'a> Untangler<'a> {
     /// Finds the movable variables of every vertex.
     pub fn new(
         mesh: &'a SurfaceMesh,
-        cut: &CutMesh,
+        cut: &'a CutMesh,
         terms: &'a FaceTerms,
         weights: &'a FaceData<f64>,
         expressions: &'a [Affine],
         variable_count: usize,
-        cones: &[(VertexId, i32)],
+        cone_index: &'a VertexData<i32>,
     ) -> Self {
-        let index: std::collections::HashMap<VertexId, i32> = cones.iter().copied().collect();
         // owner[v]: the one input vertex whose corners use free variable v, or MANY.
         const NONE: u32 = u32::MAX;
         const MANY: u32 = u32::MAX - 1;
@@ -87,12 +90,7 @@ impl<'a> Untangler<'a> {
                 })
                 .collect(),
         );
-        let expected_angle = VertexData::from_vec(
-            mesh.vertices()
-                .map(|v| std::f64::consts::TAU - std::f64::consts::FRAC_PI_2 * index.get(&v).copied().unwrap_or(0) as f64)
-                .collect(),
-        );
-        Untangler { mesh, terms, weights, expressions, local, reference, expected_angle }
+        Untangler { mesh, terms, weights, expressions, local, reference, cone_index, corner_vertex: &cut.corner_vertex }
     }
 
     fn uv(&self, cv: u32, values: &[f64]) -> [f64; 2] {
@@ -223,25 +221,10 @@ impl<'a> Untangler<'a> {
         true
     }
 
-    /// True when the uv angles at `w`'s corners add up to its expected
-    /// total (2π in the interior, away from cones; not checked on the
-    /// boundary): all-positive triangles around a point can also cover the
-    /// plane twice, which is a fold that no signed area shows.
+    /// True when the uv angles at `w`'s corners add up to what its cone
+    /// index says ([`super::winds_once`]).
     fn winds_once(&self, w: VertexId, values: &[f64]) -> bool {
-        if self.mesh.is_boundary_vertex(w) {
-            return true;
-        }
-        let mut total = 0.0;
-        for h in self.mesh.outgoing(w) {
-            let Some(f) = self.mesh.face(h) else { return true };
-            let corners = self.terms.corners[f];
-            let i = self.mesh.face_halfedges(f).iter().position(|&x| x == h).expect("halfedge of its face");
-            let p = [i, (i + 1) % 3, (i + 2) % 3].map(|k| self.uv(corners[k], values));
-            let a = [p[1][0] - p[0][0], p[1][1] - p[0][1]];
-            let b = [p[2][0] - p[0][0], p[2][1] - p[0][1]];
-            total += (a[0] * b[1] - a[1] * b[0]).atan2(a[0] * b[0] + a[1] * b[1]);
-        }
-        (total - self.expected_angle[w]).abs() < 1.0
+        winds_once(self.mesh, w, self.cone_index[w], |h| self.uv(self.corner_vertex[h], values))
     }
 
     /// Gauss–Seidel sweeps over the vertices of flipped faces and their

@@ -8,7 +8,7 @@
 
 use crate::error::Error;
 use crate::mesh::{EdgeData, HalfedgeMesh, VertexData, VertexId};
-use crate::sparse::{CsMat, Ldlt, PivotCheck};
+use crate::sparse::{dot, symmetric_multiply, CsMat, Ldlt, PivotCheck};
 
 /// No slot: the entry belongs to the pinned (gauge) vertex's row or column.
 const NONE: usize = usize::MAX;
@@ -167,20 +167,6 @@ impl NewtonSolver {
     }
 }
 
-/// y = A·x for a symmetric matrix in full CSC storage.
-fn multiply(a: &CsMat<f64>, x: &[f64], y: &mut [f64]) {
-    y.fill(0.0);
-    for (j, column) in a.outer_iterator().enumerate() {
-        let xj = x[j];
-        for (i, &v) in column.iter() {
-            y[i] += v * xj;
-        }
-    }
-}
-
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
 
 /// Conjugate gradients on `a x = b` from x = 0, preconditioned by the
 /// factors `m` of a nearby SPD matrix. Returns the solution once
@@ -200,7 +186,7 @@ fn preconditioned_cg(a: &CsMat<f64>, b: &[f64], m: &Ldlt, eta: f64) -> (Option<V
     let mut rz = dot(&r, &z);
     let mut ap = vec![0.0; n];
     for iteration in 1..=MAX_CG_ITERATIONS {
-        multiply(a, &p, &mut ap);
+        symmetric_multiply(a, &p, &mut ap);
         let pap = dot(&p, &ap);
         if !(pap > 0.0 && rz > 0.0) {
             return (None, iteration);
@@ -264,7 +250,7 @@ mod tests {
         let x = solver.solve(&near, &b, false, 1e-10).unwrap();
         assert_eq!((solver.factorizations, solver.preconditioned_solves), (1, 1));
         let mut ax = vec![0.0; n];
-        multiply(&near, &x, &mut ax);
+        symmetric_multiply(&near, &x, &mut ax);
         let residual: f64 = ax.iter().zip(&b).map(|(p, q)| (p - q).powi(2)).sum::<f64>().sqrt();
         assert!(residual <= 1e-10 * dot(&b, &b).sqrt(), "{residual:e}");
         // A large change: CG gives up and the matrix is refactored on the same pattern.

@@ -123,3 +123,22 @@ pub fn csc_from_triplets(n: usize, triplets: &TriMat<f64>) -> CsMat<f64> {
     assert_eq!(triplets.shape(), (n, n), "csc_from_triplets: triplet shape");
     triplets.to_csc()
 }
+
+/// `y = A·x` for a symmetric `A` in full CSC storage (so that `A = Aᵀ` and
+/// the column loop computes the product): the matrix–vector product of the
+/// iterative solvers (conjugate gradients in the parameterization and in
+/// the Ricci flow's inexact Newton steps).
+pub fn symmetric_multiply(a: &CsMat<f64>, x: &[f64], y: &mut [f64]) {
+    y.fill(0.0);
+    for (j, column) in a.outer_iterator().enumerate() {
+        let xj = x[j];
+        for (i, &v) in column.iter() {
+            y[i] += v * xj;
+        }
+    }
+}
+
+/// The Euclidean inner product `Σ a_i b_i`.
+pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
