@@ -250,6 +250,8 @@ export interface RicciDiagnostics {
 export interface ParamChecks {
   /** Faces whose uv triangle has signed area ≤ 0 (0 for a valid map). */
   flipped_triangles: number;
+  /** Interior vertices whose uv one-ring covers the plane more or less than once (0 for a valid map). */
+  winding_errors: number;
   /** Max mismatch across seams (grid units; ≈ 0). */
   seam_error: number;
   /** Max distance of translations, cone uv and iso-values to the nearest integer (grid units; ≈ 0). */
@@ -308,6 +310,22 @@ export interface ParamDiagnostics {
   timings: ParamTimings;
   /** The CG comparison (Ricci start vs zero start); null unless `compareCg: true`. */
   cg: { ricci_start: CgTrace; zero_start: CgTrace } | null;
+  /** Flipped triangles of the continuous map, and after rounding and the fold-free path. */
+  flipped_continuous: number;
+  flipped_rounded: number;
+  /** The fold-free path from the continuous to the rounded map; null when the rounded map did not fold. */
+  homotopy: { steps: number; inner_iterations: number; region_faces: number; reached: boolean } | null;
+  /** The barrier removal of the folds left; null when none were left. */
+  fold_removal: {
+    flipped_before: number;
+    flipped_after: number;
+    outer_iterations: number;
+    inner_iterations: number;
+    region_faces: number;
+    variables: number;
+    miswound_before: number;
+    miswound_after: number;
+  } | null;
   /** Interior cones found by the parameterization but not among the field's singularities, or vice versa (0 when they agree). */
   field_cone_mismatch: number;
 }
@@ -443,6 +461,12 @@ export interface ComponentReport {
   ricci: RicciDiagnostics;
   param: ParamDiagnostics;
   quad: QualityReport;
+  /** What the extraction could not make perfect (counts of fold-over effects) and what the local repairs changed. */
+  extraction: {
+    repair: { non_quads_before: number; holes: number; darts: number; chords: number; added_vertices: number; dissolved: number; non_quads_after: number };
+    relaxation: { bad_before: number; bad_after: number; moves: number };
+    [defect: string]: unknown;
+  };
   timings_ms: StageTimings;
 }
 
