@@ -463,7 +463,7 @@ export interface ComponentReport {
   quad: QualityReport;
   /** What the extraction could not make perfect (counts of fold-over effects) and what the local repairs changed. */
   extraction: {
-    repair: { non_quads_before: number; holes: number; darts: number; chords: number; added_vertices: number; dissolved: number; non_quads_after: number };
+    repair: { non_quads_before: number; duplicates: number; fragments: number; holes: number; darts: number; chords: number; added_vertices: number; pinches: number; dissolved: number; non_quads_after: number };
     relaxation: { bad_before: number; bad_after: number; moves: number };
     [defect: string]: unknown;
   };

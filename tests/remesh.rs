@@ -5,9 +5,7 @@
 //! counts — nothing from the extraction's data structures.
 //!
 //! Two levels: `valid` (all quads, manifold, oriented, the input's genus and
-//! boundary loops) holds on every shared mesh but joint.off and block.obj
-//! (CAD parts whose feature curves meet at narrow wedges the integer grid
-//! collapses); `acceptable` adds the quality bounds of the issue (minimum
+//! boundary loops) holds on every shared mesh; `acceptable` adds the quality bounds of the issue (minimum
 //! scaled Jacobian, no flipped quads, Hausdorff distance, features kept) and
 //! holds on the cube, sphere.obj, torus.off, eight.off, rockerarm.obj and
 //! beetle.off today.
@@ -108,8 +106,13 @@ fn valid(name: &str, mesh: &SurfaceMesh, genus: i64, loops: usize) -> (Polygons,
     let mut options = RemeshOptions::default();
     options.param = options.param.with_target_faces(mesh.vertex_count());
     let result = remesh(mesh, &options, &mut |_| {}).unwrap_or_else(|e| panic!("{name}: {e}"));
-    let text = result.quad_mesh.to_obj();
-    let polys = parse_obj(&text);
+    let polys = parse_obj(&result.quad_mesh.to_obj());
+    check_valid(name, &polys, genus, loops);
+    (polys, result.report.stages.param.checks.flipped_triangles)
+}
+
+/// All quads, manifold, oriented, one component, the given genus and boundary loops.
+fn check_valid(name: &str, polys: &Polygons, genus: i64, loops: usize) {
     assert!(!polys.faces.is_empty(), "{name}: no faces");
     let non_quads = polys.faces.iter().filter(|f| f.len() != 4).count();
     assert_eq!(non_quads, 0, "{name}: {non_quads} faces are not quads");
@@ -118,7 +121,6 @@ fn valid(name: &str, mesh: &SurfaceMesh, genus: i64, loops: usize) -> (Polygons,
     assert_eq!(misoriented, 0, "{name}: inconsistently oriented edges");
     assert_eq!(components, 1, "{name}: components");
     assert_eq!((out_genus, out_loops), (genus, loops), "{name}: genus and boundary loops");
-    (polys, result.report.stages.param.checks.flipped_triangles)
 }
 
 /// The issue's quality bounds on a valid output.
@@ -185,14 +187,11 @@ fn eight_remeshes_to_an_acceptable_quad_mesh() {
     acceptable("eight.off", &mesh, 2, 0);
 }
 
-/// Every shared mesh but the two CAD parts named in the module docs gives an
-/// all-quad manifold with the input's genus and boundary loops.
+/// Every shared mesh gives an all-quad manifold with the input's genus and
+/// boundary loops.
 #[test]
 fn shared_meshes_remesh_to_valid_quad_meshes() {
     for &(file, _, _, genus, loops) in common::SHARED_MESHES {
-        if matches!(file, "joint.off" | "block.obj") {
-            continue;
-        }
         let Some(mesh) = common::load_shared(file) else { return };
         let (polys, param_flips) = valid(file, &mesh, genus, loops);
         eprintln!("{file}: {} quads, valid, param flips {param_flips}", polys.faces.len());
@@ -211,3 +210,22 @@ fn beetle_remeshes_to_an_acceptable_quad_mesh() {
     acceptable("beetle.off", &mesh, 0, 11);
 }
 
+
+/// Issue 8: `remesh --repair` from the CLI on the two shared meshes that
+/// need repair (beetle.off has coincident vertex pairs, block.obj slivers)
+/// writes a valid quad mesh.
+#[test]
+fn cli_remesh_with_repair_writes_valid_quad_meshes() {
+    let Some(dir) = common::shared_meshes() else { return };
+    for (file, genus, loops) in [("beetle.off", 0, 11), ("block.obj", 3, 0)] {
+        let out = std::env::temp_dir().join(format!("ricciquad-repair-{}-{file}.obj", std::process::id()));
+        let run = std::process::Command::new(env!("CARGO_BIN_EXE_ricciquad"))
+            .args(["remesh", dir.join(file).to_str().unwrap(), "--repair", "-o", out.to_str().unwrap()])
+            .output()
+            .expect("the CLI runs");
+        assert!(run.status.success(), "{file}: {}", String::from_utf8_lossy(&run.stderr));
+        let polys = parse_obj(&std::fs::read_to_string(&out).expect("the OBJ was written"));
+        let _ = std::fs::remove_file(&out);
+        check_valid(file, &polys, genus, loops);
+    }
+}

@@ -4,6 +4,11 @@
 //! Panozzo, Sorkine-Hornung 2015, "Instant field-aligned meshes", §6 — done
 //! here only where a defect is, not over the whole mesh).
 //!
+//! 0. **Debris.** Faces that repeat another face's corners (every copy) and
+//!    small pieces detached from the rest (under 2% of the faces) are
+//!    dropped; boundary loops the extraction left that are not the input's
+//!    boundary are then closed by one polygon each (after the darts are taken
+//!    out of their faces, so that a loop's walk sees clean faces).
 //! 1. **Darts.** A face that runs `… a, b, a …` has a dangling edge to a
 //!    vertex `b` of valence 1 — a cone whose other separatrices the
 //!    extraction lost. `b` is taken out of the boundary and becomes the
@@ -18,11 +23,18 @@
 //!    until only quads remain; a face with a designated centre is fanned
 //!    around it instead.
 //!
-//! 4. **Valence-2 vertices** inside the surface (two quads folded flat
+//! 4. **Pinches.** A vertex around which the faces form two closed fans
+//!    is a tube of the surface collapsed to a point (every grid line around
+//!    it rounded to the same integer). Its faces are removed and the two
+//!    rings around it joined by a strip of quads, which restores the tube
+//!    and with it the genus (χ: −1 for the vertex, 0 for the strip).
+//! 5. **Valence-2 vertices** inside the surface (two quads folded flat
 //!    around them) are dissolved, their two quads merged into one.
 //!
-//! Every operation keeps the mesh manifold, its orientation, its genus and
-//! its boundary; dissolved vertices are left unreferenced for the caller to drop.
+//! Every operation after step 0 keeps the mesh manifold, its orientation,
+//! its genus and its boundary; step 0 removes what cannot be part of a
+//! manifold surface of one component (the caller passes one component).
+//! Dissolved and dropped vertices are left unreferenced for the caller to drop.
 
 use std::collections::{HashMap, HashSet, VecDeque};
 
@@ -35,10 +47,19 @@ pub struct AllQuadRepair {
     pub darts: usize,
     /// Holes closed by a polygon before the conversion.
     pub holes: usize,
+    /// Faces that appeared more than once (every copy dropped: two copies
+    /// make an edge non-manifold or misoriented whatever is kept).
+    pub duplicates: usize,
+    /// Faces of small pieces detached from the rest (dropped: one input
+    /// component gives one output component).
+    pub fragments: usize,
     /// Pairs of odd faces joined by a chord of midpoints.
     pub chords: usize,
     /// Vertices added (midpoints).
     pub added_vertices: usize,
+    /// Vertices where two closed fans of faces touched (a tube collapsed to
+    /// a point), opened into a tube of quads.
+    pub pinches: usize,
     /// Interior vertices of valence 2 removed (their two quads merged).
     pub dissolved: usize,
     /// Non-quad faces left (0 unless a face had fewer than three distinct corners).
@@ -66,18 +87,22 @@ pub fn make_all_quads(
     mut on_split: impl FnMut(u32, u32, u32),
 ) -> AllQuadRepair {
     let mut stats = AllQuadRepair { non_quads_before: faces.iter().filter(|f| f.len() != 4).count(), ..Default::default() };
-    stats.holes = fill_holes(faces, is_boundary);
-    if stats.non_quads_before == 0 && stats.holes == 0 {
-        stats.dissolved = dissolve_valence_two(faces, barrier);
-        return stats;
-    }
+    stats.duplicates = drop_duplicate_faces(faces);
+    stats.fragments = drop_fragments(faces);
     // Per face: its centre (a dart tip) and the corner the tip hangs from.
+    // Darts go first: their edges are walked both ways, and a hole's walk
+    // must see the face without them.
     let mut centre: HashMap<usize, (u32, u32)> = HashMap::new();
     for (i, face) in faces.iter_mut().enumerate() {
         while let Some(dart) = remove_dart(face) {
             stats.darts += 1;
             centre.insert(i, dart);
         }
+    }
+    stats.holes = fill_holes(faces, is_boundary);
+    if stats.non_quads_before == 0 && stats.holes == 0 && stats.darts == 0 && stats.duplicates == 0 && stats.fragments == 0 {
+        stats.dissolved = dissolve_valence_two(faces, barrier);
+        return stats;
     }
     // A dart walked as a face of its own, `[base, tip]`: the tip goes to the
     // centre of a non-quad face around its base.
@@ -146,9 +171,182 @@ pub fn make_all_quads(
         }
     }
     *faces = out;
+    stats.pinches = open_pinches(positions, faces);
     stats.dissolved = dissolve_valence_two(faces, barrier);
     stats.non_quads_after = faces.iter().filter(|f| f.len() != 4).count();
     stats
+}
+
+/// Drops every face whose corners are those of another face (in either
+/// orientation), all copies: walks that went round one grid cell twice.
+/// Returns the number of faces dropped.
+fn drop_duplicate_faces(faces: &mut Vec<Vec<u32>>) -> usize {
+    let corners = |f: &[u32]| {
+        let mut c = f.to_vec();
+        c.sort_unstable();
+        c
+    };
+    let mut count: HashMap<Vec<u32>, usize> = HashMap::new();
+    for f in faces.iter() {
+        *count.entry(corners(f)).or_default() += 1;
+    }
+    let before = faces.len();
+    faces.retain(|f| count[&corners(f)] == 1);
+    before - faces.len()
+}
+
+/// Drops the faces of every connected piece (faces joined through shared
+/// vertices) with fewer than [`FRAGMENT_SHARE`] of all faces: shreds of
+/// grid cells an extraction left apart from the surface. A larger second
+/// piece stays, for validation to report. Returns the number of faces dropped.
+fn drop_fragments(faces: &mut Vec<Vec<u32>>) -> usize {
+    let vertex_count = faces.iter().flatten().map(|&v| v as usize + 1).max().unwrap_or(0);
+    let mut parent: Vec<u32> = (0..vertex_count as u32).collect();
+    fn root(parent: &mut [u32], mut v: u32) -> u32 {
+        while parent[v as usize] != v {
+            parent[v as usize] = parent[parent[v as usize] as usize];
+            v = parent[v as usize];
+        }
+        v
+    }
+    for f in faces.iter() {
+        for &v in &f[1..] {
+            let (a, b) = (root(&mut parent, f[0]), root(&mut parent, v));
+            parent[a as usize] = b;
+        }
+    }
+    let mut size: HashMap<u32, usize> = HashMap::new();
+    for f in faces.iter().filter(|f| !f.is_empty()) {
+        *size.entry(root(&mut parent, f[0])).or_default() += 1;
+    }
+    let total = faces.len() as f64;
+    let before = faces.len();
+    faces.retain(|f| f.is_empty() || size[&root(&mut parent, f[0])] as f64 >= FRAGMENT_SHARE * total);
+    before - faces.len()
+}
+
+/// Pieces with a smaller share of the faces are fragments ([`drop_fragments`]).
+const FRAGMENT_SHARE: f64 = 0.02;
+
+/// Opens every vertex whose faces form exactly two closed fans (see the
+/// module docs, step 4) into a strip of quads between the two rings
+/// around it. Returns the number of vertices opened.
+fn open_pinches(positions: &[[f64; 3]], faces: &mut Vec<Vec<u32>>) -> usize {
+    // Per vertex, its corners as (face, previous corner, next corner).
+    let mut corners: HashMap<u32, Vec<(usize, u32, u32)>> = HashMap::new();
+    for (i, f) in faces.iter().enumerate() {
+        let n = f.len();
+        for k in 0..n {
+            corners.entry(f[k]).or_default().push((i, f[(k + n - 1) % n], f[(k + 1) % n]));
+        }
+    }
+    let mut pinched: Vec<u32> = corners.iter().filter(|(_, c)| c.len() >= 4).map(|(&v, _)| v).collect();
+    pinched.sort_unstable();
+    let mut removed = vec![false; faces.len()];
+    let mut strips = Vec::new();
+    for v in pinched {
+        let Some([ring_a, ring_b]) = closed_fans(&corners[&v]) else { continue };
+        let fans_faces = || corners[&v].iter().map(|c| c.0);
+        if fans_faces().any(|i| removed[i]) {
+            continue;
+        }
+        let (a, b) = (rim_of(faces, v, &ring_a), rim_of(faces, v, &ring_b));
+        let (long, short) = if a.len() >= b.len() { (a, b) } else { (b, a) };
+        if long.iter().any(|x| short.contains(x)) || (long.len() - short.len()) % 2 == 1 {
+            continue;
+        }
+        for i in fans_faces() {
+            removed[i] = true;
+        }
+        strips.push(quad_strip(positions, &long, &short));
+    }
+    let mut k = 0;
+    faces.retain(|_| {
+        k += 1;
+        !removed[k - 1]
+    });
+    let opened = strips.len();
+    faces.extend(strips.into_iter().flatten());
+    opened
+}
+
+/// The faces of `corners` (one vertex's) grouped into fans, in order around
+/// the vertex, if they form exactly two closed ones.
+fn closed_fans(corners: &[(usize, u32, u32)]) -> Option<[Vec<usize>; 2]> {
+    let mut left: Vec<(usize, u32, u32)> = corners.to_vec();
+    let mut fans = Vec::new();
+    while let Some(first) = left.pop() {
+        // The face across the edge to `next` has that vertex as its previous corner.
+        let mut fan = vec![first.0];
+        let mut next = first.2;
+        loop {
+            let successors: Vec<usize> = (0..left.len()).filter(|&c| left[c].1 == next).collect();
+            match successors[..] {
+                [c] => {
+                    let corner = left.swap_remove(c);
+                    fan.push(corner.0);
+                    next = corner.2;
+                }
+                [] if next == first.1 => break,
+                _ => return None,
+            }
+        }
+        fans.push(fan);
+    }
+    <[Vec<usize>; 2]>::try_from(fans).ok()
+}
+
+/// The boundary loop the faces of `fan` leave around `v` once removed,
+/// in the direction of the remaining faces' boundary.
+fn rim_of(faces: &[Vec<u32>], v: u32, fan: &[usize]) -> Vec<u32> {
+    let mut rim = Vec::new();
+    for &i in fan {
+        let f = &faces[i];
+        let k = f.iter().position(|&w| w == v).expect("fan faces contain v");
+        // The face's corners after v, reversed, without the last (the next face's first).
+        let n = f.len();
+        rim.extend((1..n).rev().map(|d| f[(k + d) % n]).take(n - 2));
+    }
+    rim
+}
+
+/// Quads joining the boundary loops `long` and `short` (each in its
+/// boundary direction, `long` at least as long, the difference even): the
+/// walk goes forward on one and backward on the other, so that every quad
+/// takes each loop edge reversed; `(long.len() − short.len())/2` of them
+/// take two edges of `long` and none of `short`, spread evenly. The short
+/// loop's start is the one with the shortest rungs.
+fn quad_strip(positions: &[[f64; 3]], long: &[u32], short: &[u32]) -> Vec<Vec<u32>> {
+    let (m, n) = (long.len(), short.len());
+    let extra = (m - n) / 2;
+    let steps = n + extra;
+    let double = |t: usize| (t + 1) * extra / steps > t * extra / steps;
+    let distance = |a: u32, b: u32| {
+        let (p, q) = (positions[a as usize], positions[b as usize]);
+        ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
+    };
+    // The strip starting at `short[start]`, and the length of its rungs.
+    let walk = |start: usize| {
+        let mut strip = Vec::with_capacity(steps);
+        let mut rungs = 0.0;
+        let (mut i, mut j) = (0usize, start + n);
+        for t in 0..steps {
+            let p = |d: usize| long[(i + d) % m];
+            let q = |d: usize| short[(j - d) % n];
+            rungs += distance(p(0), q(0));
+            if double(t) {
+                strip.push(vec![p(2), p(1), p(0), q(0)]);
+                i += 2;
+            } else {
+                strip.push(vec![p(1), p(0), q(0), q(1)]);
+                i += 1;
+                j -= 1;
+            }
+        }
+        (strip, rungs)
+    };
+    let best = (0..n).min_by(|&a, &b| walk(a).1.total_cmp(&walk(b).1)).unwrap_or(0);
+    walk(best).0
 }
 
 /// Removes every interior vertex that only two quads share (its corners
@@ -463,5 +661,52 @@ mod tests {
         assert_eq!(stats.darts, 1);
         assert_eq!(faces.len(), 3);
         assert!(faces.iter().all(|f| f.len() == 4 && f.contains(&6)));
+    }
+
+    /// Two closed boxes touching at one corner: the pinch opens into a tube
+    /// of quads, and the two boxes become one sphere.
+    #[test]
+    fn a_pinch_opens_into_a_tube() {
+        // Box A with corners (0|1)³, box B shifted by (1,1,1): A's corner 7 =
+        // (1,1,1) is B's corner (0,0,0).
+        let mut positions: Vec<[f64; 3]> = (0..8).map(|i| [(i & 1) as f64, ((i >> 1) & 1) as f64, (i >> 2) as f64]).collect();
+        positions.extend((1..8).map(|i| [1.0 + (i & 1) as f64, 1.0 + ((i >> 1) & 1) as f64, 1.0 + (i >> 2) as f64]));
+        let box_faces = |c: [u32; 8]| {
+            [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]].map(|f| f.map(|k| c[k]).to_vec())
+        };
+        let mut faces: Vec<Vec<u32>> = box_faces([0, 1, 2, 3, 4, 5, 6, 7]).into();
+        faces.extend(box_faces([7, 8, 9, 10, 11, 12, 13, 14]));
+        let before = poly_topology(positions.len(), faces.iter().map(|f| &f[..]));
+        assert_eq!((before.non_manifold_vertices, before.euler_characteristic), (1, 3));
+        assert_eq!(open_pinches(&positions, &mut faces), 1);
+        assert!(faces.iter().all(|f| f.len() == 4));
+        let after = poly_topology(positions.len(), faces.iter().map(|f| &f[..]));
+        assert!(after.is_oriented_manifold(), "{after:?}");
+        // The shared vertex goes (χ − 1) and the tube adds as many edges as faces.
+        assert_eq!((after.euler_characteristic, after.components, after.boundary_loops), (2, 1, 0));
+    }
+
+    /// A 10×10 grid with one cell listed twice and a lone quad far away:
+    /// both copies and the lone quad are dropped, the cell's hole is closed.
+    #[test]
+    fn duplicates_and_fragments_are_dropped() {
+        let mut positions: Vec<[f64; 3]> = (0..121).map(|i| [(i % 11) as f64, (i / 11) as f64, 0.0]).collect();
+        let v = |x: u32, y: u32| y * 11 + x;
+        let mut faces: Vec<Vec<u32>> = Vec::new();
+        for y in 0..10 {
+            for x in 0..10 {
+                faces.push(vec![v(x, y), v(x + 1, y), v(x + 1, y + 1), v(x, y + 1)]);
+            }
+        }
+        let rim = boundary_edges(&faces);
+        faces.push(faces[55].clone());
+        positions.extend([[20.0, 0.0, 0.0], [21.0, 0.0, 0.0], [21.0, 1.0, 0.0], [20.0, 1.0, 0.0]]);
+        faces.push(vec![121, 122, 123, 124]);
+        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &rim, |_, _, _| {});
+        assert_eq!((stats.duplicates, stats.fragments, stats.holes), (2, 1, 1));
+        assert_eq!(faces.len(), 100);
+        let t = poly_topology(positions.len(), faces.iter().map(|f| &f[..]));
+        assert!(t.is_oriented_manifold());
+        assert_eq!((t.components, t.boundary_loops, t.euler_characteristic), (1, 1, 1));
     }
 }
