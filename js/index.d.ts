@@ -214,6 +214,8 @@ export interface FieldSummary {
   other: number;
   /** Smoothness energy Σ w_e |u_g − e^{4iρ_e} u_f|² of the power field (dimensionless). */
   energy: number;
+  /** Feature sectors narrower than 45° the field crossed without turning, opened to a quarter turn (one period jump each). */
+  opened_sectors: number;
 }
 
 /** How the dynamic discrete Ricci flow went (paper §3.2, Fig. 9). */

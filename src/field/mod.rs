@@ -26,6 +26,10 @@
 //!   principal directions scaled by the anisotropy |κ1 − κ2|.
 //! - **Matchings and indices**: period jumps p_e and vertex indices q_v in
 //!   integer quarters, so that Σ q_v = 4χ holds exactly ([`index`] docs).
+//!   The matching is the rounded field rotation, except across one feature
+//!   edge of every sector that would otherwise collapse to an angle of zero
+//!   in the parameterization ([`sectors`]); the parameterization takes the
+//!   matchings from here.
 //!
 //! Invariants of [`CrossField`] (checked by [`CrossField::validate`]):
 //! p_e ∈ {0,1,2,3} and 0 on boundary edges; Σ_v q_v = 4χ; `singularities`
@@ -52,6 +56,7 @@ mod constraints;
 mod curvature;
 mod frames;
 mod index;
+mod sectors;
 mod solve;
 
 pub use frames::{face_frames, halfedge_angles, transport_angles};
@@ -129,6 +134,9 @@ pub struct CrossField {
     /// The smoothness energy Σ w_e |u_g − e^{4iρ_e} u_f|² of the unit power
     /// field u_f = e^{4iθ_f} (the curvature term excluded).
     pub energy: f64,
+    /// Feature sectors narrower than 45° that the field crossed without
+    /// turning, opened to a quarter turn by one matching each ([`sectors`]).
+    pub opened_sectors: usize,
 }
 
 /// One singularity in the summary: index as a fraction (±0.25, …).
@@ -152,6 +160,8 @@ pub struct FieldSummary {
     /// Singularities of any other index.
     pub other: usize,
     pub energy: f64,
+    /// Collapsed feature sectors opened ([`CrossField::opened_sectors`]).
+    pub opened_sectors: usize,
 }
 
 /// Computes the feature-aligned smooth cross field of `mesh`; see the
@@ -213,7 +223,8 @@ pub fn compute_cross_field(
             })
             .collect(),
     );
-    let matching = index::matchings(mesh, &transport, &angle);
+    let mut matching = index::matchings(mesh, &transport, &angle);
+    let opened_sectors = sectors::open_collapsed_sectors(mesh, features, &angles, &transport, &angle, &mut matching).len();
     let defects = frames::angle_defects_from_positions(mesh);
     let vertex_index = index::vertex_indices(mesh, &angles, &transport, &angle, &matching, &defects)?;
     let period_jump = matching.map(|m| m.rem_euclid(4) as u8);
@@ -223,7 +234,7 @@ pub fn compute_cross_field(
         .filter(|&v| vertex_index[v] != 0)
         .map(|v| Singularity { vertex: v, index_quarters: vertex_index[v] })
         .collect();
-    let field = CrossField { angle, period_jump, vertex_index, singularities, energy };
+    let field = CrossField { angle, period_jump, vertex_index, singularities, energy, opened_sectors };
     field.validate(mesh)?;
     Ok(field)
 }
@@ -296,6 +307,7 @@ impl CrossField {
             valence5,
             other: self.singularities.len() - valence3 - valence5,
             energy: self.energy,
+            opened_sectors: self.opened_sectors,
         }
     }
 }

@@ -75,15 +75,28 @@ pub fn transport_angles(mesh: &HalfedgeMesh, positions: &VertexData<Vec3>, frame
 }
 
 /// Per interior edge: the period jump `p_e` and the residual rotation
-/// `δ_e = θ_g − θ_f − ρ_e − p_e·π/2 ∈ (−π/4, π/4]` of the field relative to
-/// parallel transport.
-pub fn period_jumps(mesh: &HalfedgeMesh, theta: &FaceData<f64>, transport: &EdgeData<f64>) -> (EdgeData<u8>, EdgeData<f64>) {
+/// `δ_e = θ_g − θ_f − ρ_e − p_e·π/2` of the field relative to parallel
+/// transport. Without `given` jumps, p_e is the rounded rotation and
+/// δ_e ∈ (−π/4, π/4]; with them, p_e is the representative of the given
+/// jump (mod 4) nearest to the rotation, and δ_e can be larger where the
+/// given jump is not the rounded one.
+pub fn period_jumps(
+    mesh: &HalfedgeMesh,
+    theta: &FaceData<f64>,
+    transport: &EdgeData<f64>,
+    given: Option<&EdgeData<u8>>,
+) -> (EdgeData<u8>, EdgeData<f64>) {
     let mut jump = EdgeData::filled(mesh.edge_count(), 0u8);
     let mut residual = EdgeData::filled(mesh.edge_count(), 0.0);
     for e in mesh.edges() {
         if let (Some(f), Some(g)) = mesh.edge_faces(e) {
             let d = theta[g] - theta[f] - transport[e];
-            let p = (d / FRAC_PI_2).round();
+            let rounded = (d / FRAC_PI_2).round();
+            let p = match given {
+                // rounded + the signed offset (−1, 0, 1 or 2) to the given class.
+                Some(given) => rounded + ((given[e] as f64 - rounded).rem_euclid(4.0) + 1.0).rem_euclid(4.0) - 1.0,
+                None => rounded,
+            };
             jump[e] = (p as i64).rem_euclid(4) as u8;
             residual[e] = d - p * FRAC_PI_2;
         }

@@ -316,10 +316,11 @@ pub struct Parameterization {
 
 /// Computes the seamless integer-grid map from the cross field and the
 /// Ricci flow's flat cone metric (the pipeline's stage 4–5); see the
-/// [module docs](self). Uses the field's face angles (its period jumps and
-/// singularities are recomputed from them with the same convention, so the
-/// cut, the combing and the constraints agree exactly) and the metric's
-/// conformal factors `u`.
+/// [module docs](self). Uses the field's face angles and period jumps (the
+/// singularities are recomputed from both with the same convention, so the
+/// cut, the combing and the constraints agree exactly; the jumps are the
+/// field's own because it opens collapsed feature sectors by one jump,
+/// which rounding the angles would undo) and the metric's conformal factors `u`.
 ///
 /// # Errors
 /// As [`parameterize_with_angles`].
@@ -330,7 +331,7 @@ pub fn parameterize(
     metric: &ConformalMetric,
     options: &ParamOptions,
 ) -> Result<Parameterization, Error> {
-    let mut p = parameterize_with_angles(mesh, features, &field.angle, &metric.u, options)?;
+    let mut p = parameterize_with_matchings(mesh, features, &field.angle, Some(&field.period_jump), &metric.u, options)?;
     let ours: Vec<VertexId> = p.cones.iter().map(|c| c.vertex).collect();
     let theirs: Vec<VertexId> =
         field.singularities.iter().filter(|s| !mesh.is_boundary_vertex(s.vertex)).map(|s| s.vertex).collect();
@@ -358,6 +359,20 @@ pub fn parameterize_with_angles(
     u: &VertexData<f64>,
     options: &ParamOptions,
 ) -> Result<Parameterization, Error> {
+    parameterize_with_matchings(mesh, features, theta, None, u, options)
+}
+
+/// [`parameterize_with_angles`] with the period jumps given (the cross
+/// field's, which may differ from the rounded rotation where a feature
+/// sector was opened) or, with `None`, rounded from `theta`.
+fn parameterize_with_matchings(
+    mesh: &SurfaceMesh,
+    features: &Features,
+    theta: &FaceData<f64>,
+    given_jumps: Option<&EdgeData<u8>>,
+    u: &VertexData<f64>,
+    options: &ParamOptions,
+) -> Result<Parameterization, Error> {
     let total = Stopwatch::start();
     check_inputs(mesh, features, theta, u, options)?;
     let mut timings = ParamTimings::default();
@@ -367,7 +382,7 @@ pub fn parameterize_with_angles(
     let lengths = mesh.edge_lengths();
     let frames = FaceFrames::new(mesh, mesh.positions());
     let transport = comb::transport_angles(mesh, mesh.positions(), &frames);
-    let (jump, residual) = comb::period_jumps(mesh, theta, &transport);
+    let (jump, residual) = comb::period_jumps(mesh, theta, &transport, given_jumps);
     let defects = angle_defects(mesh, &corner_angles(mesh, &lengths));
     let index = comb::vertex_indices(mesh, &defects, &residual);
     let cones: Vec<Cone> =
@@ -405,7 +420,7 @@ pub fn parameterize_with_angles(
             elim.set_integer(2 * cv + 1);
         }
     }
-    let mut iso_edges = iso_assignment(mesh, features, &frames, &theta_combed);
+    let mut iso_edges = iso_assignment(mesh, features, &frames, &theta_combed, &r_edge);
     let iso_vars: Vec<[u32; 2]> = iso_edges.iter().map(|iso| iso_variables(mesh, &cut_mesh, iso)).collect();
     for vars in &iso_vars {
         elim.set_integer(vars[0]);
@@ -703,19 +718,40 @@ fn flat_map(q: [[f64; 2]; 3], l: [f64; 3]) -> [[f64; 2]; 2] {
 }
 
 /// For every feature edge and each face beside it: which coordinate the
-/// combed field makes constant along the edge (paper Eq. 9's choice of u or v).
-fn iso_assignment(mesh: &SurfaceMesh, features: &Features, frames: &FaceFrames, theta: &FaceData<f64>) -> Vec<IsoEdge> {
+/// combed field makes constant along the edge (paper Eq. 9's choice of u or
+/// v). It is read off the side whose cross is better aligned with the edge
+/// and carried to the other side through the combed rotation `r_edge`
+/// (odd: the coordinates swap), so the two sides never disagree — they
+/// would where a sector was opened, whose face keeps its cross at a quarter
+/// turn minus the wedge angle from the edge ([`crate::field`]).
+fn iso_assignment(
+    mesh: &SurfaceMesh,
+    features: &Features,
+    frames: &FaceFrames,
+    theta: &FaceData<f64>,
+    r_edge: &EdgeData<u8>,
+) -> Vec<IsoEdge> {
     let mut out = Vec::new();
     for (curve, c) in features.curves.iter().enumerate() {
         for &e in &c.edges {
             let h = mesh.edge_halfedge(e);
             let [a, b] = mesh.edge_vertices(e);
             let d = mesh.positions()[b] - mesh.positions()[a];
-            for side in [h, mesh.twin(h)] {
-                let Some(f) = mesh.face(side) else { continue };
-                let delta = wrap(frames.angle_of(f, d) - theta[f]);
-                // Along the u axis (θ̃ mod π) v is constant, and vice versa.
-                let coordinate = if delta.cos().abs() >= delta.sin().abs() { 1 } else { 0 };
+            // (face, |cos|, |sin|) of the edge direction against each side's cross.
+            let sides: Vec<(FaceId, f64, f64)> = [h, mesh.twin(h)]
+                .into_iter()
+                .filter_map(|side| mesh.face(side))
+                .map(|f| {
+                    let delta = wrap(frames.angle_of(f, d) - theta[f]);
+                    (f, delta.cos().abs(), delta.sin().abs())
+                })
+                .collect();
+            let misfit = |&(_, c, s): &(FaceId, f64, f64)| c.min(s);
+            let Some(best) = sides.iter().min_by(|x, y| misfit(x).total_cmp(&misfit(y))) else { continue };
+            // Along the u axis (θ̃ mod π) v is constant, and vice versa.
+            let best_coordinate = if best.1 >= best.2 { 1u8 } else { 0 };
+            for &(f, _, _) in &sides {
+                let coordinate = if f == best.0 || r_edge[e] % 2 == 0 { best_coordinate } else { 1 - best_coordinate };
                 out.push(IsoEdge { curve, edge: e, face: f, coordinate, value: 0.0 });
             }
         }

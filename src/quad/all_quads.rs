@@ -92,11 +92,16 @@ pub fn make_all_quads(
     // Per face: its centre (a dart tip) and the corner the tip hangs from.
     // Darts go first: their edges are walked both ways, and a hole's walk
     // must see the face without them.
+    // A tip walked by two faces (a non-manifold dangling edge) becomes the
+    // centre of the first only: two fans round it would share its spoke.
     let mut centre: HashMap<usize, (u32, u32)> = HashMap::new();
+    let mut tips: HashSet<u32> = HashSet::new();
     for (i, face) in faces.iter_mut().enumerate() {
         while let Some(dart) = remove_dart(face) {
             stats.darts += 1;
-            centre.insert(i, dart);
+            if tips.insert(dart.0) {
+                centre.insert(i, dart);
+            }
         }
     }
     stats.holes = fill_holes(faces, is_boundary);
@@ -112,13 +117,26 @@ pub fn make_all_quads(
             continue;
         }
         let uses = |v: u32| faces.iter().filter(|f| f.contains(&v)).count();
+        // Nothing else uses either end: a walk round one collapsed edge, debris.
+        if uses(faces[i][0]) == 1 && uses(faces[i][1]) == 1 {
+            dropped[i] = true;
+            stats.fragments += 1;
+            continue;
+        }
         let (tip, base) = if uses(faces[i][1]) == 1 { (faces[i][1], faces[i][0]) } else { (faces[i][0], faces[i][1]) };
         if uses(tip) != 1 {
+            continue;
+        }
+        if tips.contains(&tip) {
+            // Already the centre of a face (the edge was walked on both sides): debris.
+            dropped[i] = true;
+            stats.fragments += 1;
             continue;
         }
         let hosts = |min: usize| (0..faces.len()).find(|&j| j != i && faces[j].len() >= min && !centre.contains_key(&j) && faces[j].contains(&base));
         let host = hosts(5).or_else(|| hosts(4));
         if let Some(j) = host {
+            tips.insert(tip);
             centre.insert(j, (tip, base));
             dropped[i] = true;
             stats.darts += 1;
