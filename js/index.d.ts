@@ -294,6 +294,18 @@ export interface CgTrace {
   times_ms: number[];
 }
 
+/** The CG comparison of paper Fig. 9 on the continuous system. */
+export interface CgComparison {
+  /** From the Ricci-flow immersion (fitted onto the field, projected onto the constraints). */
+  ricci_start: CgTrace;
+  /** From zero. */
+  zero_start: CgTrace;
+  /** Energy-norm error of the Ricci start relative to the zero start's (below 1: a head start). */
+  ricci_start_error: number;
+  /** Iterations of both starts to relative residuals 1e-2, 1e-3, 1e-4, 1e-6 (null: not reached). */
+  milestones: { tolerance: number; ricci_start: number | null; zero_start: number | null }[];
+}
+
 /** The seamless integer-grid parameterization (paper §3.3–3.4). */
 export interface ParamDiagnostics {
   /** Checks of the final map. */
@@ -311,7 +323,7 @@ export interface ParamDiagnostics {
   /** Per sub-step times. */
   timings: ParamTimings;
   /** The CG comparison (Ricci start vs zero start); null unless `compareCg: true`. */
-  cg: { ricci_start: CgTrace; zero_start: CgTrace } | null;
+  cg: CgComparison | null;
   /** Flipped triangles of the continuous map, and after rounding and the fold-free path. */
   flipped_continuous: number;
   flipped_rounded: number;

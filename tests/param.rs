@@ -117,6 +117,8 @@ fn cube_gets_the_exact_integer_grid() {
     }
     let cg = p.diagnostics.cg.as_ref().unwrap();
     assert!(cg.ricci_start.converged && cg.zero_start.converged);
+    // The cube's immersion is the exact answer up to the similarity the start fits.
+    assert!(cg.ricci_start_error < 1e-6, "Ricci start error {}", cg.ricci_start_error);
     eprintln!(
         "cube: cut {} edges, CG iterations ricci {} zero {}",
         p.cut.edges().count(),
@@ -240,5 +242,30 @@ fn feature_sectors_never_collapse() {
             }
         }
         eprintln!("{name}: {sectors} feature sectors at interior vertices, {} opened by the field, none collapsed", field.opened_sectors);
+    }
+}
+
+/// Paper Fig. 9: the Ricci-flow immersion is a better starting value for
+/// CG than zero. On the sphere and joint.off (where one similarity fits the
+/// flat immersion onto the field well) it starts closer in the energy norm
+/// and reaches a relative residual of 1e-2 in far fewer iterations.
+#[test]
+fn the_ricci_immersion_gives_cg_a_head_start() {
+    use ricciquad::field::{compute_cross_field, FieldOptions};
+    use ricciquad::param::parameterize;
+    use ricciquad::ricci::{ricci_flow, CurvatureTargets, RicciOptions};
+    for name in ["sphere.obj", "joint.off"] {
+        let Some(mesh) = common::load_shared(name) else { return };
+        let features = detect_features(&mesh, &FeatureOptions::default()).unwrap();
+        let field = compute_cross_field(&mesh, &features, &FieldOptions::default()).unwrap();
+        let targets = CurvatureTargets::from_quarter_indices(mesh.connectivity(), &field.vertex_index);
+        let metric = ricci_flow(&mesh, &targets, &RicciOptions::default()).unwrap();
+        let p = parameterize(&mesh, &features, &field, &metric, &ParamOptions::default().with_compare_cg(true)).unwrap();
+        let cg = p.diagnostics.cg.as_ref().unwrap();
+        let coarse = cg.milestones.iter().find(|m| m.tolerance == 1e-2).unwrap();
+        let (ricci, zero) = (coarse.ricci_start.unwrap(), coarse.zero_start.unwrap());
+        eprintln!("{name}: start error {:.3}, iterations to 1e-2: {ricci} (Ricci) vs {zero} (zero)", cg.ricci_start_error);
+        assert!(cg.ricci_start_error < 0.5, "{name}: start error {}", cg.ricci_start_error);
+        assert!(2 * ricci < zero, "{name}: {ricci} vs {zero} iterations to 1e-2");
     }
 }

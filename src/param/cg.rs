@@ -20,6 +20,12 @@ pub struct CgTrace {
     pub times_ms: Vec<f64>,
 }
 
+impl CgTrace {
+    /// The first iteration whose relative residual is below `tolerance`.
+    pub fn iterations_to(&self, tolerance: f64) -> Option<usize> {
+        self.residuals.iter().position(|&r| r < tolerance)
+    }
+}
 
 /// Solves `A x = b` from `x` (the starting value, overwritten with the
 /// result) until `‖r‖ ≤ tolerance·‖b‖` or `max_iterations`.

@@ -225,10 +225,43 @@ pub struct ParamTimings {
 /// The CG comparison of paper Fig. 9 on the continuous reduced system.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct CgComparison {
-    /// Started from the Ricci-flow immersion (rotated and scaled onto the field).
+    /// Started from the Ricci-flow immersion (rotated and scaled onto the
+    /// field, projected onto the constraints).
     pub ricci_start: CgTrace,
     /// Started from zero.
     pub zero_start: CgTrace,
+    /// Error of the Ricci start in the energy norm, ‖x₀ − x*‖_K / ‖x*‖_K
+    /// (x* the direct solution; the zero start's is 1 by definition): the
+    /// quantity CG minimizes, so below 1 means a head start.
+    pub ricci_start_error: f64,
+    /// Iterations each start needs to reach the relative residuals of
+    /// [`CG_MILESTONES`] (`None`: not reached).
+    pub milestones: Vec<CgMilestone>,
+}
+
+/// Iterations of both starts to one relative residual.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct CgMilestone {
+    /// Relative residual ‖b − Kx‖/‖b‖.
+    pub tolerance: f64,
+    /// Iterations from the Ricci start.
+    pub ricci_start: Option<usize>,
+    /// Iterations from zero.
+    pub zero_start: Option<usize>,
+}
+
+/// The relative residuals at which [`CgComparison::milestones`] are taken:
+/// the Ricci start's advantage is large at the accuracy a viewer or a
+/// rounding step needs and shrinks to a few percent of the iterations at
+/// 1e-10 (CG's rate does not depend on the start, only its head start does).
+pub const CG_MILESTONES: [f64; 4] = [1e-2, 1e-3, 1e-4, 1e-6];
+
+/// ‖x − y‖_K = √((x − y)ᵀ K (x − y)).
+fn energy_norm_distance(k: &sprs::CsMat<f64>, x: &[f64], y: &[f64]) -> f64 {
+    let d: Vec<f64> = x.iter().zip(y).map(|(a, b)| a - b).collect();
+    let mut kd = vec![0.0; d.len()];
+    crate::sparse::symmetric_multiply(k, &d, &mut kd);
+    crate::sparse::dot(&d, &kd).max(0.0).sqrt()
 }
 
 /// What [`Parameterization::measure`] finds.
@@ -466,12 +499,21 @@ fn parameterize_with_matchings(
 
     let cg = if options.compare_cg {
         let start = immersion_start(&cut_mesh, &immersion, &terms, &reduced, &seam_rotation, t_base);
+        let ricci_start_error = energy_norm_distance(&reduced.matrix, &start, &y) / energy_norm_distance(&reduced.matrix, &vec![0.0; y.len()], &y);
         let max_iterations = (20 * reduced.rhs.len() + 1000).min(20_000);
         let mut from_ricci = start;
         let ricci_start = conjugate_gradient(&reduced.matrix, &reduced.rhs, &mut from_ricci, options.cg_tolerance, max_iterations);
         let mut from_zero = vec![0.0; reduced.rhs.len()];
         let zero_start = conjugate_gradient(&reduced.matrix, &reduced.rhs, &mut from_zero, options.cg_tolerance, max_iterations);
-        Some(CgComparison { ricci_start, zero_start })
+        let milestones = CG_MILESTONES
+            .iter()
+            .map(|&tolerance| CgMilestone {
+                tolerance,
+                ricci_start: ricci_start.iterations_to(tolerance),
+                zero_start: zero_start.iterations_to(tolerance),
+            })
+            .collect();
+        Some(CgComparison { ricci_start, zero_start, ricci_start_error, milestones })
     } else {
         None
     };
@@ -868,8 +910,67 @@ fn immersion_start(
         values[t] = values[2 * pb] - rotated[0];
         values[t + 1] = values[2 * pb + 1] - rotated[1];
     }
-    reduced.free.iter().map(|&v| values[v as usize]).collect()
+    project_onto_free(reduced, &values)
 }
+
+/// The free variables whose expressions come closest, in least squares, to
+/// the cut-vertex coordinates `values` (seam translations included): a few
+/// conjugate-gradient steps on the normal equations EᵀE y = Eᵀ(values − d),
+/// started from the mean of every free variable's copies. Reading only the
+/// free variable's own coordinate would snap a whole feature curve to the
+/// value at its first vertex.
+fn project_onto_free(reduced: &poisson::Reduced, values: &[f64]) -> Vec<f64> {
+    let n = reduced.free.len();
+    let coordinates = reduced.expressions.len();
+    let column = |v: u32| reduced.column[v as usize] as usize;
+    // E y (coordinates) and Eᵀ r (free variables).
+    let apply = |y: &[f64]| -> Vec<f64> {
+        reduced.expressions.iter().map(|e| e.terms.iter().map(|&(v, c)| c * y[column(v)]).sum()).collect()
+    };
+    let apply_transpose = |r: &[f64]| -> Vec<f64> {
+        let mut out = vec![0.0; n];
+        for (i, e) in reduced.expressions.iter().enumerate() {
+            for &(v, c) in &e.terms {
+                out[column(v)] += c * r[i];
+            }
+        }
+        out
+    };
+    let target: Vec<f64> = (0..coordinates).map(|i| values[i] - reduced.expressions[i].constant).collect();
+    let rhs = apply_transpose(&target);
+    let mut weight = vec![0.0; n];
+    for e in &reduced.expressions {
+        for &(v, c) in &e.terms {
+            weight[column(v)] += c * c;
+        }
+    }
+    let mut y: Vec<f64> = (0..n).map(|j| if weight[j] > 0.0 { rhs[j] / weight[j] } else { values[reduced.free[j] as usize] }).collect();
+    let normal = |y: &[f64]| apply_transpose(&apply(y));
+    let mut r: Vec<f64> = normal(&y).iter().zip(&rhs).map(|(a, b)| b - a).collect();
+    let mut p = r.clone();
+    let mut rr = crate::sparse::dot(&r, &r);
+    for _ in 0..PROJECTION_STEPS {
+        if rr <= 1e-24 * crate::sparse::dot(&rhs, &rhs) {
+            break;
+        }
+        let q = normal(&p);
+        let alpha = rr / crate::sparse::dot(&p, &q);
+        for j in 0..n {
+            y[j] += alpha * p[j];
+            r[j] -= alpha * q[j];
+        }
+        let next = crate::sparse::dot(&r, &r);
+        for j in 0..n {
+            p[j] = r[j] + (next / rr) * p[j];
+        }
+        rr = next;
+    }
+    y
+}
+
+/// Conjugate-gradient steps of [`project_onto_free`] (its normal matrix is
+/// close to diagonal: mostly copies of one variable).
+const PROJECTION_STEPS: usize = 50;
 
 impl Parameterization {
     /// Measures the exact constraints, flips and distortion of the map on `mesh`.

@@ -65,6 +65,8 @@ pub fn run(raw: &[String]) -> Result<serde_json::Value, Error> {
         "cg_initial_residual_zero_start": cg.map(|t| t.zero_start.residuals[0]),
         "cg_ms_ricci_start": cg.and_then(|t| t.ricci_start.times_ms.last().copied()),
         "cg_ms_zero_start": cg.and_then(|t| t.zero_start.times_ms.last().copied()),
+        "cg_ricci_start_error": cg.map(|t| t.ricci_start_error),
+        "cg_milestones": cg.map(|t| &t.milestones),
         "scale": p.diagnostics.scale,
         "timings": p.diagnostics.timings,
         "field_ms": field_ms,
