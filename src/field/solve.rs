@@ -71,7 +71,9 @@ pub(crate) fn solve_power_field(p: &PowerProblem) -> Result<FaceData<Complex<f64
     let (component, driven) = free_components(p, &slot, free.len());
 
     let n = free.len();
-    let mut triplets = TriMat::new((2 * n, 2 * n));
+    // 16 entries per interior edge between free faces, 4 per diagonal: an
+    // exact-enough reservation instead of doubling (which can leave half unused).
+    let mut triplets = TriMat::with_capacity((2 * n, 2 * n), 16 * mesh.edge_count() + 8 * n);
     let mut rhs = vec![Complex::new(0.0, 0.0); n];
     let mut add = |i: usize, j: usize, a: Complex<f64>| {
         triplets.add_triplet(2 * i, 2 * j, a.re);
@@ -117,7 +119,12 @@ pub(crate) fn solve_power_field(p: &PowerProblem) -> Result<FaceData<Complex<f64
             add(i, i, Complex::new(EIGEN_SHIFT * p.mass[f], 0.0));
         }
     }
-    let solver = Ldlt::factor(&triplets.to_csc(), PivotCheck::PositiveDefinite)?;
+    // The triplets are the largest temporary (three arrays of 16 entries per
+    // interior edge): gone before the factorization allocates L.
+    let matrix = triplets.to_csc();
+    drop(triplets);
+    let solver = Ldlt::factor(&matrix, PivotCheck::PositiveDefinite)?;
+    drop(matrix);
     let flat = |c: &[Complex<f64>]| c.iter().flat_map(|z| [z.re, z.im]).collect::<Vec<f64>>();
     let unflat = |x: &[f64]| x.chunks_exact(2).map(|p| Complex::new(p[0], p[1])).collect::<Vec<_>>();
 

@@ -66,7 +66,7 @@ pub fn assemble(terms: &FaceTerms, elim: &mut Eliminator, vertex_vars: usize, we
     let expressions: Vec<Affine> = (0..vertex_vars as u32).map(|v| elim.resolve(v)).collect();
     let n = free.len();
     // Unreduced stiffness L and linear term b over the cut-vertex coordinates.
-    let mut stiffness = TriMat::new((vertex_vars, vertex_vars));
+    let mut stiffness = TriMat::with_capacity((vertex_vars, vertex_vars), 18 * terms.areas.len());
     let mut linear = vec![0.0; vertex_vars];
     for f in (0..terms.areas.len()).map(|i| FaceId(i as u32)) {
         let weight = weights[f] * terms.areas[f];
@@ -82,8 +82,11 @@ pub fn assemble(terms: &FaceTerms, elim: &mut Eliminator, vertex_vars: usize, we
             }
         }
     }
+    // Every temporary goes as soon as its product exists: this runs again
+    // after each rounding batch, while the previous factorization is alive.
     let l: CsMat<f64> = stiffness.to_csr();
-    let mut m = TriMat::new((vertex_vars, n));
+    drop(stiffness);
+    let mut m = TriMat::with_capacity((vertex_vars, n), expressions.iter().map(|e| e.terms.len()).sum());
     let mut constant = vec![0.0; vertex_vars];
     for (row, e) in expressions.iter().enumerate() {
         constant[row] = e.constant;
@@ -94,7 +97,9 @@ pub fn assemble(terms: &FaceTerms, elim: &mut Eliminator, vertex_vars: usize, we
     let m: CsMat<f64> = m.to_csr();
     let mt: CsMat<f64> = m.transpose_view().to_csr();
     let lm = &l * &m;
+    drop(m);
     let mut k: CsMat<f64> = &mt * &lm;
+    drop(lm);
     // r = Mᵀ (b − L d).
     let mut ld = vec![0.0; vertex_vars];
     for (i, row) in l.outer_iterator().enumerate() {
