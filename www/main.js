@@ -1,17 +1,21 @@
-// The page: wires the controls to the pipeline worker and draws every stage.
+// The page: wires the controls to the pipeline worker and the renderer.
 //
-// The main thread only moves typed arrays around and builds GPU buffers;
-// every mesh computation happens in worker.js. A run is one job with an id;
-// messages of a job that is no longer current are dropped, so a quick second
-// file wins over a slow first one, and Cancel simply replaces the worker.
+// The page's thread only handles the DOM and passes typed arrays on (moved,
+// not copied): every mesh computation happens in the pipeline worker
+// (worker.js), and every scene is built and drawn by the renderer
+// (renderer.js) in the render worker (render-worker.js), so that neither the
+// method nor software WebGL ever blocks the page. A run is one job with an
+// id; messages of a job that is no longer current are dropped, so a quick
+// second file wins over a slow first one, and Cancel simply replaces the
+// pipeline worker.
 //
-// Stage scenes are built lazily, the first time their tab is shown, and kept
-// until the next result, so switching tabs costs one redraw. The 3D views
-// share one canvas and camera; the 2D views (flat disk, uv domain) have
-// their own canvas that pans and zooms.
+// The 3D views share one canvas and camera; the 2D views (flat disk, uv
+// domain) have their own canvas that pans and zooms.
 
-import { Viewer, COLOR, edgeFlags, triangulateQuads } from './viewer.js';
+import { listen } from './controls.js';
 import { drawPlots } from './plot.js';
+import { Renderer } from './renderer.js';
+import { POINT_COLORS as rgb } from './scenes.js';
 
 const MODELS = {
   'spot.obj': 'models/spot.obj',
@@ -20,8 +24,11 @@ const MODELS = {
 };
 const DEFAULT_MODEL = 'spot.obj';
 const STAGES = ['input', 'field', 'ricci', 'cut', 'param', 'motorcycle', 'quad'];
-/** At most this many cross glyphs are drawn (every k-th face beyond). */
-const MAX_GLYPHS = 6000;
+/**
+ * The result arrays the page reads itself (plots, legends). They are small;
+ * the renderer gets copies of them and every other array moved to it.
+ */
+const PAGE_ARRAYS = ['ricciResiduals', 'ricciTimesMs', 'cgRicciStart', 'cgZeroStart', 'singularityIndices', 'cutEdges', 'motorcycleOffsets'];
 
 const CAPTIONS = {
   input:
@@ -145,25 +152,49 @@ class Pipeline {
   }
 }
 
-// ---- state ------------------------------------------------------------------
-
-let viewer = null;
-let flatViewer = null;
-try {
-  viewer = new Viewer(ui.canvas);
-  flatViewer = new Viewer(ui.canvas2d, { flat: true });
-} catch (error) {
-  ui.noWebgl.textContent = `Cannot draw: ${error.message}.`;
-  ui.noWebgl.hidden = false;
+/**
+ * Starts the renderer in the render worker on the two canvases, handed over
+ * as OffscreenCanvases, or on this thread where the browser cannot hand them
+ * over. Returns { post(message, transfer) }.
+ */
+function startRenderer(handlers) {
+  const receive = (message) => handlers[message.type]?.(message);
+  const canvases = { view: ui.canvas, view2d: ui.canvas2d };
+  if (!('transferControlToOffscreen' in HTMLCanvasElement.prototype)) {
+    const renderer = new Renderer(canvases, receive);
+    return { post: (message) => renderer.handle(message) };
+  }
+  const worker = new Worker(new URL('./render-worker.js', import.meta.url), { type: 'module' });
+  worker.onmessage = ({ data }) => receive(data);
+  // Not preventDefault(): a renderer bug is also reported as the page's error.
+  worker.onerror = (event) => receive({ type: 'error', message: event.message || 'the render worker failed to start' });
+  const offscreen = Object.fromEntries(Object.entries(canvases).map(([view, canvas]) => [view, canvas.transferControlToOffscreen()]));
+  worker.postMessage({ type: 'canvases', canvases: offscreen }, Object.values(offscreen));
+  return { post: (message, transfer = []) => worker.postMessage(message, transfer) };
 }
+
+const renderer = startRenderer({
+  drawn({ seq }) {
+    ui.views.dataset.drawn = String(seq); // tests wait for drawn = shown
+  },
+  png({ blob }) {
+    download(`${baseName()}-${state.tab}.png`, blob);
+  },
+  error({ message }) {
+    ui.noWebgl.textContent = `Cannot draw: ${message}.`;
+    ui.noWebgl.hidden = false;
+  },
+});
+
+// ---- state ------------------------------------------------------------------
 
 const state = {
   input: null, // { name, bytes } of the last file run
-  mesh: null, // the 'input' message of the current model
-  result: null, // the 'result' message of the current model
-  scenes: new Map(), // stage → 3D scene
-  flatScenes: new Map(), // stage → 2D scene
+  mesh: null, // { info } of the current model, once it has loaded
+  result: null, // the 'result' message of the current model, with only PAGE_ARRAYS
   tab: 'input',
+  shows: 0, // stages asked of the renderer
+  show: null, // the request drawStage has not sent yet
   runStart: 0,
   lastStep: '',
   residual: null,
@@ -180,20 +211,24 @@ const pipeline = new Pipeline({
     if (residual !== undefined) state.residual = residual;
     setProgress(fraction);
   },
-  input(mesh) {
-    resetScenes();
-    state.mesh = mesh;
+  input({ positions, triangles, featureEdges, corners, info }) {
+    const mesh = { positions, triangles, featureEdges, corners };
+    renderer.post({ type: 'mesh', mesh }, buffers(mesh));
+    state.mesh = { info };
     state.result = null;
-    showInfo(mesh.info);
+    showInfo(info);
     if (!ui.faces.value) {
-      ui.faces.placeholder = `auto (${grouped(mesh.info.vertices)})`;
-      ui.facesRange.value = String(mesh.info.vertices);
+      ui.faces.placeholder = `auto (${grouped(info.vertices)})`;
+      ui.facesRange.value = String(info.vertices);
     }
     showTab(state.tab, { frame: true });
     setDownloads();
   },
-  result(result) {
-    state.result = result;
+  result({ arrays, ...result }) {
+    const { patchCount, conformalRange } = result;
+    const moved = Object.fromEntries(Object.entries(arrays).filter(([name]) => !PAGE_ARRAYS.includes(name)));
+    renderer.post({ type: 'result', result: { arrays, patchCount, conformalRange } }, buffers(moved));
+    state.result = { ...result, arrays: Object.fromEntries(PAGE_ARRAYS.map((name) => [name, arrays[name]])) };
     setBusy(false);
     ui.modelName.textContent = `${state.input.name} · ${(result.elapsedMs / 1000).toFixed(1)} s · ${grouped(result.report.quad.quads)} quads`;
     fillReport(result.report);
@@ -212,6 +247,11 @@ const pipeline = new Pipeline({
     finish('error');
   },
 });
+
+/** The ArrayBuffers of an object's typed arrays, to move them to a worker. */
+function buffers(arrays) {
+  return Object.values(arrays).map((a) => a.buffer);
+}
 
 /** Marks a run finished for the page's state (and the tests). */
 function finish(outcome) {
@@ -355,225 +395,6 @@ function setDownloads() {
   ui.downloadReport.disabled = !state.result;
 }
 
-// ---- stage scenes -----------------------------------------------------------
-
-function resetScenes() {
-  for (const s of state.scenes.values()) viewer?.disposeScene(s);
-  for (const s of state.flatScenes.values()) flatViewer?.disposeScene(s);
-  state.scenes.clear();
-  state.flatScenes.clear();
-}
-
-const rgb = {
-  corner: [1.0, 0.86, 0.25],
-  valence3: [0.3, 0.55, 1.0],
-  valence5: [0.95, 0.25, 0.25],
-  other: [0.75, 0.35, 0.95],
-};
-
-/** Points at vertex ids of `positions`, coloured by `color(i)`. */
-function vertexPoints(v, positions, ids, color, size) {
-  const p = new Float32Array(ids.length * 3);
-  const c = new Float32Array(ids.length * 3);
-  ids.forEach((id, i) => {
-    p.set(positions.subarray(3 * id, 3 * id + 3), 3 * i);
-    c.set(color(i), 3 * i);
-  });
-  return v.createPoints(p, c, size);
-}
-
-const byQuarterIndex = (indices) => (i) => (indices[i] === 1 ? rgb.valence3 : indices[i] === -1 ? rgb.valence5 : rgb.other);
-const byValence = (valences) => (i) => (valences[i] === 3 ? rgb.valence3 : valences[i] === 5 ? rgb.valence5 : rgb.other);
-
-/** Per triangle corner, (value of its vertex, 0), for a heat map. */
-function cornerScalars(triangles, values, map) {
-  const aux = new Float32Array(triangles.length * 2);
-  for (let c = 0; c < triangles.length; c++) aux[2 * c] = map(values[triangles[c]]);
-  return aux;
-}
-
-/** The stage mesh (the remeshed components) from the result, or the input mesh before it. */
-function stageMesh(a) {
-  return { positions: a.inputPositions, triangles: a.inputTriangles, featureEdges: a.featureEdges, corners: a.corners };
-}
-
-/** The output quad mesh (quads and any other polygons) as triangles with wire/highlight bits. */
-function quadSurface(a) {
-  const { triangles: quadTriangles, wire: quadWire } = triangulateQuads(a.quads);
-  // Non-quad faces (only without strict validation) as fans, edges highlighted.
-  const fans = [];
-  const fanWire = [];
-  const polyEdges = [];
-  for (let k = 0; k + 1 < a.polygonOffsets.length; k++) {
-    const face = a.polygons.subarray(a.polygonOffsets[k], a.polygonOffsets[k + 1]);
-    for (let i = 0; i < face.length; i++) polyEdges.push(face[i], face[(i + 1) % face.length]);
-    for (let i = 1; i + 1 < face.length; i++) {
-      fans.push(face[0], face[i], face[i + 1]);
-      // Edge opposite corner 0 is always a polygon edge; the first/last fan triangle also own a side.
-      fanWire.push(8 | (i === 1 ? 32 : 0) | (i + 2 === face.length ? 16 : 0));
-    }
-  }
-  const triangles = new Uint32Array(quadTriangles.length + fans.length);
-  triangles.set(quadTriangles);
-  triangles.set(fans, quadTriangles.length);
-  const wire = new Uint32Array(quadWire.length + fanWire.length);
-  wire.set(quadWire);
-  wire.set(fanWire, quadWire.length);
-  return { positions: Float32Array.from(a.positions), triangles, wire, polyEdges, quadTriangleCount: quadTriangles.length / 3 };
-}
-
-/** Builds the 3D scene of `stage`, or null when its data has not arrived. */
-function buildScene(stage) {
-  const v = viewer;
-  const a = state.result?.arrays;
-  if (stage === 'input') {
-    const m = a ? stageMesh(a) : state.mesh;
-    if (!m) return null;
-    const flags = edgeFlags(m.positions.length / 3, m.triangles, m.featureEdges);
-    return {
-      surface: v.createSurface({ positions: m.positions, triangles: m.triangles, flags }),
-      points: [vertexPoints(v, m.positions, m.corners, () => rgb.corner, 7)],
-    };
-  }
-  if (!a) return null;
-  const m = stageMesh(a);
-  const vertexCount = m.positions.length / 3;
-  const featureFlags = () => edgeFlags(vertexCount, m.triangles, m.featureEdges);
-  const cones = () => vertexPoints(v, m.positions, a.singularities, byQuarterIndex(a.singularityIndices), 9);
-  switch (stage) {
-    case 'field': {
-      const faces = m.triangles.length / 3;
-      const every = Math.max(1, Math.ceil(faces / MAX_GLYPHS));
-      const glyphs = every === 1 ? a.crossGlyphs : decimate(a.crossGlyphs, 12, every);
-      return {
-        surface: v.createSurface({ positions: m.positions, triangles: m.triangles, flags: featureFlags() }),
-        lines: [v.createLines(glyphs, [0.12, 0.2, 0.45])],
-        points: [cones()],
-      };
-    }
-    case 'ricci': {
-      const range = uRange(a.conformalFactor);
-      const aux = cornerScalars(m.triangles, a.conformalFactor, (u) => 0.5 + 0.5 * Math.max(-1, Math.min(1, u / range)));
-      return {
-        surface: v.createSurface({ positions: m.positions, triangles: m.triangles, aux, colorMode: COLOR.heat, flags: edgeFlags(vertexCount, m.triangles, [], 0) }),
-        points: [cones()],
-        range,
-      };
-    }
-    case 'cut':
-      return {
-        surface: v.createSurface({ positions: m.positions, triangles: m.triangles, flags: edgeFlags(vertexCount, m.triangles, a.cutEdges), highlightColor: [0.9, 0.15, 0.2] }),
-        points: [cones()],
-      };
-    case 'param':
-      return {
-        surface: v.createSurface({ positions: m.positions, triangles: m.triangles, aux: a.uv, colorMode: COLOR.checker, flags: featureFlags(), highlightColor: [0.1, 0.45, 0.9] }),
-        points: [cones()],
-      };
-    case 'motorcycle': {
-      const q = quadSurface(a);
-      const aux = new Float32Array(q.triangles.length * 2);
-      for (let t = 0; t < q.quadTriangleCount; t++) {
-        const patch = a.quadPatch[(t / 2) | 0] ?? 0;
-        for (let k = 0; k < 3; k++) aux[6 * t + 2 * k] = patch;
-      }
-      return {
-        surface: v.createSurface({ positions: q.positions, triangles: q.triangles, aux, colorMode: COLOR.palette, flags: edgeFlags(q.positions.length / 3, q.triangles, a.motorcycleEdges, 0), highlightColor: [0.08, 0.08, 0.1] }),
-        points: [vertexPoints(v, q.positions, a.quadIrregular, byValence(a.quadIrregularValence), 8)],
-      };
-    }
-    case 'quad': {
-      const q = quadSurface(a);
-      const jacobian = ui.jacobian.checked;
-      let aux;
-      if (jacobian) {
-        aux = new Float32Array(q.triangles.length * 2);
-        for (let t = 0; t < q.quadTriangleCount; t++) {
-          // Scaled Jacobian in [0.2, 1] mapped to red → green; below 0.2 is red.
-          const j = (a.quadScaledJacobian[(t / 2) | 0] - 0.2) / 0.8;
-          for (let k = 0; k < 3; k++) aux[6 * t + 2 * k] = Math.max(0, Math.min(1, j));
-        }
-      }
-      return {
-        surface: v.createSurface({ positions: q.positions, triangles: q.triangles, flags: edgeFlags(q.positions.length / 3, q.triangles, q.polyEdges, q.wire), aux, colorMode: jacobian ? COLOR.quality : COLOR.plain, highlightColor: [0.95, 0.2, 0.2] }),
-        points: [vertexPoints(v, q.positions, a.quadIrregular, byValence(a.quadIrregularValence), 8)],
-        wireframe: true,
-      };
-    }
-    default:
-      return null;
-  }
-}
-
-/** Every `every`-th record of `stride` floats. */
-function decimate(array, stride, every) {
-  const n = Math.floor(array.length / stride / every);
-  const out = new Float32Array(n * stride);
-  for (let i = 0; i < n; i++) out.set(array.subarray(i * every * stride, (i * every + 1) * stride), i * stride);
-  return out;
-}
-
-/** The 2D scene of `stage` (flat disk, uv domain), or null. */
-function buildFlatScene(stage) {
-  const v = flatViewer;
-  const a = state.result?.arrays;
-  if (!a) return null;
-  if (stage === 'cut') {
-    const lp = a.layoutPositions;
-    const positions = new Float32Array((lp.length / 2) * 3);
-    for (let i = 0; i < lp.length / 2; i++) positions.set([lp[2 * i], lp[2 * i + 1], 0], 3 * i);
-    // The disk's boundary (the cut, opened up) highlighted.
-    const boundary = boundaryEdges(a.layoutTriangles);
-    const range = uRange(a.conformalFactor);
-    // u of the original vertex of each corner.
-    const aux = new Float32Array(a.layoutTriangles.length * 2);
-    for (let c = 0; c < a.inputTriangles.length; c++) aux[2 * c] = 0.5 + 0.5 * Math.max(-1, Math.min(1, a.conformalFactor[a.inputTriangles[c]] / range));
-    return {
-      surface: v.createSurface({ positions, triangles: a.layoutTriangles, aux, colorMode: COLOR.heat, flags: edgeFlags(positions.length / 3, a.layoutTriangles, boundary), highlightColor: [0.9, 0.15, 0.2] }),
-      wireframe: true,
-    };
-  }
-  if (stage === 'param') {
-    const corners = a.uv.length / 2;
-    const positions = new Float32Array(corners * 3);
-    for (let c = 0; c < corners; c++) positions.set([a.uv[2 * c], a.uv[2 * c + 1], 0], 3 * c);
-    const triangles = new Uint32Array(corners).map((_, i) => i);
-    const seg = a.uvFeatureSegments;
-    const lines = new Float32Array((seg.length / 4) * 6);
-    for (let s = 0; s < seg.length / 4; s++) lines.set([seg[4 * s], seg[4 * s + 1], 0, seg[4 * s + 2], seg[4 * s + 3], 0], 6 * s);
-    return {
-      surface: v.createSurface({ positions, triangles, aux: a.uv, colorMode: COLOR.checker, flags: new Uint32Array(corners / 3) }),
-      lines: [v.createLines(lines, [0.1, 0.45, 0.9])],
-    };
-  }
-  return null;
-}
-
-/** Edges (vertex pairs) with one triangle. */
-function boundaryEdges(triangles) {
-  const count = new Map();
-  for (let f = 0; f < triangles.length / 3; f++) {
-    for (let k = 0; k < 3; k++) {
-      const a = triangles[3 * f + k];
-      const b = triangles[3 * f + ((k + 1) % 3)];
-      const key = a < b ? `${a},${b}` : `${b},${a}`;
-      count.set(key, (count.get(key) ?? 0) + 1);
-    }
-  }
-  const out = [];
-  for (const [key, n] of count) if (n === 1) out.push(...key.split(',').map(Number));
-  return out;
-}
-
-function sceneFor(map, stage, build) {
-  if (!map.has(stage)) {
-    const scene = build(stage);
-    if (!scene) return null;
-    map.set(stage, scene);
-  }
-  return map.get(stage);
-}
-
 // ---- tabs -------------------------------------------------------------------
 
 function showTab(stage, { frame = false } = {}) {
@@ -587,19 +408,13 @@ function showTab(stage, { frame = false } = {}) {
   ui.views.dataset.stage = stage;
   ui.views.setAttribute('aria-labelledby', `tab-${stage}`);
   ui.caption.textContent = CAPTIONS[stage];
-  if (!viewer) return;
-
-  const scene = sceneFor(state.scenes, stage, buildScene) ?? (stage === 'input' ? null : sceneFor(state.scenes, 'input', buildScene));
   ui.pending.hidden = stage === 'input' || !!state.result;
-  const first = frame || (!viewer.scene && scene);
-  viewer.setScene(scene, { frame: !!first });
   showLegend(stage);
 
-  const flat = ['cut', 'param'].includes(stage) ? sceneFor(state.flatScenes, stage, buildFlatScene) : null;
+  const flat = ['cut', 'param'].includes(stage) && !!state.result;
   ui.side2d.hidden = !flat;
   if (flat) {
     ui.side2dCaption.textContent = stage === 'cut' ? 'The cut disk immersed in the plane by the flat metric (Fig. 4, right).' : 'The uv domain: integer grid, feature edges (blue) on iso-lines.';
-    flatViewer.setScene(flat, { frame: true });
   }
   const plot = stage === 'ricci' || stage === 'param' ? plotPanels(stage) : null;
   ui.sidePlot.hidden = !plot;
@@ -607,16 +422,39 @@ function showTab(stage, { frame = false } = {}) {
     ui.sidePlotCaption.textContent = stage === 'ricci' ? 'Newton residual max |K̄ − K| (paper Fig. 9).' : 'CG relative residual on the Poisson system, from the Ricci-flow start and from zero.';
     requestAnimationFrame(() => drawPlots(ui.plot, plot));
   }
-  const ricci = stage === 'ricci' && scene?.range;
+  const ricci = stage === 'ricci' && !!state.result;
   ui.colorbar.hidden = !ricci;
   if (ricci) {
-    ui.colorbarMin.textContent = `≤ ${formatReal(-scene.range)}`;
-    ui.colorbarMax.textContent = `≥ ${formatReal(scene.range)}`;
+    ui.colorbarMin.textContent = `≤ ${formatReal(-state.result.conformalRange)}`;
+    ui.colorbarMax.textContent = `≥ ${formatReal(state.result.conformalRange)}`;
   }
   ui.report.hidden = stage !== 'quad' || !state.result;
   ui.side.hidden = ui.side2d.hidden && ui.sidePlot.hidden && ui.colorbar.hidden && ui.report.hidden;
   ui.views.classList.toggle('with-side', !ui.side.hidden);
+  drawStage(stage, frame);
   writeHash();
+}
+
+/**
+ * Asks the renderer to draw `stage`, right after the next frame: by then
+ * that frame's layout has given the canvases their sizes for this tab and
+ * their ResizeObserver has sent them to the renderer (reading them here
+ * would force the layout inside this task), and the page has painted before
+ * the renderer starts its heavy work. Of the requests made before then, the
+ * last one goes. `#views[data-drawn]` becomes `data-shown` once it is on screen.
+ */
+function drawStage(stage, frame) {
+  const seq = ++state.shows;
+  ui.views.dataset.shown = String(seq);
+  const waiting = state.show;
+  state.show = { seq, stage, frame: frame || !!waiting?.frame };
+  if (waiting) return;
+  requestAnimationFrame(() =>
+    setTimeout(() => {
+      renderer.post({ type: 'show', ...state.show, jacobian: ui.jacobian.checked });
+      state.show = null;
+    }),
+  );
 }
 
 function plotPanels(stage) {
@@ -658,12 +496,6 @@ function showLegend(stage) {
   ui.legend.hidden = !legends[stage];
 }
 
-/** A robust scale of |u|: its 98th percentile (a few cone tips would wash the map out). */
-function uRange(u) {
-  const sorted = Float32Array.from(u, Math.abs).sort();
-  return Math.max(1e-9, sorted[Math.floor(0.98 * (sorted.length - 1))] ?? 0);
-}
-
 const count = (array, value) => array.reduce((n, x) => n + (x === value ? 1 : 0), 0);
 
 function selectTab(index) {
@@ -701,7 +533,9 @@ function writeHash() {
   if (ui.featureAngle.value !== '35') params.set('angle', ui.featureAngle.value);
   if (ui.validate.checked) params.set('strict', '1');
   params.set('stage', state.tab);
-  history.replaceState(null, '', `#${params}`);
+  // replaceState costs milliseconds (it goes through the browser process): only on a change.
+  const hash = `#${params}`;
+  if (location.hash !== hash) history.replaceState(null, '', hash);
 }
 
 // ---- downloads --------------------------------------------------------------
@@ -724,10 +558,7 @@ ui.downloadObj.addEventListener('click', () => {
 ui.downloadReport.addEventListener('click', () => {
   if (state.result) download(`${baseName()}-report.json`, new Blob([JSON.stringify(state.result.report, null, 2)], { type: 'application/json' }));
 });
-ui.downloadPng.addEventListener('click', () => {
-  viewer?.drawNow();
-  ui.canvas.toBlob((blob) => blob && download(`${baseName()}-${state.tab}.png`, blob), 'image/png');
-});
+ui.downloadPng.addEventListener('click', () => renderer.post({ type: 'png' }));
 
 // ---- controls ---------------------------------------------------------------
 
@@ -765,23 +596,28 @@ ui.repair.addEventListener('change', () => {
   if (state.input) run(state.input.name, state.input.bytes);
 });
 for (const [option, box] of Object.entries(ui.toggles)) {
-  box.addEventListener('change', () => {
-    viewer?.setOptions({ [option]: box.checked });
-    flatViewer?.setOptions({ [option]: box.checked });
-  });
+  box.addEventListener('change', () => renderer.post({ type: 'options', options: { [option]: box.checked } }));
 }
+// The quad scene is rebuilt with the other colouring when it is shown next.
 ui.jacobian.addEventListener('change', () => {
-  const scene = state.scenes.get('quad');
-  if (scene) {
-    viewer?.disposeScene(scene);
-    state.scenes.delete('quad');
-  }
   if (state.tab === 'quad') showTab('quad');
 });
 ui.resetView.addEventListener('click', () => {
-  viewer?.frameScene();
-  flatViewer?.frameScene();
+  for (const view of ['view', 'view2d']) renderer.post({ type: 'camera', view, op: 'frame', args: [] });
 });
+// The canvases' events drive the renderer's cameras, and it is told their
+// sizes in CSS pixels (ResizeObservers run after layout: no layout forced).
+for (const canvas of [ui.canvas, ui.canvas2d]) {
+  listen(canvas, (op, ...args) => renderer.post({ type: 'camera', view: canvas.id, op, args }));
+}
+const canvasSizes = new ResizeObserver((entries) => {
+  for (const { target, contentRect } of entries) {
+    const size = { width: contentRect.width, height: contentRect.height, dpr: window.devicePixelRatio || 1 };
+    renderer.post({ type: 'resize', view: target.id, size });
+  }
+});
+canvasSizes.observe(ui.canvas);
+canvasSizes.observe(ui.canvas2d);
 new ResizeObserver(() => {
   if (!ui.sidePlot.hidden) {
     const plot = plotPanels(state.tab);

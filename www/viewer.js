@@ -15,11 +15,14 @@
 //   - lines: GL line segments of one colour (cross glyphs, uv feature lines);
 //   - points: round points, one colour each (corners, cones, irregular vertices).
 //
-// Camera (3D): orbit (drag), pan (right/middle drag or Shift+drag, two
-// fingers), zoom (wheel, pinch); keyboard on the focused canvas: arrows
-// orbit, Shift+arrows pan, +/− zoom, 0 resets. A flat (2D) viewer looks
-// down the z axis and only pans and zooms (drag or arrows pan). Redraws only
-// when something changed.
+// Camera (3D): orbit, pan and zoom, driven by `orbit`, `pan`, `zoom` and
+// `frameScene` (controls.js turns pointer, wheel and key events into these).
+// A flat (2D) viewer looks down the z axis and only pans and zooms (orbit
+// pans). Redraws only when something changed.
+//
+// The viewer touches no DOM: it draws on an HTMLCanvasElement or an
+// OffscreenCanvas and is told its size (`resize`), so it runs in the render
+// worker (render-worker.js) as well as on the page.
 
 /** The clear colour, also what tests compare pixels against. */
 export const BACKGROUND = [22, 24, 29];
@@ -172,10 +175,11 @@ const DEFAULT_PITCH = 0.3;
 
 export class Viewer {
   /**
-   * @param {HTMLCanvasElement} canvas
-   * @param {{ flat?: boolean }} options flat: a 2D view (pan and zoom only)
+   * @param {HTMLCanvasElement | OffscreenCanvas} canvas
+   * @param {{ flat?: boolean, warmUp?: boolean }} options flat: a 2D view (pan
+   *   and zoom only); warmUp: compile the pipelines now (see #warmUp)
    */
-  constructor(canvas, { flat = false } = {}) {
+  constructor(canvas, { flat = false, warmUp = true } = {}) {
     this.canvas = canvas;
     this.flat = flat;
     const gl = canvas.getContext('webgl2', { antialias: true, preserveDrawingBuffer: true });
@@ -187,18 +191,31 @@ export class Viewer {
     this.options = { wireframe: false, highlight: true, points: true };
     this.scene = null;
     this.camera = { target: [0, 0, 0], distance: 3, yaw: flat ? 0 : DEFAULT_YAW, pitch: flat ? 0 : DEFAULT_PITCH, radius: 1 };
+    this.fitted = false; // the camera is where frameScene put it: no orbit, pan or zoom since
+    // CSS pixels and device pixels per CSS pixel, until `resize` says otherwise.
+    this.size = { width: canvas.width, height: canvas.height, dpr: 1 };
     this.dirty = true;
     this.frame = 0;
-    this.#listen();
-    new ResizeObserver(() => this.redraw()).observe(canvas);
-    this.#warmUp();
+    if (warmUp) this.#warmUp();
     this.redraw();
+  }
+
+  /**
+   * The canvas's displayed size in CSS pixels and its device pixel ratio. A
+   * camera the user has not moved since it was fitted is fitted again.
+   */
+  resize({ width, height, dpr = 1 }) {
+    const { size } = this;
+    if (size.width === width && size.height === height && size.dpr === dpr) return;
+    this.size = { width, height, dpr };
+    if (this.fitted) this.frameScene();
+    else this.redraw();
   }
 
   /**
    * Draws a one-triangle scene once, now: drivers (and software WebGL
    * above all) compile a program's pipeline at its first draw, which would
-   * otherwise stall the main thread when the first real mesh arrives.
+   * otherwise delay the first real mesh.
    */
   #warmUp() {
     const triangle = new Float32Array([0, 0, 0, 1, 0, 0, 0, 1, 0]);
@@ -273,11 +290,15 @@ export class Viewer {
     }
   }
 
-  /** Shows a scene; with `frame`, the camera is fitted to it. */
+  /**
+   * Shows a scene; with `frame`, the camera is fitted to it. The same scene
+   * again is not redrawn: a frame of a large mesh is expensive in software WebGL.
+   */
   setScene(scene, { frame = false } = {}) {
+    const changed = scene !== this.scene;
     this.scene = scene;
     if (frame) this.frameScene();
-    else this.redraw();
+    else if (changed) this.redraw();
   }
 
   /** Changes display options ({ wireframe, highlight, points }) and redraws. */
@@ -298,7 +319,7 @@ export class Viewer {
     }
     // The bounding sphere is generous for most shapes; frame a bit tighter.
     // A narrow canvas fits the sphere in its horizontal field of view.
-    const aspect = Math.max(1e-3, this.canvas.clientWidth / Math.max(1, this.canvas.clientHeight));
+    const aspect = Math.max(1e-3, this.size.width / Math.max(1, this.size.height));
     const fov = Math.min(FOV_Y, 2 * Math.atan(Math.tan(FOV_Y / 2) * aspect));
     cam.distance = (cam.radius / Math.sin(fov / 2)) * 0.9;
     if (this.flat && b?.half) {
@@ -306,13 +327,14 @@ export class Viewer {
       const t = Math.tan(FOV_Y / 2);
       cam.distance = 1.08 * Math.max(b.half[1] / t, b.half[0] / (t * aspect), cam.radius * 0.05);
     }
+    this.fitted = true;
     this.redraw();
   }
 
   /** Schedules one redraw on the next animation frame. */
   redraw() {
     this.dirty = true;
-    if (!this.frame) this.frame = requestAnimationFrame(() => this.#draw());
+    if (!this.frame) this.frame = nextFrame(() => this.#draw());
   }
 
   /** Draws now (e.g. before reading pixels for a screenshot). */
@@ -326,9 +348,9 @@ export class Viewer {
     if (!this.dirty) return;
     this.dirty = false;
     const { gl, canvas } = this;
-    const dpr = window.devicePixelRatio || 1;
-    const width = Math.max(1, Math.round(canvas.clientWidth * dpr));
-    const height = Math.max(1, Math.round(canvas.clientHeight * dpr));
+    const dpr = this.size.dpr;
+    const width = Math.max(1, Math.round(this.size.width * dpr));
+    const height = Math.max(1, Math.round(this.size.height * dpr));
     if (canvas.width !== width || canvas.height !== height) {
       canvas.width = width;
       canvas.height = height;
@@ -392,93 +414,43 @@ export class Viewer {
   }
 
   /** Moves the target by (dx, dy) CSS pixels in the view plane. */
-  #pan(dx, dy) {
+  pan(dx, dy) {
     const cam = this.camera;
-    const perPixel = (2 * cam.distance * Math.tan(FOV_Y / 2)) / Math.max(1, this.canvas.clientHeight);
+    const perPixel = (2 * cam.distance * Math.tan(FOV_Y / 2)) / Math.max(1, this.size.height);
     const m = this.#modelView();
     // Rows of the rotation are the camera's right and up axes in model space.
     const right = [m[0], m[4], m[8]];
     const up = [m[1], m[5], m[9]];
     for (let i = 0; i < 3; i++) cam.target[i] += (-dx * right[i] + dy * up[i]) * perPixel;
+    this.fitted = false;
     this.redraw();
   }
 
-  #orbit(dx, dy) {
+  /** Turns the camera by (dx, dy) CSS pixels of drag; a flat viewer pans instead. */
+  orbit(dx, dy) {
     if (this.flat) {
-      this.#pan(dx, dy);
+      this.pan(dx, dy);
       return;
     }
     const cam = this.camera;
     cam.yaw -= dx * 0.008;
     cam.pitch = Math.max(-1.55, Math.min(1.55, cam.pitch + dy * 0.008));
+    this.fitted = false;
     this.redraw();
   }
 
-  #zoom(factor) {
+  /** Moves the camera `factor` times as far from the target. */
+  zoom(factor) {
     const cam = this.camera;
     cam.distance = Math.max(cam.radius * 0.02, Math.min(cam.radius * 50, cam.distance * factor));
+    this.fitted = false;
     this.redraw();
   }
-
-  #listen() {
-    const canvas = this.canvas;
-    const pointers = new Map();
-    let pinch = null;
-    canvas.addEventListener('contextmenu', (e) => e.preventDefault());
-    canvas.addEventListener('pointerdown', (e) => {
-      canvas.setPointerCapture(e.pointerId);
-      pointers.set(e.pointerId, { x: e.clientX, y: e.clientY, pan: e.button !== 0 || e.shiftKey });
-      pinch = null;
-    });
-    const up = (e) => {
-      pointers.delete(e.pointerId);
-      pinch = null;
-    };
-    canvas.addEventListener('pointerup', up);
-    canvas.addEventListener('pointercancel', up);
-    canvas.addEventListener('pointermove', (e) => {
-      const p = pointers.get(e.pointerId);
-      if (!p) return;
-      const dx = e.clientX - p.x;
-      const dy = e.clientY - p.y;
-      p.x = e.clientX;
-      p.y = e.clientY;
-      if (pointers.size === 1) {
-        if (p.pan) this.#pan(dx, dy);
-        else this.#orbit(dx, dy);
-      } else if (pointers.size === 2) {
-        const [a, b] = [...pointers.values()];
-        const now = { d: Math.hypot(a.x - b.x, a.y - b.y), x: (a.x + b.x) / 2, y: (a.y + b.y) / 2 };
-        if (pinch) {
-          if (now.d > 0) this.#zoom(pinch.d / now.d);
-          this.#pan(now.x - pinch.x, now.y - pinch.y);
-        }
-        pinch = now;
-      }
-    });
-    canvas.addEventListener(
-      'wheel',
-      (e) => {
-        e.preventDefault();
-        this.#zoom(Math.exp(e.deltaY * (e.deltaMode === 1 ? 0.05 : 0.0015)));
-      },
-      { passive: false },
-    );
-    canvas.addEventListener('keydown', (e) => {
-      const step = 24;
-      const moves = { ArrowLeft: [-step, 0], ArrowRight: [step, 0], ArrowUp: [0, -step], ArrowDown: [0, step] };
-      if (moves[e.key]) {
-        const [dx, dy] = moves[e.key];
-        if (e.shiftKey) this.#pan(dx, dy);
-        else this.#orbit(dx, dy);
-      } else if (e.key === '+' || e.key === '=') this.#zoom(1 / 1.15);
-      else if (e.key === '-' || e.key === '_') this.#zoom(1.15);
-      else if (e.key === '0') this.frameScene();
-      else return;
-      e.preventDefault();
-    });
-  }
 }
+
+/** requestAnimationFrame, which dedicated workers have too; a timer where they do not. */
+export const nextFrame = (callback) =>
+  typeof requestAnimationFrame === 'function' ? requestAnimationFrame(callback) : setTimeout(callback, 16);
 
 // ---- mesh arrays ----------------------------------------------------------
 

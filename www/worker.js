@@ -10,7 +10,8 @@
 //                       the wasm call, so the page sees them while it runs
 //                  { type: 'input', id, positions, triangles, featureEdges, corners, info }
 //                       the loaded mesh, drawn while the method runs
-//                  { type: 'result', id, elapsedMs, arrays: {…}, report, obj }
+//                  { type: 'result', id, elapsedMs, arrays: {…}, patchCount, conformalRange, report, obj }
+//                       conformalRange: the scale of the Ricci stage's heat map
 //                  { type: 'error', id, message, code, panic }
 // Typed arrays are transferred, not copied. Cancel = the page terminates
 // this worker and starts a new one (wasm cannot be interrupted).
@@ -72,7 +73,16 @@ self.onmessage = async ({ data }) => {
     try {
       const arrays = {};
       for (const name of ARRAYS) arrays[name] = out[name];
-      const message = { type: 'result', id, elapsedMs: elapsedMs(), arrays, patchCount: out.patchCount, report: out.report, obj: out.toOBJ() };
+      const message = {
+        type: 'result',
+        id,
+        elapsedMs: elapsedMs(),
+        arrays,
+        patchCount: out.patchCount,
+        conformalRange: robustRange(arrays.conformalFactor),
+        report: out.report,
+        obj: out.toOBJ(),
+      };
       self.postMessage(message, Object.values(arrays).map((a) => a.buffer));
     } finally {
       out.free();
@@ -81,6 +91,15 @@ self.onmessage = async ({ data }) => {
     self.postMessage({ type: 'error', id, ...describe(error) });
   }
 };
+
+/**
+ * A robust scale of |u|: its 98th percentile (a few cone tips would wash the
+ * heat map out). Sorting is done here rather than on the page's thread.
+ */
+function robustRange(u) {
+  const sorted = Float32Array.from(u, Math.abs).sort();
+  return Math.max(1e-9, sorted[Math.floor(0.98 * (sorted.length - 1))] ?? 0);
+}
 
 /** `loadMesh` takes only the mesh options; `remesh` takes them all. */
 function splitOptions(options = {}) {

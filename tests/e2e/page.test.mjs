@@ -7,6 +7,7 @@
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { loadavg } from 'node:os';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
@@ -19,6 +20,11 @@ const STAGES = ['input', 'field', 'ricci', 'cut', 'param', 'motorcycle', 'quad']
 const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
 // Must match BACKGROUND in www/viewer.js.
 const BACKGROUND = [22, 24, 29];
+
+// Waits poll the page every 50 ms rather than at every animation frame: rAF
+// polling makes the page render 60 frames a second on the very thread whose
+// long tasks the tests measure.
+const POLLING = 50;
 
 let server;
 let url;
@@ -74,7 +80,7 @@ async function openPage({ hash = '', viewport = { width: 1280, height: 800 } } =
  * checks the last one ended in `state`, failing with the page's own error text.
  */
 async function waitForRun(page, { runs, state = 'ready', timeout = 90_000 }) {
-  await page.waitForFunction((runs) => Number(document.body.dataset.runs) >= runs, runs, { timeout });
+  await page.waitForFunction((runs) => Number(document.body.dataset.runs) >= runs, runs, { timeout, polling: POLLING });
   const outcome = await page.evaluate(() => ({ state: document.body.dataset.state, error: document.getElementById('error').textContent }));
   assert.equal(outcome.state, state, `run ended in state ${outcome.state}: ${outcome.error}`);
 }
@@ -107,11 +113,45 @@ async function coverage(page, selector = '#view') {
   );
 }
 
+/**
+ * Waits until the renderer (in its worker) has drawn the last stage the page
+ * asked for: `#views` has data-drawn = data-shown.
+ */
+async function waitForDrawn(page, timeout = 30_000) {
+  await page.waitForFunction(() => {
+    const views = document.getElementById('views').dataset;
+    return views.shown !== undefined && views.drawn === views.shown;
+  }, null, { timeout, polling: POLLING });
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+}
+
 /** Shows a stage tab and waits for its redraw. */
 async function showStage(page, stage) {
   await page.click(`#tab-${stage}`);
   await page.waitForFunction((s) => document.getElementById('views').dataset.stage === s, stage);
-  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  await waitForDrawn(page);
+}
+
+/**
+ * Durations (ms) of the main-thread long tasks that started at or after `t0`
+ * (page time). The browser reports only tasks over 50 ms.
+ */
+function longTasksSince(page, t0) {
+  return page.evaluate((t0) => window.__longTasks.filter((t) => t.start >= t0).map((t) => t.duration), t0);
+}
+
+/** The 1-minute load average, printed next to timings. */
+const loadAverage = () => loadavg()[0].toFixed(1);
+
+/** The issue 7 bound: no main-thread task longer than this during a run. */
+const LONG_TASK_LIMIT_MS = 100;
+
+/** Prints the longest of `durations` (long tasks during `what`) and asserts the bound. */
+function checkLongTasks(what, durations, runMs) {
+  const longest = Math.max(0, ...durations);
+  const shown = durations.length ? `${longest.toFixed(0)} ms (${durations.length} tasks over 50 ms)` : 'none over 50 ms';
+  console.log(`# longest main-thread task during ${what}: ${shown} in ${runMs.toFixed(0)} ms; load average ${loadAverage()}; limit ${LONG_TASK_LIMIT_MS} ms`);
+  assert.ok(longest < LONG_TASK_LIMIT_MS, `no main-thread task over ${LONG_TASK_LIMIT_MS} ms during ${what} (longest ${longest.toFixed(0)} ms, load average ${loadAverage()})`);
 }
 
 /** Checks every stage tab draws, saving a screenshot of each as `<prefix>-<stage>.png`. */
@@ -147,28 +187,20 @@ test('the default model runs the whole method on first load; every stage draws; 
   await page.waitForFunction(() => document.body.dataset.state === 'loading');
   const runStart = await page.evaluate(() => performance.now());
   await waitForRun(page, { runs: 1 });
+  await waitForDrawn(page);
   const runMs = (await page.evaluate(() => performance.now())) - runStart;
   assert.equal(await page.evaluate(() => document.body.dataset.model), 'spot.obj');
   const info = await readInfo(page);
   assert.equal(info.vertices, 2930);
-  // Long tasks while the method ran in the worker (page load before it excluded).
-  const duringRun = await page.evaluate((t0) => window.__longTasks.filter((t) => t.start >= t0).map((t) => t.duration), runStart);
-  const longest = Math.max(0, ...duringRun);
-  const load = (await import('node:os')).loadavg()[0].toFixed(1);
-  console.log(`# longest main-thread task during the spot run: ${longest.toFixed(0)} ms of a ${runMs.toFixed(0)} ms run (${duringRun.length} tasks > 50 ms; load average ${load}; target < 100 ms)`);
-  // The target is 100 ms (issue 7). What this asserts is the architecture: the
-  // method runs in the worker, so no main-thread task comes near the run's
-  // length. The first draw of a mesh in software WebGL (SwiftShader, no GPU
-  // here) still stalls the main thread by 75–165 ms on this 2-core machine
-  // (the viewer compiles its pipelines with a warm-up draw at start, which
-  // took 200+ ms off it), so the hard bound here is the smaller of 1 s and 80% of
-  // the run (the method on the main thread would block for all of it); the
-  // number is printed.
-  assert.ok(longest < Math.min(1000, 0.8 * runMs), `no main-thread task near the run's length (longest ${longest.toFixed(0)} ms of ${runMs.toFixed(0)} ms, load average ${load})`);
+  // Long tasks from the start of the run until its result is drawn (page load
+  // before it excluded). The method runs in the pipeline worker and the
+  // drawing in the render worker, so the page's thread only handles messages
+  // and the DOM (issue 7: no task over 100 ms).
+  checkLongTasks('the spot run', await longTasksSince(page, runStart), runMs);
 
   await checkEveryStage(page, 'stage-spot');
-  const tabs = await page.evaluate(() => window.__longTasks.map((t) => t.duration));
-  console.log(`# longest main-thread task including the first view of every tab: ${Math.max(0, ...tabs).toFixed(0)} ms`);
+  const tabs = await longTasksSince(page, runStart);
+  console.log(`# longest main-thread task during the run and the first view of every tab: ${tabs.length ? `${Math.max(...tabs).toFixed(0)} ms` : 'none over 50 ms'}`);
   assert.ok(Number(await reportCell(page, 'quads').then((t) => t.replace(/,/g, ''))) > 100, 'the report counts the quads');
   await page.screenshot({ path: join(ARTIFACTS, 'page-spot.png') });
   assert.deepEqual(problems, [], 'no page errors or console errors');
@@ -226,9 +258,15 @@ test('fandisk.off through the file input: the panel reads its counts, the canvas
     return;
   }
   const { page, problems } = await openPage();
-  await page.waitForFunction(() => Number(document.body.dataset.runs) >= 1, null, { timeout: 90_000 });
+  await page.waitForFunction(() => Number(document.body.dataset.runs) >= 1, null, { timeout: 90_000, polling: POLLING });
+  await waitForDrawn(page);
+  // Long tasks from the upload until fandisk's result is drawn (issue 7).
+  const runStart = await page.evaluate(() => performance.now());
   await page.setInputFiles('#file-input', fandisk);
   await waitForRun(page, { runs: 2 });
+  await waitForDrawn(page);
+  const runMs = (await page.evaluate(() => performance.now())) - runStart;
+  checkLongTasks('the fandisk run', await longTasksSince(page, runStart), runMs);
   assert.equal(await page.evaluate(() => document.body.dataset.model), 'fandisk.off');
   const info = await readInfo(page);
   assert.deepEqual([info.vertices, info.faces, info.genus], [7229, 14454, 0], 'the info panel reads fandisk');
