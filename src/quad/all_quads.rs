@@ -117,29 +117,20 @@ pub fn make_all_quads(
             continue;
         }
         let uses = |v: u32| faces.iter().filter(|f| f.contains(&v)).count();
-        // Nothing else uses either end: a walk round one collapsed edge, debris.
-        if uses(faces[i][0]) == 1 && uses(faces[i][1]) == 1 {
-            dropped[i] = true;
-            stats.fragments += 1;
-            continue;
-        }
         let (tip, base) = if uses(faces[i][1]) == 1 { (faces[i][1], faces[i][0]) } else { (faces[i][0], faces[i][1]) };
-        if uses(tip) != 1 {
-            continue;
-        }
-        if tips.contains(&tip) {
-            // Already the centre of a face (the edge was walked on both sides): debris.
-            dropped[i] = true;
-            stats.fragments += 1;
-            continue;
-        }
         let hosts = |min: usize| (0..faces.len()).find(|&j| j != i && faces[j].len() >= min && !centre.contains_key(&j) && faces[j].contains(&base));
-        let host = hosts(5).or_else(|| hosts(4));
+        let host = if uses(tip) == 1 && uses(base) > 1 && !tips.contains(&tip) { hosts(5).or_else(|| hosts(4)) } else { None };
         if let Some(j) = host {
             tips.insert(tip);
             centre.insert(j, (tip, base));
             dropped[i] = true;
             stats.darts += 1;
+        } else if matches!((0..faces.len()).filter(|&j| j != i && has_edge(&faces[j], tip, base)).count(), 0 | 2) {
+            // An edge no other face has (both ends free, a tip already
+            // centred elsewhere, a dangling path of such 2-gons) or that two
+            // faces already share: debris, and dropping it opens no boundary.
+            dropped[i] = true;
+            stats.fragments += 1;
         }
     }
     let mut index = 0;
@@ -532,6 +523,12 @@ fn shortest_chord(faces: &[Vec<u32>], from: usize, barrier: &HashSet<Edge>) -> O
     None
 }
 
+/// Whether `face` has the edge `a–b` (either direction).
+fn has_edge(face: &[u32], a: u32, b: u32) -> bool {
+    let n = face.len();
+    (0..n).any(|k| key(face[k], face[(k + 1) % n]) == key(a, b))
+}
+
 /// Puts `m` between `a` and `b` in every face that has the edge `a–b`.
 fn insert_midpoint(faces: &mut [Vec<u32>], a: u32, b: u32, m: u32) {
     for f in faces.iter_mut() {
@@ -726,5 +723,20 @@ mod tests {
         let t = poly_topology(positions.len(), faces.iter().map(|f| &f[..]));
         assert!(t.is_oriented_manifold());
         assert_eq!((t.components, t.boundary_loops, t.euler_characteristic), (1, 1, 1));
+    }
+
+    /// A 2-gon on the edge two quads already share is dropped: the edge is
+    /// manifold without it.
+    #[test]
+    fn a_two_gon_on_a_shared_edge_is_dropped() {
+        let mut positions: Vec<[f64; 3]> = (0..6).map(|i| [(i % 3) as f64, (i / 3) as f64, 0.0]).collect();
+        let mut faces: Vec<Vec<u32>> = vec![vec![0, 1, 4, 3], vec![1, 2, 5, 4], vec![1, 4]];
+        let rim = boundary_edges(&faces[..2]);
+        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &rim, |_, _, _| {});
+        assert_eq!((stats.fragments, stats.non_quads_after), (1, 0));
+        assert_eq!(faces.len(), 2);
+        let t = poly_topology(positions.len(), faces.iter().map(|f| &f[..]));
+        assert!(t.is_oriented_manifold());
+        assert_eq!((t.boundary_loops, t.euler_characteristic), (1, 1));
     }
 }
