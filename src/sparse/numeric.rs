@@ -1,6 +1,6 @@
 //! The numeric phase (up-looking LDLᵀ) and the triangular solves.
 
-use super::symbolic::LdltSymbolic;
+use super::symbolic::{LdltSymbolic, RowPatterns};
 use super::{CsMat, SparseError};
 use std::sync::Arc;
 
@@ -48,7 +48,7 @@ pub struct Ldlt {
     check: PivotCheck,
     /// Row indices of strictly lower `L` by column (ascending), written by
     /// the first complete numeric pass: they are the transpose of the
-    /// symbolic row structure, cheapest to produce while filling `lx`.
+    /// row patterns the numeric pass walks, cheapest to produce while filling `lx`.
     l_rowind: Vec<u32>,
     /// Whether `l_rowind` is complete (a numeric pass has finished).
     rows_ready: bool,
@@ -60,6 +60,8 @@ pub struct Ldlt {
     y: Vec<f64>,
     /// Per column of `L`, the next free slot while rows are appended.
     next: Vec<usize>,
+    /// Scratch for the row patterns of `L`, walked again in every pass.
+    rows: RowPatterns,
 }
 
 impl Ldlt {
@@ -95,6 +97,7 @@ impl Ldlt {
             d: vec![0.0; n],
             y: vec![0.0; n],
             next: vec![0; n],
+            rows: RowPatterns::new(n),
             symbolic,
             check,
         };
@@ -144,12 +147,14 @@ impl Ldlt {
     /// writing `L`'s row indices when `WRITE_ROWS`.
     fn numeric<const WRITE_ROWS: bool>(&mut self, data: &[f64], scale: f64) -> Result<(), SparseError> {
         let s = &*self.symbolic;
-        let (l_rowind, lx, d, y, next) = (&mut self.l_rowind, &mut self.lx, &mut self.d, &mut self.y, &mut self.next);
+        let (l_rowind, lx, d, y, next, rows) =
+            (&mut self.l_rowind, &mut self.lx, &mut self.d, &mut self.y, &mut self.next, &mut self.rows);
         next.copy_from_slice(&s.l_colptr[..s.n]);
+        rows.reset();
         // Up-looking LDLᵀ (Davis, "Algorithm 849: A concise sparse Cholesky
         // factorization package", 2005): row k of L solves
         // L_{0..k,0..k} D y = c_{0..k,k}, a sparse triangular solve over the
-        // precomputed row pattern of L; then d_k = c_kk − Σ_i L_ki y_i.
+        // row pattern of L; then d_k = c_kk − Σ_i L_ki y_i.
         for k in 0..s.n {
             for q in s.c_ptr[k]..s.c_ptr[k + 1] {
                 y[s.c_row[q] as usize] += data[s.c_src[q]];
@@ -159,7 +164,9 @@ impl Ldlt {
             let mut dk = akk;
             // The row pattern is in topological order: column i updates
             // only rows that are its etree ancestors, which come later.
-            for &i in &s.r_col[s.r_ptr[k]..s.r_ptr[k + 1]] {
+            let upper = &s.c_row[s.c_ptr[k]..s.c_ptr[k + 1]];
+            // The diagonal entry (row k) starts no path: it is k itself, marked.
+            for &i in rows.of_row(k, upper, |i| s.parent[i]) {
                 let i = i as usize;
                 let yi = y[i];
                 y[i] = 0.0;

@@ -16,15 +16,16 @@ pub(crate) const NONE: u32 = u32::MAX;
 ///
 /// - the AMD permutation `perm` (`perm[k]` = original index of the `k`-th pivot);
 /// - the elimination tree of `PAPᵀ`;
-/// - the column counts of `L` (so the numeric phase sizes `L` exactly once)
-///   and its row structure, in the order the up-looking numeric phase
-///   visits it;
+/// - the column counts of `L` (so the numeric phase sizes `L` exactly once);
+///   its row structure is not stored: the numeric phase walks each row's
+///   etree paths again ([`RowPatterns`]), which costs `O(nnz(L))` per
+///   factorization against `Σ_j |L_{*j}|²` for the numbers, and saves 4
+///   bytes per entry of `L` (a quarter of a factorization's memory);
 /// - a gather plan: for each column `k` of the upper triangle of `PAPᵀ`,
 ///   which stored entries of `A` land in which row;
 /// - a copy of `A`'s pattern, so `refactor` can reject a different one.
 ///
-/// Memory is `O(nnz(A) + nnz(L) + n)`: 4 bytes per entry of `L` (its row
-/// structure), 16 bytes per stored entry of `A`.
+/// Memory is `O(nnz(A) + n)`: 16 bytes per stored entry of `A`.
 #[derive(Clone, Debug)]
 pub struct LdltSymbolic {
     pub(crate) n: usize,
@@ -32,11 +33,6 @@ pub struct LdltSymbolic {
     pub(crate) parent: Vec<u32>,
     /// Column pointers of strict-lower `L` (length `n + 1`).
     pub(crate) l_colptr: Vec<usize>,
-    /// Row pointers of strict-lower `L` (length `n + 1`).
-    pub(crate) r_ptr: Vec<usize>,
-    /// Column indices of strict-lower `L` by row, each row in a topological
-    /// order of its row subtree (a column before its etree ancestors).
-    pub(crate) r_col: Vec<u32>,
     /// Column pointers of the upper triangle (with diagonal) of `PAPᵀ`.
     pub(crate) c_ptr: Vec<usize>,
     /// Permuted row index `r <= k` of each gathered entry.
@@ -74,7 +70,7 @@ impl LdltSymbolic {
         }
         let indptr = a.proper_indptr();
         let indices = a.indices();
-        let (perm, iperm, lnz_hint) = amd_order(n, &indptr, indices);
+        let (perm, iperm, _) = amd_order(n, &indptr, indices);
 
         // Gather plan for the upper triangle of C = PAPᵀ, column by column.
         // Entry (i, j) of A goes to (iperm[i], iperm[j]); of each mirrored
@@ -107,15 +103,13 @@ impl LdltSymbolic {
             }
         }
 
-        let (parent, l_colptr, r_ptr, r_col) = lower_structure(n, &c_ptr, &c_row, lnz_hint);
+        let (parent, l_colptr) = lower_structure(n, &c_ptr, &c_row);
 
         Ok(LdltSymbolic {
             n,
             perm,
             parent,
             l_colptr,
-            r_ptr,
-            r_col,
             c_ptr,
             c_row,
             c_src,
@@ -209,65 +203,83 @@ fn pattern_with_diagonal(n: usize, indptr: &[usize], indices: &[usize]) -> (Vec<
     (ptr, ind)
 }
 
-/// The elimination tree, the column counts of `L` and its row structure.
-///
-/// Row `k` of `L` is the set of nodes on the etree paths from each `r < k`
-/// with `c[r, k] != 0` up to `k` (the "row subtree"), so walking those
-/// paths with a per-row mark visits every entry once: `O(nnz(L))`, in a
-/// single walk. The walk also builds the tree: a node reached with no parent
-/// yet is a root of the forest of columns `< k` and gets parent `k` (Davis,
-/// LDL's symbolic pass, 2005). Each row's columns are stored in a
-/// *topological* order of its row subtree (every column before its etree
-/// ancestors), which the numeric phase needs: each path found, itself
-/// ascending, goes in front of the paths found before it, because it ends
-/// below one of them. The column structure (row indices of `L`) is then the
-/// transpose, which the first numeric pass writes as it goes.
-///
-/// `capacity` is a guess of `nnz(L)` (AMD's estimate) to size `r_col`.
-/// Returns `(parent, l_colptr, r_ptr, r_col)`.
-fn lower_structure(
-    n: usize,
-    c_ptr: &[usize],
-    c_row: &[u32],
-    capacity: usize,
-) -> (Vec<u32>, Vec<usize>, Vec<usize>, Vec<u32>) {
+/// The elimination tree and the column counts of `L`, from one walk over
+/// every row's pattern ([`RowPatterns`]): a node reached with no parent yet
+/// is a root of the forest of columns `< k` and gets parent `k` (Davis,
+/// LDL's symbolic pass, 2005). `O(nnz(L))`. Returns `(parent, l_colptr)`.
+fn lower_structure(n: usize, c_ptr: &[usize], c_row: &[u32]) -> (Vec<u32>, Vec<usize>) {
     let mut parent = vec![NONE; n];
-    let mut mark = vec![NONE; n];
     let mut colptr = vec![0usize; n + 1];
-    let mut r_ptr = Vec::with_capacity(n + 1);
-    r_ptr.push(0);
-    let mut r_col: Vec<u32> = Vec::with_capacity(capacity);
-    // Row k in discovery order, and where each path starts in it.
-    let mut row: Vec<u32> = Vec::with_capacity(n);
-    let mut path_starts: Vec<usize> = Vec::with_capacity(n);
+    let mut rows = RowPatterns::new(n);
     for k in 0..n {
-        mark[k] = k as u32;
-        row.clear();
-        path_starts.clear();
-        for &r in &c_row[c_ptr[k]..c_ptr[k + 1]] {
-            path_starts.push(row.len());
-            let mut i = r as usize;
-            // Every r < k has k as an etree ancestor, so the climb stops at
-            // k (marked) at the latest.
-            while mark[i] != k as u32 {
-                if parent[i] == NONE {
-                    parent[i] = k as u32;
-                }
-                row.push(i as u32);
-                colptr[i + 1] += 1;
-                mark[i] = k as u32;
-                i = parent[i] as usize;
+        let pattern = rows.of_row(k, &c_row[c_ptr[k]..c_ptr[k + 1]], |i| {
+            if parent[i] == NONE {
+                parent[i] = k as u32;
             }
+            parent[i]
+        });
+        for &i in pattern {
+            colptr[i as usize + 1] += 1;
         }
-        let mut end = row.len();
-        for &start in path_starts.iter().rev() {
-            r_col.extend_from_slice(&row[start..end]);
-            end = start;
-        }
-        r_ptr.push(r_col.len());
     }
     for k in 0..n {
         colptr[k + 1] += colptr[k];
     }
-    (parent, colptr, r_ptr, r_col)
+    (parent, colptr)
+}
+
+/// Scratch for the patterns of the rows of `L`, one row at a time.
+///
+/// Row `k` of strict-lower `L` is the set of nodes on the etree paths from
+/// each `r < k` with `c[r, k] != 0` up to `k` (the "row subtree"), so
+/// walking those paths with a per-row mark visits each entry once. The
+/// columns come out in a *topological* order of the row subtree (every
+/// column before its etree ancestors), which the up-looking numeric phase
+/// needs: each path found, itself ascending, goes in front of the paths
+/// found before it, because it ends below one of them.
+#[derive(Clone, Debug)]
+pub(crate) struct RowPatterns {
+    mark: Vec<u32>,
+    /// Row `k` in discovery order, and where each path starts in it.
+    found: Vec<u32>,
+    path_starts: Vec<usize>,
+    pattern: Vec<u32>,
+}
+
+impl RowPatterns {
+    pub(crate) fn new(n: usize) -> Self {
+        RowPatterns { mark: vec![NONE; n], found: Vec::with_capacity(n), path_starts: Vec::with_capacity(n), pattern: Vec::with_capacity(n) }
+    }
+
+    /// Forgets every mark (before walking the rows again from row 0).
+    pub(crate) fn reset(&mut self) {
+        self.mark.fill(NONE);
+    }
+
+    /// The pattern of row `k` (rows must come in increasing order since the
+    /// last [`Self::reset`]), given the rows `upper` (all `< k`) of column
+    /// `k` of `PAPᵀ`'s upper triangle and the etree `parent` of a node.
+    pub(crate) fn of_row(&mut self, k: usize, upper: &[u32], mut parent: impl FnMut(usize) -> u32) -> &[u32] {
+        self.mark[k] = k as u32;
+        self.found.clear();
+        self.path_starts.clear();
+        for &r in upper {
+            self.path_starts.push(self.found.len());
+            let mut i = r as usize;
+            // Every r < k has k as an etree ancestor, so the climb stops at
+            // k (marked) at the latest.
+            while self.mark[i] != k as u32 {
+                self.found.push(i as u32);
+                self.mark[i] = k as u32;
+                i = parent(i) as usize;
+            }
+        }
+        self.pattern.clear();
+        let mut end = self.found.len();
+        for &start in self.path_starts.iter().rev() {
+            self.pattern.extend_from_slice(&self.found[start..end]);
+            end = start;
+        }
+        &self.pattern
+    }
 }

@@ -165,11 +165,13 @@ fn structure_of_l_matches_brute_force_elimination() {
         let sym = ldlt.symbolic();
         let full = brute_force_fill(&a, sym.permutation());
         let (colptr, rowind) = ldlt.l_structure();
+        let mut rows = crate::sparse::symbolic::RowPatterns::new(seed_n);
         for j in 0..seed_n {
             let expected: Vec<u32> = (j + 1..seed_n).filter(|&r| full[r][j]).map(|r| r as u32).collect();
             assert_eq!(&rowind[colptr[j]..colptr[j + 1]], expected.as_slice(), "column {j}");
-            // Row j's symbolic pattern holds the same entries, transposed.
-            let mut row: Vec<u32> = sym.r_col[sym.r_ptr[j]..sym.r_ptr[j + 1]].to_vec();
+            // Row j's pattern (walked by the numeric phase) holds the same entries, transposed.
+            let parents: Vec<u32> = sym.etree().map(|p| p.map_or(u32::MAX, |p| p as u32)).collect();
+            let mut row: Vec<u32> = rows.of_row(j, &sym.c_row[sym.c_ptr[j]..sym.c_ptr[j + 1]], |i| parents[i]).to_vec();
             row.sort_unstable();
             let expected_row: Vec<u32> = (0..j).filter(|&c| full[j][c]).map(|c| c as u32).collect();
             assert_eq!(row, expected_row, "row {j}");
