@@ -12,10 +12,12 @@ use crate::mesh::{IndexedMesh, MeshError, SurfaceMesh};
 
 /// Size limits on an input mesh, checked right after parsing.
 ///
-/// Memory: `ricciquad remesh` peaks at about 5 KB per input triangle,
-/// linear in the size (measured peak RSS on tori of 25k, 50k and 100k
-/// triangles: 120, 258 and 522 MB), so the default face limit corresponds
-/// to roughly 25 GB; lower it where memory is tight (a browser tab).
+/// Memory: `ricciquad remesh` peaks at about 3 KB per input triangle
+/// (≈ 290 MB per 100k), close to linear in the size (measured peak RSS on
+/// fandisk subdivided to 130k and 361k triangles: 388 MB and 1.04 GB; the
+/// largest single item is the LDLᵀ factor of the Poisson system), so the
+/// default face limit corresponds to roughly 15 GB; lower it where memory
+/// is tight (a browser tab).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[non_exhaustive]
 pub struct InputLimits {
