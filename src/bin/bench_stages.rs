@@ -169,6 +169,9 @@ fn measure(spec: &MeshSpec, runs: usize, warmup: usize) -> Value {
     let mut samples: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
     let mut last = None;
     for run in 0..warmup + runs {
+        // The previous run's result (every stage's output) goes first: kept
+        // alive, it would add a whole run's data to the peak measured.
+        last = None;
         let mut done: Option<&'static str> = None;
         match remesh(&mesh, &options, &mut |p| done = Some(p.stage)) {
             Ok(result) => {
