@@ -5,10 +5,11 @@
 //! counts — nothing from the extraction's data structures.
 //!
 //! Two levels: `valid` (all quads, manifold, oriented, the input's genus and
-//! boundary loops) holds on every shared mesh; `acceptable` adds the quality bounds of the issue (minimum
-//! scaled Jacobian, no flipped quads, Hausdorff distance, features kept) and
-//! holds on the cube, sphere.obj, torus.off, eight.off, rockerarm.obj and
-//! beetle.off today.
+//! boundary loops) holds on every shared mesh; `acceptable` adds the
+//! quality bounds of the issue (minimum scaled Jacobian, no flipped quads,
+//! Hausdorff distance, features kept) and
+//! holds on the cube, sphere.obj, torus.off, eight.off, rockerarm.obj,
+//! kitten.off and beetle.off today.
 
 mod common;
 
@@ -90,14 +91,57 @@ fn topology(p: &Polygons) -> (usize, usize, i64, usize, usize) {
     (non_manifold, misoriented, genus, loops, components)
 }
 
-/// Area-weighted normal of the input near `point`: the normal of the closest input vertex's fan.
-fn input_normals(mesh: &SurfaceMesh) -> Vec<(Vec3, Vec3)> {
-    mesh.faces()
-        .map(|f| {
-            let p = mesh.face_vertices(f).map(|v| mesh.positions()[v]);
-            ((p[0] + p[1] + p[2]) / 3.0, (p[1] - p[0]).cross(&(p[2] - p[0])))
-        })
-        .collect()
+/// The input's triangles as corner positions.
+fn input_triangles(mesh: &SurfaceMesh) -> Vec<[Vec3; 3]> {
+    mesh.faces().map(|f| mesh.face_vertices(f).map(|v| mesh.positions()[v])).collect()
+}
+
+/// The point of triangle `t` closest to `p` (by the Voronoi regions of its
+/// vertices, edges and interior).
+fn closest_on_triangle(p: Vec3, [a, b, c]: [Vec3; 3]) -> Vec3 {
+    let (ab, ac, ap) = (b - a, c - a, p - a);
+    let (d1, d2) = (ab.dot(&ap), ac.dot(&ap));
+    if d1 <= 0.0 && d2 <= 0.0 {
+        return a;
+    }
+    let bp = p - b;
+    let (d3, d4) = (ab.dot(&bp), ac.dot(&bp));
+    if d3 >= 0.0 && d4 <= d3 {
+        return b;
+    }
+    let vc = d1 * d4 - d3 * d2;
+    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+        return a + ab * (d1 / (d1 - d3));
+    }
+    let cp = p - c;
+    let (d5, d6) = (ab.dot(&cp), ac.dot(&cp));
+    if d6 >= 0.0 && d5 <= d6 {
+        return c;
+    }
+    let vb = d5 * d2 - d1 * d6;
+    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+        return a + ac * (d2 / (d2 - d6));
+    }
+    let va = d3 * d6 - d5 * d4;
+    if va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0 {
+        return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+    }
+    let denominator = 1.0 / (va + vb + vc);
+    a + ab * (vb * denominator) + ac * (vc * denominator)
+}
+
+/// The normal (unnormalized) of the input triangle closest to `point`:
+/// exact point–triangle distances over the triangles with the 16 nearest
+/// centroids (the nearest centroid alone can sit across a thin part).
+fn input_normal_near(triangles: &[[Vec3; 3]], point: Vec3) -> Vec3 {
+    let centroid = |t: &[Vec3; 3]| (t[0] + t[1] + t[2]) / 3.0;
+    let mut order: Vec<(f64, usize)> = triangles.iter().enumerate().map(|(i, t)| ((centroid(t) - point).norm_squared(), i)).collect();
+    let k = order.len().min(16);
+    order.select_nth_unstable_by(k - 1, |a, b| a.0.total_cmp(&b.0));
+    let distance = |i: usize| (closest_on_triangle(point, triangles[i]) - point).norm_squared();
+    let best = order[..k].iter().map(|&(_, i)| i).min_by(|&a, &b| distance(a).total_cmp(&distance(b))).expect("input triangles");
+    let [a, b, c] = triangles[best];
+    (b - a).cross(&(c - a))
 }
 
 /// Remeshes with the CLI's defaults and checks the output topology on the
@@ -132,18 +176,14 @@ fn acceptable(name: &str, mesh: &SurfaceMesh, genus: i64, loops: usize) {
     let min_sj = quads.iter().map(|q| scaled_jacobian(&q.map(pos))).fold(f64::INFINITY, f64::min);
     assert!(min_sj > 0.2, "{name}: min scaled Jacobian {min_sj}");
 
-    // Flipped quads: against the normal of the nearest input face (by centroid).
-    let normals = input_normals(mesh);
+    // Flipped quads: against the normal of the input triangle closest to the centroid.
+    let triangles = input_triangles(mesh);
     let flipped = quads
         .iter()
         .filter(|q| {
             let p = q.map(pos);
             let c = (p[0] + p[1] + p[2] + p[3]) / 4.0;
-            let (_, n) = normals
-                .iter()
-                .min_by(|a, b| (a.0 - c).norm_squared().total_cmp(&(b.0 - c).norm_squared()))
-                .expect("input faces");
-            quad_normal(&p).dot(n) <= 0.0
+            quad_normal(&p).dot(&input_normal_near(&triangles, c)) <= 0.0
         })
         .count();
     assert_eq!(flipped, 0, "{name}: flipped quads");
@@ -202,6 +242,12 @@ fn shared_meshes_remesh_to_valid_quad_meshes() {
 fn rockerarm_remeshes_to_an_acceptable_quad_mesh() {
     let Some(mesh) = common::load_shared("rockerarm.obj") else { return };
     acceptable("rockerarm.obj", &mesh, 1, 0);
+}
+
+#[test]
+fn kitten_remeshes_to_an_acceptable_quad_mesh() {
+    let Some(mesh) = common::load_shared("kitten.off") else { return };
+    acceptable("kitten.off", &mesh, 1, 0);
 }
 
 #[test]
