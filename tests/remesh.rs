@@ -16,7 +16,7 @@ mod common;
 use ricciquad::features::detect_features;
 use ricciquad::mesh::{shapes, SurfaceMesh, Vec3};
 use ricciquad::pipeline::{remesh, RemeshOptions};
-use ricciquad::quad::{feature_preservation, hausdorff_distance, quad_normal, scaled_jacobian, QuadMesh, FEATURE_TOLERANCE};
+use ricciquad::quad::{feature_preservation, hausdorff_distance, quad_normal, scaled_jacobian, PrimitiveGrid, QuadMesh, FEATURE_TOLERANCE};
 use std::collections::HashMap;
 
 /// Polygons read back from OBJ text by this test's own parser.
@@ -96,54 +96,6 @@ fn input_triangles(mesh: &SurfaceMesh) -> Vec<[Vec3; 3]> {
     mesh.faces().map(|f| mesh.face_vertices(f).map(|v| mesh.positions()[v])).collect()
 }
 
-/// The point of triangle `t` closest to `p` (by the Voronoi regions of its
-/// vertices, edges and interior).
-fn closest_on_triangle(p: Vec3, [a, b, c]: [Vec3; 3]) -> Vec3 {
-    let (ab, ac, ap) = (b - a, c - a, p - a);
-    let (d1, d2) = (ab.dot(&ap), ac.dot(&ap));
-    if d1 <= 0.0 && d2 <= 0.0 {
-        return a;
-    }
-    let bp = p - b;
-    let (d3, d4) = (ab.dot(&bp), ac.dot(&bp));
-    if d3 >= 0.0 && d4 <= d3 {
-        return b;
-    }
-    let vc = d1 * d4 - d3 * d2;
-    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
-        return a + ab * (d1 / (d1 - d3));
-    }
-    let cp = p - c;
-    let (d5, d6) = (ab.dot(&cp), ac.dot(&cp));
-    if d6 >= 0.0 && d5 <= d6 {
-        return c;
-    }
-    let vb = d5 * d2 - d1 * d6;
-    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
-        return a + ac * (d2 / (d2 - d6));
-    }
-    let va = d3 * d6 - d5 * d4;
-    if va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0 {
-        return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
-    }
-    let denominator = 1.0 / (va + vb + vc);
-    a + ab * (vb * denominator) + ac * (vc * denominator)
-}
-
-/// The normal (unnormalized) of the input triangle closest to `point`:
-/// exact point–triangle distances over the triangles with the 16 nearest
-/// centroids (the nearest centroid alone can sit across a thin part).
-fn input_normal_near(triangles: &[[Vec3; 3]], point: Vec3) -> Vec3 {
-    let centroid = |t: &[Vec3; 3]| (t[0] + t[1] + t[2]) / 3.0;
-    let mut order: Vec<(f64, usize)> = triangles.iter().enumerate().map(|(i, t)| ((centroid(t) - point).norm_squared(), i)).collect();
-    let k = order.len().min(16);
-    order.select_nth_unstable_by(k - 1, |a, b| a.0.total_cmp(&b.0));
-    let distance = |i: usize| (closest_on_triangle(point, triangles[i]) - point).norm_squared();
-    let best = order[..k].iter().map(|&(_, i)| i).min_by(|&a, &b| distance(a).total_cmp(&distance(b))).expect("input triangles");
-    let [a, b, c] = triangles[best];
-    (b - a).cross(&(c - a))
-}
-
 /// Remeshes with the CLI's defaults and checks the output topology on the
 /// re-read OBJ; returns the re-read polygons and the run's parameterization flips.
 fn valid(name: &str, mesh: &SurfaceMesh, genus: i64, loops: usize) -> (Polygons, usize) {
@@ -176,14 +128,18 @@ fn acceptable(name: &str, mesh: &SurfaceMesh, genus: i64, loops: usize) {
     let min_sj = quads.iter().map(|q| scaled_jacobian(&q.map(pos))).fold(f64::INFINITY, f64::min);
     assert!(min_sj > 0.2, "{name}: min scaled Jacobian {min_sj}");
 
-    // Flipped quads: against the normal of the input triangle closest to the centroid.
+    // Flipped quads: against the normal of the input triangle closest to the
+    // centroid (exact point–triangle distance; the triangle with the nearest
+    // centroid can sit across a thin part).
     let triangles = input_triangles(mesh);
+    let grid = PrimitiveGrid::triangles(triangles.clone());
     let flipped = quads
         .iter()
         .filter(|q| {
             let p = q.map(pos);
             let c = (p[0] + p[1] + p[2] + p[3]) / 4.0;
-            quad_normal(&p).dot(&input_normal_near(&triangles, c)) <= 0.0
+            let [a, b, t] = triangles[grid.closest(&c).expect("input triangles").index];
+            quad_normal(&p).dot(&(b - a).cross(&(t - a))) <= 0.0
         })
         .count();
     assert_eq!(flipped, 0, "{name}: flipped quads");
