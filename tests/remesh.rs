@@ -159,6 +159,15 @@ fn acceptable(name: &str, mesh: &SurfaceMesh, genus: i64, loops: usize) {
     );
 }
 
+/// [`acceptable`] on a shared mesh, with the genus and boundary loops its
+/// SOURCES.md documents (skipped when the shared folder is missing).
+fn acceptable_shared(file: &str) {
+    let &(_, _, _, genus, loops) = common::SHARED_MESHES.iter().find(|m| m.0 == file).expect("a listed shared mesh");
+    if let Some(mesh) = common::load_shared(file) {
+        acceptable(file, &mesh, genus, loops);
+    }
+}
+
 #[test]
 fn cube_remeshes_to_a_valid_quad_mesh() {
     let mesh = SurfaceMesh::new(&shapes::cube(8)).unwrap();
@@ -167,20 +176,17 @@ fn cube_remeshes_to_a_valid_quad_mesh() {
 
 #[test]
 fn sphere_remeshes_to_a_valid_quad_mesh() {
-    let Some(mesh) = common::load_shared("sphere.obj") else { return };
-    acceptable("sphere.obj", &mesh, 0, 0);
+    acceptable_shared("sphere.obj");
 }
 
 #[test]
 fn torus_remeshes_to_a_valid_quad_mesh() {
-    let Some(mesh) = common::load_shared("torus.off") else { return };
-    acceptable("torus.off", &mesh, 1, 0);
+    acceptable_shared("torus.off");
 }
 
 #[test]
 fn eight_remeshes_to_an_acceptable_quad_mesh() {
-    let Some(mesh) = common::load_shared("eight.off") else { return };
-    acceptable("eight.off", &mesh, 2, 0);
+    acceptable_shared("eight.off");
 }
 
 /// Every shared mesh gives an all-quad manifold with the input's genus and
@@ -196,22 +202,18 @@ fn shared_meshes_remesh_to_valid_quad_meshes() {
 
 #[test]
 fn rockerarm_remeshes_to_an_acceptable_quad_mesh() {
-    let Some(mesh) = common::load_shared("rockerarm.obj") else { return };
-    acceptable("rockerarm.obj", &mesh, 1, 0);
+    acceptable_shared("rockerarm.obj");
 }
 
 #[test]
 fn kitten_remeshes_to_an_acceptable_quad_mesh() {
-    let Some(mesh) = common::load_shared("kitten.off") else { return };
-    acceptable("kitten.off", &mesh, 1, 0);
+    acceptable_shared("kitten.off");
 }
 
 #[test]
 fn beetle_remeshes_to_an_acceptable_quad_mesh() {
-    let Some(mesh) = common::load_shared("beetle.off") else { return };
-    acceptable("beetle.off", &mesh, 0, 11);
+    acceptable_shared("beetle.off");
 }
-
 
 /// Issue 8: `remesh --repair` from the CLI on the two shared meshes that
 /// need repair (beetle.off has coincident vertex pairs, block.obj slivers)
@@ -219,7 +221,7 @@ fn beetle_remeshes_to_an_acceptable_quad_mesh() {
 #[test]
 fn cli_remesh_with_repair_writes_valid_quad_meshes() {
     let Some(dir) = common::shared_meshes() else { return };
-    for (file, genus, loops) in [("beetle.off", 0, 11), ("block.obj", 3, 0)] {
+    for &(file, _, _, genus, loops) in common::SHARED_MESHES.iter().filter(|m| matches!(m.0, "beetle.off" | "block.obj")) {
         let out = std::env::temp_dir().join(format!("ricciquad-repair-{}-{file}.obj", std::process::id()));
         let run = std::process::Command::new(env!("CARGO_BIN_EXE_ricciquad"))
             .args(["remesh", dir.join(file).to_str().unwrap(), "--repair", "-o", out.to_str().unwrap()])
