@@ -594,19 +594,22 @@ mod tests {
         count.into_iter().filter(|&(_, c)| c == 1).map(|(e, _)| e).collect()
     }
 
+    /// A planar grid of `k × k` unit cells: its `(k+1)²` vertices and its
+    /// quads, cell `(x, y)` at index `y·k + x`.
+    fn grid(k: u32) -> (Vec<[f64; 3]>, Vec<Vec<u32>>) {
+        let v = |x: u32, y: u32| y * (k + 1) + x;
+        let positions = (0..(k + 1) * (k + 1)).map(|i| [(i % (k + 1)) as f64, (i / (k + 1)) as f64, 0.0]).collect();
+        let faces = (0..k * k).map(|c| (c % k, c / k)).map(|(x, y)| vec![v(x, y), v(x + 1, y), v(x + 1, y + 1), v(x, y + 1)]).collect();
+        (positions, faces)
+    }
+
     /// Two quads folded flat around an interior vertex of valence 2 (inside
     /// a grid) become one quad, and the vertex is no longer used.
     #[test]
     fn a_valence_two_vertex_is_dissolved() {
         let v = |x: u32, y: u32| y * 4 + x;
-        let mut faces: Vec<Vec<u32>> = Vec::new();
-        for y in 0..3 {
-            for x in 0..3 {
-                if (x, y) != (1, 1) {
-                    faces.push(vec![v(x, y), v(x + 1, y), v(x + 1, y + 1), v(x, y + 1)]);
-                }
-            }
-        }
+        let (_, mut faces) = grid(3);
+        faces.remove(4);
         // The centre cell split through an extra vertex 16 joined to two opposite corners.
         faces.push(vec![16, v(1, 1), v(2, 1), v(2, 2)]);
         faces.push(vec![16, v(2, 2), v(1, 2), v(1, 1)]);
@@ -635,19 +638,11 @@ mod tests {
     /// two triangles: the repair must leave only quads, still a disk.
     #[test]
     fn two_triangles_become_quads() {
-        let mut positions: Vec<[f64; 3]> = (0..16).map(|i| [(i % 4) as f64, (i / 4) as f64, 0.0]).collect();
+        let (mut positions, mut faces) = grid(3);
         let v = |x: u32, y: u32| y * 4 + x;
-        let mut faces: Vec<Vec<u32>> = Vec::new();
-        for y in 0..3 {
-            for x in 0..3 {
-                if (x, y) == (1, 1) {
-                    faces.push(vec![v(1, 1), v(2, 1), v(2, 2)]);
-                    faces.push(vec![v(1, 1), v(2, 2), v(1, 2)]);
-                } else {
-                    faces.push(vec![v(x, y), v(x + 1, y), v(x + 1, y + 1), v(x, y + 1)]);
-                }
-            }
-        }
+        faces.remove(4);
+        faces.push(vec![v(1, 1), v(2, 1), v(2, 2)]);
+        faces.push(vec![v(1, 1), v(2, 2), v(1, 2)]);
         let before = poly_topology(positions.len(), faces.iter().map(|f| &f[..]));
         let rim = boundary_edges(&faces);
         let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &rim, |_, _, _| {});
@@ -705,14 +700,7 @@ mod tests {
     /// both copies and the lone quad are dropped, the cell's hole is closed.
     #[test]
     fn duplicates_and_fragments_are_dropped() {
-        let mut positions: Vec<[f64; 3]> = (0..121).map(|i| [(i % 11) as f64, (i / 11) as f64, 0.0]).collect();
-        let v = |x: u32, y: u32| y * 11 + x;
-        let mut faces: Vec<Vec<u32>> = Vec::new();
-        for y in 0..10 {
-            for x in 0..10 {
-                faces.push(vec![v(x, y), v(x + 1, y), v(x + 1, y + 1), v(x, y + 1)]);
-            }
-        }
+        let (mut positions, mut faces) = grid(10);
         let rim = boundary_edges(&faces);
         faces.push(faces[55].clone());
         positions.extend([[20.0, 0.0, 0.0], [21.0, 0.0, 0.0], [21.0, 1.0, 0.0], [20.0, 1.0, 0.0]]);
@@ -729,9 +717,10 @@ mod tests {
     /// manifold without it.
     #[test]
     fn a_two_gon_on_a_shared_edge_is_dropped() {
-        let mut positions: Vec<[f64; 3]> = (0..6).map(|i| [(i % 3) as f64, (i / 3) as f64, 0.0]).collect();
-        let mut faces: Vec<Vec<u32>> = vec![vec![0, 1, 4, 3], vec![1, 2, 5, 4], vec![1, 4]];
-        let rim = boundary_edges(&faces[..2]);
+        let (mut positions, mut faces) = grid(2);
+        faces.truncate(2);
+        let rim = boundary_edges(&faces);
+        faces.push(vec![1, 4]);
         let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &rim, |_, _, _| {});
         assert_eq!((stats.fragments, stats.non_quads_after), (1, 0));
         assert_eq!(faces.len(), 2);
