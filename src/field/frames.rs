@@ -106,16 +106,22 @@ pub(crate) fn directed_transport(mesh: &HalfedgeMesh, transport: &EdgeData<f64>,
 /// The field's index formula needs the defect to agree with the transport to
 /// rounding, so both come from the same positions.
 pub(crate) fn angle_defects_from_positions(mesh: &SurfaceMesh) -> VertexData<f64> {
-    let positions = mesh.positions();
     let mut defect =
         VertexData::from_vec(mesh.vertices().map(|v| if mesh.is_boundary_vertex(v) { PI } else { 2.0 * PI }).collect());
     for h in mesh.interior_halfedges() {
-        let v = mesh.tail(h);
-        let u = positions[mesh.head(h)] - positions[v];
-        let w = positions[mesh.tail(mesh.prev(h))] - positions[v];
-        defect[v] -= u.cross(&w).norm().atan2(u.dot(&w));
+        defect[mesh.tail(h)] -= corner_angle(mesh, h);
     }
     defect
+}
+
+/// The corner angle at `tail(h)` in `face(h)` (between `h` and `prev(h)`),
+/// from positions with atan2.
+pub(crate) fn corner_angle(mesh: &SurfaceMesh, h: HalfedgeId) -> f64 {
+    let positions = mesh.positions();
+    let v = mesh.tail(h);
+    let u = positions[mesh.head(h)] - positions[v];
+    let w = positions[mesh.tail(mesh.prev(h))] - positions[v];
+    u.cross(&w).norm().atan2(u.dot(&w))
 }
 
 #[cfg(test)]

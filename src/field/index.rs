@@ -108,13 +108,13 @@ fn holonomy_error(v: VertexId, turns: f64) -> Error {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use crate::field::frames::{angle_defects_from_positions, face_frames, halfedge_angles, transport_angles};
     use crate::mesh::{IndexedMesh, Vec3};
 
     /// A fan of `n` triangles around vertex 0, lifted to a cone of height `h`.
-    fn fan(n: u32, h: f64) -> SurfaceMesh {
+    pub(in crate::field) fn fan(n: u32, h: f64) -> SurfaceMesh {
         let mut positions = vec![[0.0, 0.0, h]];
         for k in 0..n {
             let a = 2.0 * PI * k as f64 / n as f64;

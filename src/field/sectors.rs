@@ -24,7 +24,7 @@
 //! beside it is less aligned with (the face a wedge of one triangle was
 //! fixed to the other edge's direction), so the misfit stays in that face.
 
-use super::frames::{directed_transport, wrap_quarter};
+use super::frames::{corner_angle, directed_transport, wrap_quarter};
 use crate::features::Features;
 use crate::mesh::{EdgeData, EdgeId, FaceData, HalfedgeData, HalfedgeId, SurfaceMesh};
 use std::f64::consts::FRAC_PI_2;
@@ -32,8 +32,8 @@ use std::f64::consts::FRAC_PI_2;
 /// Opens every collapsed sector (see the [module docs](self)) at interior
 /// vertices by changing `matching` (the rounded one; k_s reads only the
 /// crossings inside a sector, so this is applied once) on one of its
-/// feature edges. Returns the edges changed. Sectors at boundary vertices are left alone (their corners
-/// come from the boundary's own turning).
+/// feature edges. Returns the edges changed. Sectors at boundary vertices
+/// are left alone (their corners come from the boundary's own turning).
 pub(crate) fn open_collapsed_sectors(
     mesh: &SurfaceMesh,
     features: &Features,
@@ -84,14 +84,6 @@ fn sector_quarters(
     (wedge / FRAC_PI_2).round() as i32
 }
 
-/// The corner angle at `tail(h)` in `face(h)`, between `h` and `prev(h)`.
-fn corner_angle(mesh: &SurfaceMesh, h: HalfedgeId) -> f64 {
-    let p = mesh.positions();
-    let v = mesh.tail(h);
-    let (a, b) = (p[mesh.head(h)] - p[v], p[mesh.tail(mesh.prev(h))] - p[v]);
-    a.cross(&b).norm().atan2(a.dot(&b))
-}
-
 /// δ of crossing halfedge `c` from `face(c)` to the face beyond it.
 fn residual_turning(mesh: &SurfaceMesh, transport: &EdgeData<f64>, theta: &FaceData<f64>, matching: &EdgeData<i32>, c: HalfedgeId) -> f64 {
     let (from, to) = (mesh.face(c).expect("interior edge"), mesh.face(mesh.twin(c)).expect("interior edge"));
@@ -120,8 +112,9 @@ mod tests {
     use super::*;
     use crate::features::{detect_features, FeatureOptions};
     use crate::field::frames::{angle_defects_from_positions, face_frames, halfedge_angles, transport_angles};
+    use crate::field::index::tests::fan;
     use crate::field::index::{matchings, vertex_indices};
-    use crate::mesh::{IndexedMesh, Vec3, VertexId};
+    use crate::mesh::{Vec3, VertexId};
 
     /// A flat disk fanned into 16 triangles of 22.5° around vertex 0, with
     /// two neighbouring spokes as feature edges, and a constant field (no
@@ -130,14 +123,7 @@ mod tests {
     /// centre's index drops from 0 to −1 (90° + 360° around it).
     #[test]
     fn a_narrow_sector_opens_to_a_quarter_turn() {
-        let n = 16u32;
-        let mut positions = vec![[0.0, 0.0, 0.0]];
-        positions.extend((0..n).map(|k| {
-            let a = std::f64::consts::TAU * k as f64 / n as f64;
-            [a.cos(), a.sin(), 0.0]
-        }));
-        let triangles = (0..n).map(|k| [0, 1 + k, 1 + (k + 1) % n]).collect();
-        let mesh = SurfaceMesh::new(&IndexedMesh { positions, triangles }).unwrap();
+        let mesh = fan(16, 0.0);
         let options = FeatureOptions::default().with_user_edges(vec![[0, 1], [0, 2]], true);
         let features = detect_features(&mesh, &options).unwrap();
         let frames = face_frames(&mesh);
