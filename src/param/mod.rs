@@ -918,7 +918,10 @@ fn immersion_start(
 /// conjugate-gradient steps on the normal equations EᵀE y = Eᵀ(values − d),
 /// started from the mean of every free variable's copies. Reading only the
 /// free variable's own coordinate would snap a whole feature curve to the
-/// value at its first vertex.
+/// value at its first vertex. Plain CG on purpose: the Jacobi-preconditioned
+/// [`conjugate_gradient`] gets less far in the same 50 steps here (measured:
+/// rockerarm's start error 0.19 → 0.73, joint's 0.06 → 0.08), and the
+/// matrix-free products need no `MᵀM`.
 fn project_onto_free(reduced: &poisson::Reduced, values: &[f64]) -> Vec<f64> {
     let n = reduced.free.len();
     let coordinates = reduced.expressions.len();
