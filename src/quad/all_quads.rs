@@ -36,6 +36,7 @@
 //! manifold surface of one component (the caller passes one component).
 //! Dissolved and dropped vertices are left unreferenced for the caller to drop.
 
+use super::topology::{find, union};
 use std::collections::{HashMap, HashSet, VecDeque};
 
 /// What [`make_all_quads`] did.
@@ -125,7 +126,7 @@ pub fn make_all_quads(
             centre.insert(j, (tip, base));
             dropped[i] = true;
             stats.darts += 1;
-        } else if matches!((0..faces.len()).filter(|&j| j != i && has_edge(&faces[j], tip, base)).count(), 0 | 2) {
+        } else if matches!((0..faces.len()).filter(|&j| j != i && edge_position(&faces[j], tip, base).is_some()).count(), 0 | 2) {
             // An edge no other face has (both ends free, a tip already
             // centred elsewhere, a dangling path of such 2-gons) or that two
             // faces already share: debris, and dropping it opens no boundary.
@@ -133,11 +134,7 @@ pub fn make_all_quads(
             stats.fragments += 1;
         }
     }
-    let mut index = 0;
-    faces.retain(|_| {
-        index += 1;
-        !dropped[index - 1]
-    });
+    drop_marked(faces, &dropped);
     let centre: HashMap<usize, (u32, u32)> = {
         let mut new_index = vec![usize::MAX; dropped.len()];
         let mut k = 0;
@@ -211,26 +208,18 @@ fn drop_duplicate_faces(faces: &mut Vec<Vec<u32>>) -> usize {
 fn drop_fragments(faces: &mut Vec<Vec<u32>>) -> usize {
     let vertex_count = faces.iter().flatten().map(|&v| v as usize + 1).max().unwrap_or(0);
     let mut parent: Vec<u32> = (0..vertex_count as u32).collect();
-    fn root(parent: &mut [u32], mut v: u32) -> u32 {
-        while parent[v as usize] != v {
-            parent[v as usize] = parent[parent[v as usize] as usize];
-            v = parent[v as usize];
-        }
-        v
-    }
     for f in faces.iter() {
         for &v in &f[1..] {
-            let (a, b) = (root(&mut parent, f[0]), root(&mut parent, v));
-            parent[a as usize] = b;
+            union(&mut parent, f[0], v);
         }
     }
     let mut size: HashMap<u32, usize> = HashMap::new();
     for f in faces.iter().filter(|f| !f.is_empty()) {
-        *size.entry(root(&mut parent, f[0])).or_default() += 1;
+        *size.entry(find(&mut parent, f[0])).or_default() += 1;
     }
     let total = faces.len() as f64;
     let before = faces.len();
-    faces.retain(|f| f.is_empty() || size[&root(&mut parent, f[0])] as f64 >= FRAGMENT_SHARE * total);
+    faces.retain(|f| f.is_empty() || size[&find(&mut parent, f[0])] as f64 >= FRAGMENT_SHARE * total);
     before - faces.len()
 }
 
@@ -269,11 +258,7 @@ fn open_pinches(positions: &[[f64; 3]], faces: &mut Vec<Vec<u32>>) -> usize {
         }
         strips.push(quad_strip(positions, &long, &short));
     }
-    let mut k = 0;
-    faces.retain(|_| {
-        k += 1;
-        !removed[k - 1]
-    });
+    drop_marked(faces, &removed);
     let opened = strips.len();
     faces.extend(strips.into_iter().flatten());
     opened
@@ -393,11 +378,7 @@ fn dissolve_valence_two(faces: &mut Vec<Vec<u32>>, barrier: &HashSet<Edge>) -> u
         dropped[j] = true;
         removed += 1;
     }
-    let mut k = 0;
-    faces.retain(|_| {
-        k += 1;
-        !dropped[k - 1]
-    });
+    drop_marked(faces, &dropped);
     removed
 }
 
@@ -523,17 +504,25 @@ fn shortest_chord(faces: &[Vec<u32>], from: usize, barrier: &HashSet<Edge>) -> O
     None
 }
 
-/// Whether `face` has the edge `a–b` (either direction).
-fn has_edge(face: &[u32], a: u32, b: u32) -> bool {
+/// Removes the faces whose flag in `marked` is set, keeping the order of the rest.
+fn drop_marked(faces: &mut Vec<Vec<u32>>, marked: &[bool]) {
+    let mut k = 0;
+    faces.retain(|_| {
+        k += 1;
+        !marked[k - 1]
+    });
+}
+
+/// Where `face` has the edge `a–b` (either direction): the position of its first corner.
+fn edge_position(face: &[u32], a: u32, b: u32) -> Option<usize> {
     let n = face.len();
-    (0..n).any(|k| key(face[k], face[(k + 1) % n]) == key(a, b))
+    (0..n).find(|&k| key(face[k], face[(k + 1) % n]) == key(a, b))
 }
 
 /// Puts `m` between `a` and `b` in every face that has the edge `a–b`.
 fn insert_midpoint(faces: &mut [Vec<u32>], a: u32, b: u32, m: u32) {
     for f in faces.iter_mut() {
-        let n = f.len();
-        if let Some(k) = (0..n).find(|&k| key(f[k], f[(k + 1) % n]) == key(a, b)) {
+        if let Some(k) = edge_position(f, a, b) {
             f.insert(k + 1, m);
         }
     }

@@ -113,7 +113,8 @@ pub fn poly_topology<'a>(vertex_count: usize, faces: impl IntoIterator<Item = &'
     t
 }
 
-fn find(parent: &mut [u32], mut v: u32) -> u32 {
+/// The root of `v` in the union–find forest `parent` (with path halving).
+pub(super) fn find(parent: &mut [u32], mut v: u32) -> u32 {
     while parent[v as usize] != v {
         parent[v as usize] = parent[parent[v as usize] as usize];
         v = parent[v as usize];
@@ -121,7 +122,8 @@ fn find(parent: &mut [u32], mut v: u32) -> u32 {
     v
 }
 
-fn union(parent: &mut [u32], a: u32, b: u32) {
+/// Joins the sets of `a` and `b` in the union–find forest `parent`.
+pub(super) fn union(parent: &mut [u32], a: u32, b: u32) {
     let (ra, rb) = (find(parent, a), find(parent, b));
     if ra != rb {
         parent[ra as usize] = rb;
