@@ -243,12 +243,12 @@ fn open_pinches(positions: &[[f64; 3]], faces: &mut Vec<Vec<u32>>) -> usize {
     let mut removed = vec![false; faces.len()];
     let mut strips = Vec::new();
     for v in pinched {
-        let Some([ring_a, ring_b]) = closed_fans(&corners[&v]) else { continue };
+        let Some([fan_a, fan_b]) = closed_fans(&corners[&v]) else { continue };
         let fans_faces = || corners[&v].iter().map(|c| c.0);
         if fans_faces().any(|i| removed[i]) {
             continue;
         }
-        let (a, b) = (rim_of(faces, v, &ring_a), rim_of(faces, v, &ring_b));
+        let (a, b) = (rim_of(faces, v, &fan_a), rim_of(faces, v, &fan_b));
         let (long, short) = if a.len() >= b.len() { (a, b) } else { (b, a) };
         if long.iter().any(|x| short.contains(x)) || (long.len() - short.len()) % 2 == 1 {
             continue;

@@ -70,7 +70,7 @@ impl LdltSymbolic {
         }
         let indptr = a.proper_indptr();
         let indices = a.indices();
-        let (perm, iperm, _) = amd_order(n, &indptr, indices);
+        let (perm, iperm) = amd_order(n, &indptr, indices);
 
         // Gather plan for the upper triangle of C = PAPᵀ, column by column.
         // Entry (i, j) of A goes to (iperm[i], iperm[j]); of each mirrored
@@ -149,11 +149,10 @@ impl LdltSymbolic {
     }
 }
 
-/// AMD ordering of the (symmetrized) pattern. Returns `(perm, iperm)` and
-/// AMD's estimate of `nnz(L)` (a capacity hint only).
-fn amd_order(n: usize, indptr: &[usize], indices: &[usize]) -> (Vec<u32>, Vec<u32>, usize) {
+/// AMD ordering of the (symmetrized) pattern. Returns `(perm, iperm)`.
+fn amd_order(n: usize, indptr: &[usize], indices: &[usize]) -> (Vec<u32>, Vec<u32>) {
     if n == 0 {
-        return (Vec::new(), Vec::new(), 0);
+        return (Vec::new(), Vec::new());
     }
     // `amd::order` symmetrizes A + Aᵀ itself and tolerates unsorted or
     // duplicate indices. It rejects only malformed compressed storage, which
@@ -169,9 +168,9 @@ fn amd_order(n: usize, indptr: &[usize], indices: &[usize]) -> (Vec<u32>, Vec<u3
     } else {
         (indptr, indices)
     };
-    let (perm, lnz): (Vec<usize>, usize) = match amd::order::<usize>(n, indptr, indices, &amd::Control::default()) {
-        Ok((p, _, info)) if p.len() == n => (p, info.lnz),
-        _ => ((0..n).collect(), indptr[n]),
+    let perm: Vec<usize> = match amd::order::<usize>(n, indptr, indices, &amd::Control::default()) {
+        Ok((p, _, _)) if p.len() == n => p,
+        _ => (0..n).collect(),
     };
     let mut iperm = vec![NONE; n];
     for (k, &i) in perm.iter().enumerate() {
@@ -179,11 +178,9 @@ fn amd_order(n: usize, indptr: &[usize], indices: &[usize]) -> (Vec<u32>, Vec<u3
     }
     if iperm.contains(&NONE) {
         // Not a permutation (cannot happen for a valid AMD result): identity.
-        return ((0..n as u32).collect(), (0..n as u32).collect(), indptr[n]);
+        return ((0..n as u32).collect(), (0..n as u32).collect());
     }
-    // The estimate is exact without dense rows; never trust it beyond n²/2.
-    let lnz = lnz.min(n.saturating_mul(n.saturating_sub(1)) / 2);
-    (perm.into_iter().map(|i| i as u32).collect(), iperm, lnz)
+    (perm.into_iter().map(|i| i as u32).collect(), iperm)
 }
 
 /// The pattern with every diagonal entry present, each column sorted.
