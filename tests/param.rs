@@ -177,11 +177,24 @@ fn torus_without_cones_is_seamless_and_unflipped() {
 /// The full pipeline (features → field → Ricci → param) on the shared meshes:
 /// exact constraints everywhere; zero flips required on sphere and torus; the
 /// flip count is printed for the others.
+/// Features, cross field, Ricci flow and parameterization with their
+/// defaults (the pipeline's stages 1–5), the map with `options`.
+fn stages_to_param(
+    mesh: &SurfaceMesh,
+    options: &ParamOptions,
+) -> (ricciquad::features::Features, ricciquad::field::CrossField, Parameterization) {
+    use ricciquad::field::{compute_cross_field, FieldOptions};
+    use ricciquad::ricci::{ricci_flow, CurvatureTargets, RicciOptions};
+    let features = detect_features(mesh, &FeatureOptions::default()).unwrap();
+    let field = compute_cross_field(mesh, &features, &FieldOptions::default()).unwrap();
+    let targets = CurvatureTargets::from_quarter_indices(mesh.connectivity(), &field.vertex_index);
+    let metric = ricci_flow(mesh, &targets, &RicciOptions::default()).unwrap();
+    let p = ricciquad::param::parameterize(mesh, &features, &field, &metric, options).unwrap();
+    (features, field, p)
+}
+
 #[test]
 fn shared_meshes_get_exact_integer_grid_maps() {
-    use ricciquad::field::{compute_cross_field, FieldOptions};
-    use ricciquad::param::parameterize;
-    use ricciquad::ricci::{ricci_flow, CurvatureTargets, RicciOptions};
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/meshes");
     if !std::path::Path::new(dir).exists() {
         eprintln!("skipped: {dir} not found");
@@ -190,11 +203,7 @@ fn shared_meshes_get_exact_integer_grid_maps() {
     for (name, must_not_flip) in [("sphere.obj", true), ("torus.off", true), ("fandisk.off", true), ("joint.off", false)] {
         let bytes = std::fs::read(format!("{dir}/{name}")).unwrap();
         let mesh = ricciquad::input::load_mesh(&bytes, None).unwrap();
-        let features = detect_features(&mesh, &FeatureOptions::default()).unwrap();
-        let field = compute_cross_field(&mesh, &features, &FieldOptions::default()).unwrap();
-        let targets = CurvatureTargets::from_quarter_indices(mesh.connectivity(), &field.vertex_index);
-        let metric = ricci_flow(&mesh, &targets, &RicciOptions::default()).unwrap();
-        let p = parameterize(&mesh, &features, &field, &metric, &ParamOptions::default()).unwrap();
+        let (_, _, p) = stages_to_param(&mesh, &ParamOptions::default());
         let checks = p.validate(&mesh).expect("exact constraints");
         eprintln!("{name}: {} cones, {} cut edges, {checks:?}", p.cones.len(), p.cut.edges().count());
         if must_not_flip {
@@ -211,16 +220,9 @@ fn shared_meshes_get_exact_integer_grid_maps() {
 /// some sectors inside out.
 #[test]
 fn feature_sectors_never_collapse() {
-    use ricciquad::field::{compute_cross_field, FieldOptions};
-    use ricciquad::param::parameterize;
-    use ricciquad::ricci::{ricci_flow, CurvatureTargets, RicciOptions};
     for name in ["fandisk.off", "joint.off", "smooth_feature.off"] {
         let Some(mesh) = common::load_shared(name) else { return };
-        let features = detect_features(&mesh, &FeatureOptions::default()).unwrap();
-        let field = compute_cross_field(&mesh, &features, &FieldOptions::default()).unwrap();
-        let targets = CurvatureTargets::from_quarter_indices(mesh.connectivity(), &field.vertex_index);
-        let metric = ricci_flow(&mesh, &targets, &RicciOptions::default()).unwrap();
-        let p = parameterize(&mesh, &features, &field, &metric, &ParamOptions::default()).unwrap();
+        let (features, field, p) = stages_to_param(&mesh, &ParamOptions::default());
         let uv_corner_angle = |h| {
             let (o, a, b) = (p.uv[h], p.uv[mesh.next(h)], p.uv[mesh.prev(h)]);
             let (x, y) = ([a[0] - o[0], a[1] - o[1]], [b[0] - o[0], b[1] - o[1]]);
@@ -251,16 +253,9 @@ fn feature_sectors_never_collapse() {
 /// and reaches a relative residual of 1e-2 in far fewer iterations.
 #[test]
 fn the_ricci_immersion_gives_cg_a_head_start() {
-    use ricciquad::field::{compute_cross_field, FieldOptions};
-    use ricciquad::param::parameterize;
-    use ricciquad::ricci::{ricci_flow, CurvatureTargets, RicciOptions};
     for name in ["sphere.obj", "joint.off"] {
         let Some(mesh) = common::load_shared(name) else { return };
-        let features = detect_features(&mesh, &FeatureOptions::default()).unwrap();
-        let field = compute_cross_field(&mesh, &features, &FieldOptions::default()).unwrap();
-        let targets = CurvatureTargets::from_quarter_indices(mesh.connectivity(), &field.vertex_index);
-        let metric = ricci_flow(&mesh, &targets, &RicciOptions::default()).unwrap();
-        let p = parameterize(&mesh, &features, &field, &metric, &ParamOptions::default().with_compare_cg(true)).unwrap();
+        let (_, _, p) = stages_to_param(&mesh, &ParamOptions::default().with_compare_cg(true));
         let cg = p.diagnostics.cg.as_ref().unwrap();
         let coarse = cg.milestones.iter().find(|m| m.tolerance == 1e-2).unwrap();
         let (ricci, zero) = (coarse.ricci_start.unwrap(), coarse.zero_start.unwrap());
