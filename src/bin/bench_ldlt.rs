@@ -2,43 +2,66 @@
 //! ordering), native or wasm32-wasip1. See `bench/README.md` for commands.
 //!
 //! Problems: the 5-point grid Laplacian + 1e-2·I at 100×100 and 316×316
-//! unknowns, and the cotan Laplacian of `beetle.off` + 1e-6·I. For each,
+//! unknowns, the cotan Laplacian of `beetle.off` + 1e-6·I, and the cotan
+//! Laplacian + 1e-6·I of `fandisk.off` with every triangle split 5 × 5
+//! (`mesh::shapes::subdivide`, 361k triangles, ~180k unknowns: the size of
+//! the pipeline's largest stages), also as the 2n × 2n matrix with every
+//! entry `w` replaced by a 2 × 2 block (the cross field's pattern). For each,
 //! the median over several runs (after one warm-up run) of: analysis (ordering + symbolic), numeric
 //! factorization, solve, and their sum; then a refactor (numeric only, same
 //! pattern) as a Newton loop does it. Prints a table and one JSON line.
 //!
-//! Usage: `bench_ldlt [--runs N] [--mesh PATH]` (default mesh
-//! `../shared/meshes/beetle.off`, relative to the working directory).
+//! Usage: `bench_ldlt [--runs N] [--mesh PATH] [--big-mesh PATH] [--only TEXT]
+//! [--ours-only]` (default meshes `../shared/meshes/beetle.off` and
+//! `../shared/meshes/fandisk.off`, relative to the working directory;
+//! `--only` keeps the problems whose name contains TEXT, `--ours-only` skips
+//! sprs-ldl, e.g. to measure the peak memory of our factorization alone).
 //!
 //! sprs-ldl is LGPL: it is linked only into this binary, which needs the
 //! `bench-sprs-ldl` feature, never into the library or the CLI.
 
-use ricciquad::mesh::{cotan_weights, IndexedMesh, SurfaceMesh};
+use ricciquad::mesh::{cotan_weights, shapes, IndexedMesh, SurfaceMesh};
 use ricciquad::sparse::{CsMat, Ldlt, LdltSymbolic, PivotCheck, TriMat};
 use std::time::Instant;
 
 fn main() {
     let mut runs = 7usize;
     let mut mesh_path = String::from("../shared/meshes/beetle.off");
+    let mut big_mesh_path = String::from("../shared/meshes/fandisk.off");
+    let mut only = String::new();
+    let mut ours_only = false;
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         match arg.as_str() {
             "--runs" => runs = args.next().and_then(|v| v.parse().ok()).unwrap_or(runs).max(1),
             "--mesh" => mesh_path = args.next().unwrap_or(mesh_path),
+            "--big-mesh" => big_mesh_path = args.next().unwrap_or(big_mesh_path),
+            "--only" => only = args.next().unwrap_or_default(),
+            "--ours-only" => ours_only = true,
             other => {
-                eprintln!("unknown argument {other}; usage: bench_ldlt [--runs N] [--mesh PATH]");
+                eprintln!(
+                    "unknown argument {other}; usage: bench_ldlt [--runs N] [--mesh PATH] [--big-mesh PATH] [--only TEXT] [--ours-only]"
+                );
                 std::process::exit(2);
             }
         }
     }
 
-    let mut problems: Vec<(String, CsMat<f64>)> = vec![
-        ("grid 100x100".into(), grid_laplacian(100, 100, 1e-2)),
-        ("grid 316x316".into(), grid_laplacian(316, 316, 1e-2)),
+    // Problems are built lazily, so `--only` skips building the big ones.
+    type Build<'a> = Box<dyn Fn() -> Result<CsMat<f64>, String> + 'a>;
+    let builders: Vec<(&str, Build)> = vec![
+        ("grid 100x100", Box::new(|| Ok(grid_laplacian(100, 100, 1e-2)))),
+        ("grid 316x316", Box::new(|| Ok(grid_laplacian(316, 316, 1e-2)))),
+        ("beetle cotan", Box::new(|| mesh_laplacian(&mesh_path, 1, 1e-6))),
+        ("fandisk5 cotan", Box::new(|| mesh_laplacian(&big_mesh_path, 5, 1e-6))),
+        ("fandisk5 2x2", Box::new(|| mesh_laplacian(&big_mesh_path, 5, 1e-6).map(|a| blocks_2x2(&a)))),
     ];
-    match beetle_laplacian(&mesh_path, 1e-6) {
-        Ok(a) => problems.push(("beetle cotan".into(), a)),
-        Err(e) => eprintln!("note: skipping the mesh problem ({mesh_path}: {e})"),
+    let mut problems: Vec<(String, CsMat<f64>)> = Vec::new();
+    for (name, build) in builders.iter().filter(|(name, _)| name.contains(only.as_str())) {
+        match build() {
+            Ok(a) => problems.push((name.to_string(), a)),
+            Err(e) => eprintln!("note: skipping {name} ({e})"),
+        }
     }
 
     let target = if cfg!(target_arch = "wasm32") { "wasm32" } else { "native" };
@@ -51,20 +74,30 @@ fn main() {
     for (name, a) in &problems {
         let n = a.rows();
         let b: Vec<f64> = (0..n).map(|i| ((i * 7919) % 1000) as f64 / 1000.0 - 0.5).collect();
-        let [ours, theirs] = bench_pair(a, &b, runs);
-        for r in [&ours, &theirs] {
+        let timings = bench_pair(a, &b, runs, ours_only);
+        for r in &timings {
             println!(
                 "{:<14} {:>7} {:>9} {:<9} {:>8.2} {:>8.2} {:>8.2} {:>8.2} {:>9.2} {:>9.1e}",
                 name, n, r.nnz_l, r.solver, r.analyze, r.factor, r.solve, r.total, r.refactor, r.residual
             );
         }
+        let sym = LdltSymbolic::analyze(a).expect("analyze");
         println!(
-            "{:<14} ratio ours/sprs-ldl: total {:.2}, refactor {:.2}",
+            "{:<14} ours: {} supernodes, {} stored entries of L and D ({:.3} × (nnz(L) + n))",
             "",
-            ours.total / theirs.total,
-            ours.refactor / theirs.refactor
+            sym.supernode_count(),
+            sym.stored_entries(),
+            sym.stored_entries() as f64 / (sym.nnz_l() + n) as f64
         );
-        for r in [&ours, &theirs] {
+        if let [ours, theirs] = &timings[..] {
+            println!(
+                "{:<14} ratio ours/sprs-ldl: total {:.2}, refactor {:.2}",
+                "",
+                ours.total / theirs.total,
+                ours.refactor / theirs.refactor
+            );
+        }
+        for r in &timings {
             json.push(format!(
                 "{{\"problem\":\"{name}\",\"n\":{n},\"solver\":\"{}\",\"nnz_l\":{},\"analyze_ms\":{:.3},\"factor_ms\":{:.3},\"solve_ms\":{:.3},\"total_ms\":{:.3},\"refactor_ms\":{:.3},\"residual\":{:e}}}",
                 r.solver, r.nnz_l, r.analyze, r.factor, r.solve, r.total, r.refactor, r.residual
@@ -102,18 +135,20 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-/// Runs both solvers `runs` times, alternating, after one untimed warm-up
-/// run each. Alternating keeps a change in machine load from favouring one
-/// solver; the warm-up matters under V8, where a wasm function starts in the
-/// baseline compiler and is swapped for optimized code only at a later call.
-fn bench_pair(a: &CsMat<f64>, b: &[f64], runs: usize) -> [Timing; 2] {
-    let solvers: [Solver; 2] = [("ours", run_ours), ("sprs-ldl", run_sprs_ldl)];
-    for (_, run) in &solvers {
+/// Runs both solvers (only ours if `ours_only`) `runs` times, alternating,
+/// after one untimed warm-up run each. Alternating keeps a change in machine
+/// load from favouring one solver; the warm-up matters under V8, where a wasm
+/// function starts in the baseline compiler and is swapped for optimized
+/// code only at a later call.
+fn bench_pair(a: &CsMat<f64>, b: &[f64], runs: usize, ours_only: bool) -> Vec<Timing> {
+    let all: [Solver; 2] = [("ours", run_ours), ("sprs-ldl", run_sprs_ldl)];
+    let solvers = &all[..if ours_only { 1 } else { 2 }];
+    for (_, run) in solvers {
         run(a, b);
     }
-    let mut samples: [Vec<Run>; 2] = [Vec::new(), Vec::new()];
+    let mut samples: Vec<Vec<Run>> = vec![Vec::new(); solvers.len()];
     for _ in 0..runs {
-        for (s, (_, run)) in samples.iter_mut().zip(&solvers) {
+        for (s, (_, run)) in samples.iter_mut().zip(solvers) {
             s.push(run(a, b));
         }
     }
@@ -131,7 +166,7 @@ fn bench_pair(a: &CsMat<f64>, b: &[f64], runs: usize) -> [Timing; 2] {
             residual: relative_residual(a, x, b),
         }
     };
-    [summarize(solvers[0].0, &samples[0]), summarize(solvers[1].0, &samples[1])]
+    solvers.iter().zip(&samples).map(|((name, _), s)| summarize(name, s)).collect()
 }
 
 fn run_ours(a: &CsMat<f64>, b: &[f64]) -> Run {
@@ -205,10 +240,15 @@ fn grid_laplacian(nx: usize, ny: usize, shift: f64) -> CsMat<f64> {
     t.to_csc()
 }
 
-/// Cotan Laplacian (paper Eq. 7 weights) of an OFF mesh plus `shift · I`.
-fn beetle_laplacian(path: &str, shift: f64) -> Result<CsMat<f64>, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
-    let mesh = SurfaceMesh::new(&parse_off(&text)?).map_err(|e| e.to_string())?;
+/// Cotan Laplacian (paper Eq. 7 weights) plus `shift · I` of an OFF mesh
+/// with every triangle split `k × k` (`k = 1`: the mesh itself).
+fn mesh_laplacian(path: &str, k: usize, shift: f64) -> Result<CsMat<f64>, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
+    let mut indexed = parse_off(&text)?;
+    if k > 1 {
+        indexed = shapes::subdivide(&indexed, k);
+    }
+    let mesh = SurfaceMesh::new(&indexed).map_err(|e| e.to_string())?;
     let lengths = mesh.edge_lengths();
     let w = cotan_weights(mesh.connectivity(), &lengths);
     let n = mesh.vertex_count();
@@ -225,6 +265,24 @@ fn beetle_laplacian(path: &str, shift: f64) -> Result<CsMat<f64>, String> {
         t.add_triplet(j, i, -we);
     }
     Ok(t.to_csc())
+}
+
+/// The `2n × 2n` matrix `a ⊗ S`, `S = [[1, ½], [½, 1]]`: each entry `w` of
+/// `a` becomes the full 2 × 2 block `w·S` (unknowns `2i`, `2i + 1` for vertex
+/// `i`), the pattern of the cross field's system (same graph, twice the
+/// unknowns, coupled 2 × 2 blocks, so four times the entries of `L`). `w·I₂`
+/// would decouple into two copies of `a`; `S` is SPD, so `a ⊗ S` is SPD.
+fn blocks_2x2(a: &CsMat<f64>) -> CsMat<f64> {
+    let n = a.rows();
+    let mut t = TriMat::with_capacity((2 * n, 2 * n), 4 * a.nnz());
+    for (j, col) in a.outer_iterator().enumerate() {
+        for (i, &v) in col.iter() {
+            for (r, c, s) in [(0, 0, 1.0), (1, 1, 1.0), (0, 1, 0.5), (1, 0, 0.5)] {
+                t.add_triplet(2 * i + r, 2 * j + c, v * s);
+            }
+        }
+    }
+    t.to_csc()
 }
 
 /// A minimal OFF reader (the crate's `io` module is written separately):

@@ -3,24 +3,33 @@
 //! Every stage of the pipeline ends in a sparse symmetric solve: the cross
 //! field's smoothness energy, the Newton step of the Ricci flow (whose
 //! Hessian is a cotan Laplacian), the Poisson problems of the
-//! parameterization. This module factors them with a fill-reducing sparse
-//! LDLᵀ written for the crate (no dense matrix is ever formed):
+//! parameterization. This module factors them with a fill-reducing
+//! supernodal LDLᵀ written for the crate (no dense matrix of `A`'s size is
+//! ever formed):
 //!
 //! ```text
 //!  TriMat ──to_csc()──► CsMat ──analyze──► LdltSymbolic ──factor──► Ldlt ──solve──► x
-//!  (sums duplicates)    (full sym.)  AMD, etree,        (values)    L, D    P,L,D,Lᵀ,Pᵀ
-//!                                    structure of L        ▲
-//!                                                          └── refactor (same pattern)
+//!  (sums duplicates)    (full sym.)  AMD + postorder,   (values)    L by supernodes,  P,L,D,Lᵀ,Pᵀ
+//!                                    etree, counts,        ▲        D
+//!                                    supernodes + rows     └── refactor (same pattern)
 //! ```
 //!
 //! - [`LdltSymbolic::analyze`] looks at the pattern only: the AMD ordering
-//!   `P` (the `amd` crate, Amestoy–Davis–Duff), the elimination tree of
-//!   `PAPᵀ`, and the exact structure of `L`, so `L` is allocated once.
+//!   (the `amd` crate, Amestoy–Davis–Duff) renumbered by a postorder of its
+//!   elimination tree (same fill), the column counts of `L`, and the
+//!   *supernodes*: runs of consecutive columns of `L` with the same
+//!   structure below their diagonal block (Liu, Ng & Peyton 1993), merged
+//!   with their parent when that adds few explicit zeros (relaxed
+//!   amalgamation, Ashcraft & Grimes 1989). Each supernode's rows are listed
+//!   once, so `L` is allocated once as one dense block per supernode.
 //! - [`Ldlt::from_symbolic`] / [`Ldlt::factor`] compute `PAPᵀ = L D Lᵀ`
-//!   by the up-looking algorithm of Davis's LDL (each row of `L` is a sparse
-//!   triangular solve along the elimination tree). [`Ldlt::refactor`]
+//!   left-looking by supernodes (Ng & Peyton 1993): each supernode gathers
+//!   its columns of `PAPᵀ`, subtracts one dense product `L_d D_d L_dᵀ` per
+//!   descendant supernode `d` that reaches it, then factors its block densely
+//!   (`dense.rs`: plain-Rust kernels that LLVM vectorizes). [`Ldlt::refactor`]
 //!   redoes only this numeric pass for new values on the same pattern.
-//! - [`Ldlt::solve`] applies `x = Pᵀ L⁻ᵀ D⁻¹ L⁻¹ P b`.
+//! - [`Ldlt::solve`] applies `x = Pᵀ L⁻ᵀ D⁻¹ L⁻¹ P b`, a dense triangular
+//!   solve and a dense matrix–vector product per supernode.
 //!
 //! # A worked example
 //!
@@ -60,7 +69,7 @@
 //!
 //! - **Full symmetric storage.** `A` must store both `(i, j)` and `(j, i)`,
 //!   CSC or CSR (for a symmetric matrix the two layouts are the same arrays,
-//!   so both are read identically). Only the entries that land in the upper
+//!   so both are read identically). Only the entries that land in the lower
 //!   triangle of `PAPᵀ` are read.
 //! - **Not checked: symmetry.** Neither the values nor the pattern are
 //!   tested for symmetry; of a mirrored pair, one entry is used and the other
@@ -83,11 +92,18 @@
 //!
 //! With `n` the dimension and `|L_j|` the entries of column `j` of `L`:
 //! analysis is AMD plus `O(nnz(A) + nnz(L))`; the numeric pass costs
-//! `Σ_j |L_j|²` multiply–adds and no allocation; a solve `O(n + nnz(L))`.
-//! Memory: `nnz(L)` × 16 bytes (values + two index structures) plus
-//! `O(nnz(A) + n)`. For a 2D mesh Laplacian AMD gives `nnz(L) ≈ 20–30 n`
-//! at 10⁴–10⁵ unknowns (see `bench/README.md` for timings).
+//! `Σ_j |L_j|²` multiply–adds (the few explicit zeros of amalgamation
+//! included), nearly all inside dense matrix–matrix products, and no
+//! allocation; a solve `O(n + nnz(L))`. Memory: 8 bytes per stored entry of
+//! `L` — each supernode's block is dense, its diagonal block's unused upper
+//! triangle and the amalgamation zeros included
+//! ([`LdltSymbolic::stored_entries`], about 1.2–1.5 × `nnz(L) + n` for mesh
+//! Laplacians) — plus 4 bytes per row index of a supernode (about `n`),
+//! one workspace the size of the largest supernode's block, and
+//! `O(nnz(A) + n)`. For a 2D mesh Laplacian AMD gives `nnz(L) ≈ 20–70 n` at
+//! 10⁴–2·10⁵ unknowns (see `bench/README.md` for timings).
 
+mod dense;
 mod error;
 mod numeric;
 mod symbolic;

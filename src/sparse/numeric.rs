@@ -1,6 +1,7 @@
-//! The numeric phase (up-looking LDLᵀ) and the triangular solves.
+//! The numeric phase (left-looking supernodal LDLᵀ) and the triangular solves.
 
-use super::symbolic::{LdltSymbolic, RowPatterns};
+use super::dense::{dot, sub_ldlt_product, sub_mat_vec};
+use super::symbolic::{LdltSymbolic, NONE};
 use super::{CsMat, SparseError};
 use std::sync::Arc;
 
@@ -38,30 +39,41 @@ pub struct Inertia {
     pub negative: usize,
 }
 
+/// Columns of a supernode's diagonal block factored together before the
+/// rest of the block is updated with them (the panel's trailing update is a
+/// [`sub_ldlt_product`] with `PANEL` terms).
+const PANEL: usize = 32;
+
 /// A sparse factorization `PAPᵀ = L D Lᵀ` of a symmetric matrix `A`, with
-/// `P` the AMD permutation, `L` unit lower triangular, `D` diagonal.
+/// `P` the fill-reducing permutation, `L` unit lower triangular, `D` diagonal.
 ///
-/// See the [module docs](super) for a worked example, invariants and costs.
+/// `L` is stored by supernodes (see [`LdltSymbolic`]): each one a dense
+/// column-major block. See the [module docs](super) for a worked example,
+/// invariants and costs.
 #[derive(Clone, Debug)]
 pub struct Ldlt {
     symbolic: Arc<LdltSymbolic>,
     check: PivotCheck,
-    /// Row indices of strictly lower `L` by column (ascending), written by
-    /// the first complete numeric pass: they are the transpose of the
-    /// row patterns the numeric pass walks, cheapest to produce while filling `lx`.
-    l_rowind: Vec<u32>,
-    /// Whether `l_rowind` is complete (a numeric pass has finished).
-    rows_ready: bool,
-    /// Values of strictly lower `L`, by column.
+    /// The supernodes' blocks of `L`, strictly lower part (a block's
+    /// diagonal holds a copy of its pivots; its upper triangle is scratch).
     lx: Vec<f64>,
     /// Pivots `D`, in permuted order.
     d: Vec<f64>,
-    /// Dense accumulator for one row of `L`; all zero between rows.
-    y: Vec<f64>,
-    /// Per column of `L`, the next free slot while rows are appended.
-    next: Vec<usize>,
-    /// Scratch for the row patterns of `L`, walked again in every pass.
-    rows: RowPatterns,
+    /// Per row of `L`, its position in the rows of the supernode being
+    /// factored (valid for that supernode's rows only).
+    relmap: Vec<u32>,
+    /// One descendant's update before it is scattered (`max_block` entries).
+    update: Vec<f64>,
+    /// Positions in the current supernode of a descendant's rows.
+    map: Vec<u32>,
+    /// Per supernode, the first of the supernodes whose next rows to update
+    /// lie in it (linked through `next`); each factored supernode is in
+    /// exactly one such list until its last rows are used.
+    head: Vec<u32>,
+    next: Vec<u32>,
+    /// Per factored supernode, the position in its rows of the first row not
+    /// yet used to update a later supernode.
+    pos: Vec<u32>,
 }
 
 impl Ldlt {
@@ -78,7 +90,8 @@ impl Ldlt {
 
     /// Factors `a` with an existing analysis of its pattern (pass an
     /// `Arc<LdltSymbolic>` to share one analysis between factorizations).
-    /// Allocates `L`'s storage once, `O(nnz(L) + n)`.
+    /// Allocates `L`'s storage once ([`LdltSymbolic::stored_entries`]
+    /// values) and `O(n)` workspace plus one block of the largest supernode.
     ///
     /// # Errors
     /// [`SparseError::PatternMismatch`] if `a`'s pattern is not the analyzed
@@ -89,15 +102,16 @@ impl Ldlt {
         check: PivotCheck,
     ) -> Result<Ldlt, SparseError> {
         let symbolic = symbolic.into();
-        let n = symbolic.dim();
+        let (n, ns) = (symbolic.dim(), symbolic.supernode_count());
         let mut ldlt = Ldlt {
-            l_rowind: vec![0; symbolic.nnz_l()],
-            rows_ready: false,
-            lx: vec![0.0; symbolic.nnz_l()],
+            lx: vec![0.0; symbolic.stored_entries()],
             d: vec![0.0; n],
-            y: vec![0.0; n],
-            next: vec![0; n],
-            rows: RowPatterns::new(n),
+            relmap: vec![0; n],
+            update: vec![0.0; symbolic.max_block],
+            map: vec![0; symbolic.max_rows],
+            head: vec![NONE; ns],
+            next: vec![NONE; ns],
+            pos: vec![0; ns],
             symbolic,
             check,
         };
@@ -106,11 +120,12 @@ impl Ldlt {
     }
 
     /// Factors a new matrix with the analyzed pattern, reusing the ordering,
-    /// the elimination tree and all storage (no allocation). This is the
+    /// the supernodes and all storage (no allocation). This is the
     /// per-iteration call of a Newton loop.
     ///
     /// Cost: `O(nnz(A))` to check the pattern and values, plus
-    /// `Σ_j |L_{*j}|²` multiply–adds (`|L_{*j}|` = entries in column `j`).
+    /// `Σ_j |L_{*j}|²` multiply–adds (`|L_{*j}|` = entries in column `j`,
+    /// amalgamation zeros included), nearly all in dense kernels.
     ///
     /// # Errors
     /// - [`SparseError::PatternMismatch`] if `a`'s shape, pointers or indices
@@ -134,66 +149,107 @@ impl Ldlt {
             return Err(SparseError::PatternMismatch);
         }
         let scale = finite_max_abs(a)?;
-        if self.rows_ready {
-            self.numeric::<false>(a.data(), scale)
-        } else {
-            self.numeric::<true>(a.data(), scale)?;
-            self.rows_ready = true;
-            Ok(())
-        }
+        self.numeric(a.data(), scale)
     }
 
-    /// The numeric pass over values `data` (in the analyzed layout), also
-    /// writing `L`'s row indices when `WRITE_ROWS`.
-    fn numeric<const WRITE_ROWS: bool>(&mut self, data: &[f64], scale: f64) -> Result<(), SparseError> {
+    /// The numeric pass over values `data` (in the analyzed layout).
+    ///
+    /// Left-looking supernodal LDLᵀ (Ng & Peyton 1993, "Block sparse Cholesky
+    /// algorithms on advanced uniprocessor computers"; CHOLMOD's
+    /// `super_numeric` is the same scheme): supernodes in order; each gathers
+    /// its columns of `PAPᵀ`, subtracts the update `L_d D_d L_dᵀ` of every
+    /// descendant `d` whose rows reach its columns (one dense product per
+    /// descendant, scattered once), then factors its block densely. The
+    /// descendants of a supernode are found without a search: each factored
+    /// supernode waits in the list of the supernode its next unused row
+    /// falls in. Workspace is one update block; nothing is stacked, so the
+    /// peak memory is `L` itself.
+    fn numeric(&mut self, data: &[f64], scale: f64) -> Result<(), SparseError> {
         let s = &*self.symbolic;
-        let (l_rowind, lx, d, y, next, rows) =
-            (&mut self.l_rowind, &mut self.lx, &mut self.d, &mut self.y, &mut self.next, &mut self.rows);
-        next.copy_from_slice(&s.l_colptr[..s.n]);
-        rows.reset();
-        // Up-looking LDLᵀ (Davis, "Algorithm 849: A concise sparse Cholesky
-        // factorization package", 2005): row k of L solves
-        // L_{0..k,0..k} D y = c_{0..k,k}, a sparse triangular solve over the
-        // row pattern of L; then d_k = c_kk − Σ_i L_ki y_i.
-        for k in 0..s.n {
-            for q in s.c_ptr[k]..s.c_ptr[k + 1] {
-                y[s.c_row[q] as usize] += data[s.c_src[q]];
+        let Ldlt { lx, d, relmap, update, map, head, next, pos, check, .. } = self;
+        head.fill(NONE);
+        for sn in 0..s.supernode_count() {
+            let (f, k, rows, range) = s.supernode(sn);
+            let m = rows.len();
+            let (done, rest) = lx.split_at_mut(range.start);
+            let block = &mut rest[..m * k];
+            let (d_done, d_here) = d.split_at_mut(f);
+            let d_here = &mut d_here[..k];
+            for (i, &r) in rows.iter().enumerate() {
+                relmap[r as usize] = i as u32;
             }
-            let akk = y[k];
-            y[k] = 0.0;
-            let mut dk = akk;
-            // The row pattern is in topological order: column i updates
-            // only rows that are its etree ancestors, which come later.
-            let upper = &s.c_row[s.c_ptr[k]..s.c_ptr[k + 1]];
-            // The diagonal entry (row k) starts no path: it is k itself, marked.
-            for &i in rows.of_row(k, upper, |i| s.parent[i]) {
-                let i = i as usize;
-                let yi = y[i];
-                y[i] = 0.0;
-                let (start, end) = (s.l_colptr[i], next[i]);
-                // Rows of column i filled so far are exactly its rows < k.
-                // SAFETY: rows of L are < n = y.len() (symbolic invariant).
-                unsafe { scatter_sub(y, &l_rowind[start..end], &lx[start..end], yi) };
-                let lki = yi / d[i];
-                dk -= lki * yi;
-                lx[end] = lki;
-                if WRITE_ROWS {
-                    l_rowind[end] = k as u32;
+
+            // Column j of PAPᵀ, rows >= j, all among the supernode's rows;
+            // the diagonal entry a_jj is kept in d_j until its pivot replaces it.
+            block.fill(0.0);
+            d_here.fill(0.0);
+            for jj in 0..k {
+                let j = f + jj;
+                let col = &mut block[jj * m..(jj + 1) * m];
+                for q in s.c_ptr[j]..s.c_ptr[j + 1] {
+                    let r = s.c_row[q] as usize;
+                    let v = data[s.c_src[q]];
+                    col[relmap[r] as usize] += v;
+                    if r == j {
+                        d_here[jj] += v;
+                    }
                 }
-                next[i] = end + 1;
             }
-            d[k] = dk;
-            // y is all zero again: every row touched above is in row k's pattern.
-            let tiny = PIVOT_TOLERANCE * if akk != 0.0 { akk.abs() } else { scale };
-            let pivot = s.perm[k] as usize;
-            match self.check {
-                PivotCheck::PositiveDefinite if dk <= tiny || dk.is_nan() => {
-                    return Err(SparseError::NotPositiveDefinite { pivot, value: dk });
+
+            // Updates from the descendants whose next rows lie in this supernode.
+            let mut desc = std::mem::replace(&mut head[sn], NONE);
+            while desc != NONE {
+                let dn = desc as usize;
+                desc = next[dn];
+                let (fd, kd, drows, drange) = s.supernode(dn);
+                let md = drows.len();
+                let p1 = pos[dn] as usize;
+                // Rows are ascending: those in this supernode's columns come first.
+                let p2 = p1 + drows[p1..].iter().take_while(|&&r| (r as usize) < f + k).count();
+                let (ncols, nrows) = (p2 - p1, md - p1);
+                let dblock = &done[drange][p1..];
+                let dd = &d_done[fd..fd + kd];
+                let first = relmap[drows[p1] as usize] as usize;
+                if relmap[drows[md - 1] as usize] as usize == first + nrows - 1 {
+                    // The rows are consecutive in this supernode too (they
+                    // are its rows from `first` on): update in place.
+                    sub_ldlt_product(&mut block[first * m + first..], m, dblock, md, dd, nrows, ncols);
+                } else {
+                    let u = &mut update[..nrows * ncols];
+                    u.fill(0.0);
+                    sub_ldlt_product(u, nrows, dblock, md, dd, nrows, ncols);
+                    let map = &mut map[..nrows];
+                    for (slot, &r) in map.iter_mut().zip(&drows[p1..]) {
+                        *slot = relmap[r as usize];
+                    }
+                    for (j, ucol) in u.chunks_exact(nrows).enumerate() {
+                        let col = &mut block[map[j] as usize * m..][..m];
+                        // SAFETY: map holds positions among this supernode's
+                        // m rows: a descendant's rows from its columns on are
+                        // among them (symbolic invariant).
+                        unsafe { scatter_add(col, &map[j..], &ucol[j..]) };
+                    }
                 }
-                PivotCheck::NonZero if dk.abs() <= tiny || dk.is_nan() => {
-                    return Err(SparseError::ZeroPivot { pivot });
+                pos[dn] = p2 as u32;
+                if p2 < md {
+                    let t = s.col_super[drows[p2] as usize] as usize;
+                    next[dn] = head[t];
+                    head[t] = dn as u32;
                 }
-                _ => {}
+            }
+
+            factor_block(block, m, k, d_here, *check, scale).map_err(|(jj, value)| {
+                let pivot = s.perm[f + jj] as usize;
+                match check {
+                    PivotCheck::PositiveDefinite => SparseError::NotPositiveDefinite { pivot, value },
+                    PivotCheck::NonZero => SparseError::ZeroPivot { pivot },
+                }
+            })?;
+            pos[sn] = k as u32;
+            if m > k {
+                let t = s.col_super[rows[k] as usize] as usize;
+                next[sn] = head[t];
+                head[t] = sn as u32;
             }
         }
         Ok(())
@@ -212,7 +268,8 @@ impl Ldlt {
     }
 
     /// Overwrites `x` (holding `b`) with the solution of `A x = b`.
-    /// Allocates one length-`n` workspace for the permutation.
+    /// Allocates one workspace of length `n` plus the rows of the largest
+    /// supernode.
     ///
     /// # Panics
     /// If `x.len() != self.dim()` (use [`Ldlt::try_solve_in_place`] for a `Result`).
@@ -241,23 +298,71 @@ impl Ldlt {
         if x.len() != s.n {
             return Err(SparseError::DimensionMismatch { expected: s.n, got: x.len() });
         }
-        // x = P⁻¹ L⁻ᵀ D⁻¹ L⁻¹ P b, with w = P b in permuted numbering.
+        // x = P⁻¹ L⁻ᵀ D⁻¹ L⁻¹ P b, with w = P b in permuted numbering. Per
+        // supernode: a dense triangular solve with its diagonal block, and
+        // one dense product with the rows below, through a contiguous copy
+        // `t` of the entries of w those rows touch. A supernode of at most
+        // `NARROW` columns goes column by column through the row indices
+        // instead: the copy would cost more passes than it saves (on the
+        // 10⁴-unknown problems of `bench_ldlt` this is ~20% of the solve).
+        const NARROW: usize = 2;
         let mut w: Vec<f64> = s.perm.iter().map(|&p| x[p as usize]).collect();
-        for j in 0..s.n {
-            let wj = w[j];
-            if wj != 0.0 {
-                let range = s.l_colptr[j]..s.l_colptr[j + 1];
-                // SAFETY: rows of L are < n = w.len() (symbolic invariant).
-                unsafe { scatter_sub(&mut w, &self.l_rowind[range.clone()], &self.lx[range], wj) };
+        let mut t = vec![0.0; s.max_rows];
+        let ns = s.supernode_count();
+        for sn in 0..ns {
+            let (f, k, rows, range) = s.supernode(sn);
+            let (m, block) = (rows.len(), &self.lx[range]);
+            if k <= NARROW {
+                for jj in 0..k {
+                    let wj = w[f + jj];
+                    for (&r, &l) in rows[jj + 1..].iter().zip(&block[jj * m + jj + 1..(jj + 1) * m]) {
+                        w[r as usize] -= l * wj;
+                    }
+                }
+                continue;
+            }
+            let wf = &mut w[f..f + k];
+            for jj in 0..k {
+                let wj = wf[jj];
+                let col = &block[jj * m..jj * m + k];
+                for (wi, &l) in wf[jj + 1..].iter_mut().zip(&col[jj + 1..]) {
+                    *wi -= l * wj;
+                }
+            }
+            if m > k {
+                let t = &mut t[..m - k];
+                t.fill(0.0);
+                sub_mat_vec(t, &block[k..], m, wf);
+                for (&r, &v) in rows[k..].iter().zip(t.iter()) {
+                    w[r as usize] += v;
+                }
             }
         }
         for (wj, &dj) in w.iter_mut().zip(&self.d) {
             *wj /= dj;
         }
-        for j in (0..s.n).rev() {
-            let range = s.l_colptr[j]..s.l_colptr[j + 1];
-            // SAFETY: rows of L are < n = w.len() (symbolic invariant).
-            w[j] -= unsafe { gather_dot(&w, &self.l_rowind[range.clone()], &self.lx[range]) };
+        for sn in (0..ns).rev() {
+            let (f, k, rows, range) = s.supernode(sn);
+            let (m, block) = (rows.len(), &self.lx[range]);
+            if k <= NARROW {
+                for jj in (0..k).rev() {
+                    let mut sum = 0.0;
+                    for (&r, &l) in rows[jj + 1..].iter().zip(&block[jj * m + jj + 1..(jj + 1) * m]) {
+                        sum += l * w[r as usize];
+                    }
+                    w[f + jj] -= sum;
+                }
+                continue;
+            }
+            let t = &mut t[..m - k];
+            for (ti, &r) in t.iter_mut().zip(&rows[k..]) {
+                *ti = w[r as usize];
+            }
+            let wf = &mut w[f..f + k];
+            for jj in (0..k).rev() {
+                let col = &block[jj * m..(jj + 1) * m];
+                wf[jj] -= dot(&col[k..], t) + dot(&col[jj + 1..k], &wf[jj + 1..]);
+            }
         }
         for (&p, &wk) in s.perm.iter().zip(&w) {
             x[p as usize] = wk;
@@ -270,21 +375,32 @@ impl Ldlt {
         self.symbolic.dim()
     }
 
-    /// Entries of `L` strictly below the diagonal.
+    /// Entries of `L` strictly below the diagonal, not counting the explicit
+    /// zeros of relaxed amalgamation (see [`LdltSymbolic::nnz_l`]).
     pub fn nnz_l(&self) -> usize {
         self.symbolic.nnz_l()
     }
 
-    /// The structure of strictly lower `L` (permuted numbering): column
-    /// pointers and row indices, ascending within each column; `L`'s values
-    /// in the same layout are [`Ldlt::l_values`].
-    pub fn l_structure(&self) -> (&[usize], &[u32]) {
-        (&self.symbolic.l_colptr, &self.l_rowind)
-    }
-
-    /// Values of strictly lower `L`, in the layout of [`Ldlt::l_structure`].
-    pub fn l_values(&self) -> &[f64] {
-        &self.lx
+    /// Strictly lower `L` expanded to compressed columns (permuted
+    /// numbering): column pointers, row indices ascending within each
+    /// column, values. It is the stored pattern, so it holds every
+    /// structural nonzero and, in amalgamated supernodes, some explicit
+    /// zeros (exactly `0.0`: no update ever reaches them). Allocates
+    /// `O(stored entries)`; for inspection and tests, not for solving.
+    pub fn l_columns(&self) -> (Vec<usize>, Vec<u32>, Vec<f64>) {
+        let s = &*self.symbolic;
+        let mut colptr = vec![0usize];
+        let (mut rowind, mut values) = (Vec::new(), Vec::new());
+        for sn in 0..s.supernode_count() {
+            let (_, k, rows, range) = s.supernode(sn);
+            let (m, block) = (rows.len(), &self.lx[range]);
+            for jj in 0..k {
+                rowind.extend_from_slice(&rows[jj + 1..]);
+                values.extend_from_slice(&block[jj * m + jj + 1..(jj + 1) * m]);
+                colptr.push(rowind.len());
+            }
+        }
+        (colptr, rowind, values)
     }
 
     /// The pivots `D`, in elimination order: `d()[k]` belongs to original
@@ -312,35 +428,62 @@ impl Ldlt {
     }
 }
 
-/// `y[rows[t]] -= vals[t] · alpha` for all `t`: the kernel of both the
-/// factorization and the forward solve, without per-element bounds checks
-/// (they cost ~20% of the factorization).
+/// Dense LDLᵀ of a supernode's `m × k` block (column-major, leading
+/// dimension `m`, every descendant's update already subtracted): the
+/// diagonal block becomes `L₁₁` and `D`, the rows below become
+/// `L₂₁ = A₂₁ L₁₁⁻ᵀ D⁻¹`. By panels of [`PANEL`] columns: each column of a
+/// panel is updated by the panel's earlier columns (left-looking), then the
+/// rest of the block by the whole panel at once (one [`sub_ldlt_product`]).
 ///
-/// # Safety
-/// Every `rows[t] < y.len()`. Callers pass row indices of `L`, which
-/// `LdltSymbolic::analyze` builds from `0..n`, and a length-`n` `y`.
-#[inline(always)]
-unsafe fn scatter_sub(y: &mut [f64], rows: &[u32], vals: &[f64], alpha: f64) {
-    debug_assert!(rows.iter().all(|&r| (r as usize) < y.len()));
-    for (&r, &l) in rows.iter().zip(vals) {
-        // SAFETY: r < y.len() by the function's contract.
-        unsafe { *y.get_unchecked_mut(r as usize) -= l * alpha };
+/// `d` holds each column's diagonal entry `a_jj` of `PAPᵀ` on entry (the
+/// reference of the relative pivot test, [`PIVOT_TOLERANCE`]) and the pivots
+/// on return. On a failing pivot returns its column in the block and value.
+fn factor_block(block: &mut [f64], m: usize, k: usize, d: &mut [f64], check: PivotCheck, scale: f64) -> Result<(), (usize, f64)> {
+    let mut p0 = 0;
+    while p0 < k {
+        let p1 = (p0 + PANEL).min(k);
+        for j in p0..p1 {
+            let (left, right) = block.split_at_mut(j * m);
+            let col = &mut right[j..m];
+            if j > p0 {
+                sub_ldlt_product(col, m, &left[p0 * m + j..], m, &d[p0..j], m - j, 1);
+            }
+            let dj = col[0];
+            let akk = d[j];
+            let tiny = PIVOT_TOLERANCE * if akk != 0.0 { akk.abs() } else { scale };
+            let fails = match check {
+                PivotCheck::PositiveDefinite => dj <= tiny,
+                PivotCheck::NonZero => dj.abs() <= tiny,
+            };
+            if fails || dj.is_nan() {
+                return Err((j, dj));
+            }
+            d[j] = dj;
+            for l in &mut col[1..] {
+                *l /= dj;
+            }
+        }
+        if p1 < k {
+            let (left, right) = block.split_at_mut(p1 * m);
+            sub_ldlt_product(&mut right[p1..], m, &left[p0 * m + p1..], m, &d[p0..p1], m - p1, k - p1);
+        }
+        p0 = p1;
     }
+    Ok(())
 }
 
-/// `Σ_t vals[t] · w[rows[t]]`: the kernel of the backward solve.
+/// `col[rows[t]] += vals[t]` for all `t`: the scatter of a descendant's
+/// update into a supernode, without per-element bounds checks.
 ///
 /// # Safety
-/// Every `rows[t] < w.len()`, as for [`scatter_sub`].
+/// Every `rows[t] < col.len()`.
 #[inline(always)]
-unsafe fn gather_dot(w: &[f64], rows: &[u32], vals: &[f64]) -> f64 {
-    debug_assert!(rows.iter().all(|&r| (r as usize) < w.len()));
-    let mut t = 0.0;
-    for (&r, &l) in rows.iter().zip(vals) {
-        // SAFETY: r < w.len() by the function's contract.
-        t += l * unsafe { *w.get_unchecked(r as usize) };
+unsafe fn scatter_add(col: &mut [f64], rows: &[u32], vals: &[f64]) {
+    debug_assert!(rows.iter().all(|&r| (r as usize) < col.len()));
+    for (&r, &v) in rows.iter().zip(vals) {
+        // SAFETY: r < col.len() by the function's contract.
+        unsafe { *col.get_unchecked_mut(r as usize) += v };
     }
-    t
 }
 
 /// Largest `|a_ij|` over the stored entries.

@@ -159,23 +159,31 @@ fn brute_force_fill(a: &CsMat<f64>, perm: &[u32]) -> Vec<Vec<bool>> {
 #[test]
 fn structure_of_l_matches_brute_force_elimination() {
     let mut rng = Rng(5);
-    for seed_n in [12usize, 40] {
+    for seed_n in [12usize, 40, 150] {
         let a = random_laplacian(seed_n, 2 * seed_n, 1.0, &mut rng);
         let ldlt = Ldlt::factor(&a, PivotCheck::PositiveDefinite).unwrap();
         let sym = ldlt.symbolic();
         let full = brute_force_fill(&a, sym.permutation());
-        let (colptr, rowind) = ldlt.l_structure();
-        let mut rows = crate::sparse::symbolic::RowPatterns::new(seed_n);
+        let (colptr, rowind, values) = ldlt.l_columns();
+        let mut structural = 0;
         for j in 0..seed_n {
             let expected: Vec<u32> = (j + 1..seed_n).filter(|&r| full[r][j]).map(|r| r as u32).collect();
-            assert_eq!(&rowind[colptr[j]..colptr[j + 1]], expected.as_slice(), "column {j}");
-            // Row j's pattern (walked by the numeric phase) holds the same entries, transposed.
-            let parents: Vec<u32> = sym.etree().map(|p| p.map_or(u32::MAX, |p| p as u32)).collect();
-            let mut row: Vec<u32> = rows.of_row(j, &sym.c_row[sym.c_ptr[j]..sym.c_ptr[j + 1]], |i| parents[i]).to_vec();
-            row.sort_unstable();
-            let expected_row: Vec<u32> = (0..j).filter(|&c| full[j][c]).map(|c| c as u32).collect();
-            assert_eq!(row, expected_row, "row {j}");
+            structural += expected.len();
+            let (rows, vals) = (&rowind[colptr[j]..colptr[j + 1]], &values[colptr[j]..colptr[j + 1]]);
+            assert!(rows.windows(2).all(|w| w[0] < w[1]), "column {j} rows ascending");
+            // The stored pattern holds every structural nonzero; the rest
+            // are amalgamation zeros, which no update may reach.
+            for r in &expected {
+                assert!(rows.contains(r), "column {j} lacks row {r}");
+            }
+            for (r, v) in rows.iter().zip(vals) {
+                if !expected.contains(r) {
+                    assert_eq!(*v, 0.0, "explicit zero ({r}, {j})");
+                }
+            }
         }
+        assert_eq!(ldlt.nnz_l(), structural, "nnz(L) counts the structural nonzeros");
+        assert!(sym.stored_entries() >= structural + seed_n);
         // The etree parent of j is the first off-diagonal row of column j.
         for (j, p) in sym.etree().enumerate() {
             let first = (j + 1..seed_n).find(|&r| full[r][j]);
@@ -424,4 +432,283 @@ fn error_codes_are_distinct_and_messages_nonempty() {
         assert!(!e.to_string().is_empty());
         assert!(e.code().chars().all(|c| c.is_ascii_lowercase() || c == '_'));
     }
+}
+
+// ---- Supernodal factorization ------------------------------------------------
+
+/// `a ⊗ b` for a sparse `a` and a dense symmetric `b` (`p × p`): every entry
+/// of `a` becomes a dense block, so the columns of `L` come in groups with
+/// equal structure, i.e. wide supernodes.
+fn kron_dense(a: &CsMat<f64>, b: &[&[f64]]) -> CsMat<f64> {
+    let (n, p) = (a.rows(), b.len());
+    let mut t = TriMat::new((n * p, n * p));
+    for (j, col) in a.outer_iterator().enumerate() {
+        for (i, &v) in col.iter() {
+            for (r, row) in b.iter().enumerate() {
+                for (c, &w) in row.iter().enumerate() {
+                    t.add_triplet(p * i + r, p * j + c, v * w);
+                }
+            }
+        }
+    }
+    t.to_csc()
+}
+
+/// Dense LDLᵀ (no pivoting) of `PAPᵀ` in the factorization's order:
+/// returns `(L, d)` with `L` row-major, unit diagonal.
+fn dense_reference(a: &CsMat<f64>, perm: &[u32]) -> (Vec<Vec<f64>>, Vec<f64>) {
+    let n = a.rows();
+    let mut iperm = vec![0usize; n];
+    for (k, &p) in perm.iter().enumerate() {
+        iperm[p as usize] = k;
+    }
+    let mut c = vec![vec![0.0; n]; n];
+    for (j, col) in a.outer_iterator().enumerate() {
+        for (i, &v) in col.iter() {
+            c[iperm[i]][iperm[j]] += v;
+        }
+    }
+    let mut l = vec![vec![0.0; n]; n];
+    let mut d = vec![0.0; n];
+    for j in 0..n {
+        d[j] = c[j][j] - (0..j).map(|t| l[j][t] * l[j][t] * d[t]).sum::<f64>();
+        l[j][j] = 1.0;
+        for i in j + 1..n {
+            l[i][j] = (c[i][j] - (0..j).map(|t| l[i][t] * l[j][t] * d[t]).sum::<f64>()) / d[j];
+        }
+    }
+    (l, d)
+}
+
+/// Widths of the supernodes, and the number of explicit zeros relaxed
+/// amalgamation added (stored entries minus the structural ones minus the
+/// unused upper triangles of the diagonal blocks).
+fn supernode_stats(sym: &LdltSymbolic) -> (Vec<usize>, usize) {
+    let widths: Vec<usize> = (0..sym.supernode_count()).map(|s| sym.supernode(s).1).collect();
+    let upper: usize = widths.iter().map(|k| k * (k - 1) / 2).sum();
+    (widths.clone(), sym.stored_entries() - upper - sym.nnz_l() - sym.dim())
+}
+
+#[test]
+fn supernodal_factor_matches_a_dense_reference() {
+    let mut rng = Rng(29);
+    let s3: [&[f64]; 3] = [&[2.0, 0.5, 0.25], &[0.5, 2.0, 0.5], &[0.25, 0.5, 2.0]];
+    let cases = [
+        random_laplacian(90, 200, 0.1, &mut rng),
+        grid_laplacian(9, 11, 1e-2),
+        kron_dense(&random_laplacian(40, 90, 0.5, &mut rng), &s3),
+    ];
+    for a in &cases {
+        let ldlt = Ldlt::factor(a, PivotCheck::PositiveDefinite).unwrap();
+        let (l, d) = dense_reference(a, ldlt.symbolic().permutation());
+        for (k, (&ours, &theirs)) in ldlt.d().iter().zip(&d).enumerate() {
+            assert!((ours - theirs).abs() <= 1e-12 * theirs.abs(), "d[{k}] = {ours} vs {theirs}");
+        }
+        let (colptr, rowind, values) = ldlt.l_columns();
+        let mut seen = 0;
+        for j in 0..a.rows() {
+            for q in colptr[j]..colptr[j + 1] {
+                let i = rowind[q] as usize;
+                assert!((values[q] - l[i][j]).abs() <= 1e-12 * (1.0 + l[i][j].abs()), "L[{i}, {j}]");
+                seen += (l[i][j] != 0.0) as usize;
+            }
+        }
+        // Every nonzero of the dense L is in the stored pattern.
+        let dense_nonzeros: usize = (0..a.rows()).map(|i| (0..i).filter(|&j| l[i][j] != 0.0).count()).sum();
+        assert_eq!(seen, dense_nonzeros);
+    }
+}
+
+#[test]
+fn supernodes_of_many_sizes_solve_to_small_residual() {
+    let mut rng = Rng(31);
+    let s2: [&[f64]; 2] = [&[1.0, 0.5], &[0.5, 1.0]];
+    let s4: [&[f64]; 4] = [&[3.0, 1.0, 0.0, 0.5], &[1.0, 3.0, 1.0, 0.0], &[0.0, 1.0, 3.0, 1.0], &[0.5, 0.0, 1.0, 3.0]];
+    let cases = [
+        ("sparse random", random_laplacian(3000, 4500, 1e-3, &mut rng)),
+        ("dense-ish random", random_laplacian(300, 6000, 1e-3, &mut rng)),
+        ("grid", grid_laplacian(70, 60, 1e-4)),
+        ("grid ⊗ 2×2", kron_dense(&grid_laplacian(40, 30, 1e-2), &s2)),
+        ("random ⊗ 4×4", kron_dense(&random_laplacian(200, 500, 0.1, &mut rng), &s4)),
+    ];
+    let (mut widest, mut amalgamated) = (0, 0);
+    for (name, a) in &cases {
+        let n = a.rows();
+        let ldlt = Ldlt::factor(a, PivotCheck::PositiveDefinite).unwrap();
+        let (widths, zeros) = supernode_stats(ldlt.symbolic());
+        assert_eq!(widths.iter().sum::<usize>(), n);
+        widest = widest.max(*widths.iter().max().unwrap());
+        amalgamated += zeros;
+        let b = random_rhs(n, &mut rng);
+        let res = relative_residual(a, &ldlt.solve(&b), &b);
+        assert!(res < 1e-10, "{name}: residual {res:e}");
+        assert_eq!(ldlt.inertia(), Inertia { positive: n, negative: 0 }, "{name}");
+    }
+    // The cases exercise wide supernodes (several panels) and amalgamation.
+    assert!(widest > 2 * 32, "widest supernode {widest}");
+    assert!(amalgamated > 0);
+}
+
+#[test]
+fn refactor_gives_the_same_factors_as_a_fresh_factorization() {
+    let mut rng = Rng(37);
+    let a1 = grid_laplacian(50, 40, 1e-2);
+    let mut ldlt = Ldlt::factor(&a1, PivotCheck::PositiveDefinite).unwrap();
+    // New edge weights (symmetric, a function of the edge), diagonal
+    // dominant again: the same pattern, other values.
+    let mut a2 = a1.clone();
+    let mut diag = vec![1e-2; a2.rows()];
+    for (j, mut col) in a2.outer_iterator_mut().enumerate() {
+        for (i, v) in col.iter_mut() {
+            if i != j {
+                *v *= 1.0 + ((i.min(j) * 31 + i.max(j) * 17) % 13) as f64 / 10.0;
+                diag[j] += v.abs();
+            }
+        }
+    }
+    for (j, mut col) in a2.outer_iterator_mut().enumerate() {
+        for (i, v) in col.iter_mut() {
+            if i == j {
+                *v = diag[j] * (1.0 + 0.1 * rng.unit());
+            }
+        }
+    }
+    ldlt.refactor(&a2).unwrap();
+    let fresh = Ldlt::from_symbolic(ldlt.symbolic().clone(), &a2, PivotCheck::PositiveDefinite).unwrap();
+    assert_eq!(ldlt.d(), fresh.d());
+    assert_eq!(ldlt.l_columns(), fresh.l_columns());
+    let b = random_rhs(a2.rows(), &mut rng);
+    assert!(relative_residual(&a2, &ldlt.solve(&b), &b) < 1e-10);
+}
+
+#[test]
+fn failing_pivots_name_the_original_row_anywhere_in_the_order() {
+    let a = grid_laplacian(30, 30, 1e-2);
+    let n = a.rows();
+    let sym = std::sync::Arc::new(LdltSymbolic::analyze(&a).unwrap());
+    let perm = sym.permutation().to_vec();
+    let mut ldlt = Ldlt::from_symbolic(sym.clone(), &a, PivotCheck::PositiveDefinite).unwrap();
+    // The last supernode (the top separator) is wide: fail inside it too.
+    let (f, k, _, _) = sym.supernode(sym.supernode_count() - 1);
+    assert!(k > 8);
+    for pos in [0, 1, n / 3, n / 2, f, f + k / 2, n - 1] {
+        let v = perm[pos] as usize;
+        // A negative diagonal at v leaves the pivots before v alone (they
+        // belong to a leading block of the SPD matrix) and makes v's negative.
+        let mut bad = a.clone();
+        for (j, mut col) in bad.outer_iterator_mut().enumerate() {
+            for (i, x) in col.iter_mut() {
+                if i == v && j == v {
+                    *x = -1.0;
+                }
+            }
+        }
+        match ldlt.refactor(&bad) {
+            Err(SparseError::NotPositiveDefinite { pivot, value }) => {
+                assert_eq!(pivot, v, "position {pos}");
+                assert!(value < 0.0);
+            }
+            other => panic!("position {pos}: expected NotPositiveDefinite, got {other:?}"),
+        }
+        assert!(ldlt.d().iter().all(|x| x.is_nan()));
+        assert!(ldlt.solve(&vec![1.0; n]).iter().all(|x| x.is_nan()));
+        // Zeroing v's row and column (explicit zeros, same pattern) makes
+        // its pivot exactly zero: NonZero names it.
+        let mut hollow = a.clone();
+        for (j, mut col) in hollow.outer_iterator_mut().enumerate() {
+            for (i, x) in col.iter_mut() {
+                if i == v || j == v {
+                    *x = 0.0;
+                }
+            }
+        }
+        let err = Ldlt::from_symbolic(sym.clone(), &hollow, PivotCheck::NonZero).unwrap_err();
+        assert_eq!(err, SparseError::ZeroPivot { pivot: v }, "position {pos}");
+        ldlt.refactor(&a).unwrap();
+    }
+    let b = vec![1.0; n];
+    assert!(relative_residual(&a, &ldlt.solve(&b), &b) < 1e-10);
+}
+
+#[test]
+fn quasi_definite_with_supernodes_has_the_right_inertia() {
+    // [[H ⊗ S, Bᵀ], [B, −C]] with H a grid Laplacian: wide supernodes that
+    // mix positive and negative pivots.
+    let mut rng = Rng(41);
+    let s2: [&[f64]; 2] = [&[1.0, 0.5], &[0.5, 1.0]];
+    let h = kron_dense(&grid_laplacian(20, 20, 0.1), &s2);
+    let (n, m) = (h.rows(), 150);
+    let mut t = TriMat::new((n + m, n + m));
+    for (j, col) in h.outer_iterator().enumerate() {
+        for (i, &v) in col.iter() {
+            t.add_triplet(i, j, v);
+        }
+    }
+    for r in 0..m {
+        for _ in 0..6 {
+            let c = rng.below(n);
+            let v = rng.unit() - 0.5;
+            t.add_triplet(n + r, c, v);
+            t.add_triplet(c, n + r, v);
+        }
+        t.add_triplet(n + r, n + r, -0.1 - rng.unit());
+    }
+    let kkt = t.to_csc();
+    let ldlt = Ldlt::factor(&kkt, PivotCheck::NonZero).unwrap();
+    assert_eq!(ldlt.inertia(), Inertia { positive: n, negative: m });
+    let b = random_rhs(n + m, &mut rng);
+    let res = relative_residual(&kkt, &ldlt.solve(&b), &b);
+    assert!(res < 1e-10, "KKT residual {res:e}");
+}
+
+#[test]
+fn many_disconnected_components_are_factored_independently() {
+    let mut rng = Rng(43);
+    let mut blocks = Vec::new();
+    let mut n = 0;
+    for c in 0..60 {
+        // Components of sizes 1 to 40, some isolated vertices.
+        let size = 1 + (c * 7) % 40;
+        blocks.push((n, random_laplacian(size, 3 * size, 0.05, &mut rng)));
+        n += size;
+    }
+    let mut t2 = TriMat::new((n, n));
+    for (offset, a) in &blocks {
+        for (j, col) in a.outer_iterator().enumerate() {
+            for (i, &v) in col.iter() {
+                t2.add_triplet(offset + i, offset + j, v);
+            }
+        }
+    }
+    let a = t2.to_csc();
+    let ldlt = Ldlt::factor(&a, PivotCheck::PositiveDefinite).unwrap();
+    let roots = ldlt.symbolic().etree().filter(|p| p.is_none()).count();
+    assert!(roots >= blocks.len(), "{roots} etree roots for {} components", blocks.len());
+    let b = random_rhs(n, &mut rng);
+    assert!(relative_residual(&a, &ldlt.solve(&b), &b) < 1e-10);
+    assert_eq!(ldlt.inertia().positive, n);
+}
+
+#[test]
+fn two_by_two_matrices() {
+    // Coupled: one supernode of two columns (or two of one), L₂₁ = 1/2.
+    let mut t = TriMat::new((2, 2));
+    for (i, j, v) in [(0, 0, 2.0), (1, 1, 2.0), (0, 1, 1.0), (1, 0, 1.0)] {
+        t.add_triplet(i, j, v);
+    }
+    let a = t.to_csc();
+    let ldlt = Ldlt::factor(&a, PivotCheck::PositiveDefinite).unwrap();
+    assert_eq!(ldlt.nnz_l(), 1);
+    assert_eq!(ldlt.l_columns().2, vec![0.5]);
+    assert_eq!(ldlt.d(), &[2.0, 1.5]);
+    let x = ldlt.solve(&[3.0, 3.0]);
+    assert!((x[0] - 1.0).abs() < 1e-15 && (x[1] - 1.0).abs() < 1e-15);
+    // Decoupled: no entry of L at all.
+    let mut t = TriMat::new((2, 2));
+    t.add_triplet(0, 0, 4.0);
+    t.add_triplet(1, 1, -2.0);
+    let ldlt = Ldlt::factor(&t.to_csc(), PivotCheck::NonZero).unwrap();
+    assert_eq!(ldlt.nnz_l(), 0);
+    assert_eq!(ldlt.inertia(), Inertia { positive: 1, negative: 1 });
+    assert_eq!(ldlt.solve(&[2.0, 2.0]), vec![0.5, -1.0]);
 }
