@@ -215,6 +215,16 @@ fn beetle_remeshes_to_an_acceptable_quad_mesh() {
     acceptable_shared("beetle.off");
 }
 
+#[test]
+fn camelhead_remeshes_to_an_acceptable_quad_mesh() {
+    acceptable_shared("camelhead.off");
+}
+
+#[test]
+fn smooth_feature_remeshes_to_an_acceptable_quad_mesh() {
+    acceptable_shared("smooth_feature.off");
+}
+
 /// Issue 8: `remesh --repair` from the CLI on the two shared meshes that
 /// need repair (beetle.off has coincident vertex pairs, block.obj slivers)
 /// writes a valid quad mesh.

@@ -29,7 +29,8 @@
 //!    rings around it joined by a strip of quads, which restores the tube
 //!    and with it the genus (χ: −1 for the vertex, 0 for the strip).
 //! 5. **Valence-2 vertices** inside the surface (two quads folded flat
-//!    around them) are dissolved, their two quads merged into one.
+//!    around them) are dissolved, their two quads merged into one, until
+//!    none is left (a merge can leave a neighbour with valence 2).
 //!
 //! Every operation after step 0 keeps the mesh manifold, its orientation,
 //! its genus and its boundary; step 0 removes what cannot be part of a
@@ -107,7 +108,7 @@ pub fn make_all_quads(
     }
     stats.holes = fill_holes(faces, is_boundary);
     if stats.non_quads_before == 0 && stats.holes == 0 && stats.darts == 0 && stats.duplicates == 0 && stats.fragments == 0 {
-        stats.dissolved = dissolve_valence_two(faces, barrier);
+        stats.dissolved = dissolve_valence_two(faces);
         return stats;
     }
     // A dart walked as a face of its own, `[base, tip]`: the tip goes to the
@@ -178,7 +179,7 @@ pub fn make_all_quads(
     }
     *faces = out;
     stats.pinches = open_pinches(positions, faces);
-    stats.dissolved = dissolve_valence_two(faces, barrier);
+    stats.dissolved = dissolve_valence_two(faces);
     stats.non_quads_after = faces.iter().filter(|f| f.len() != 4).count();
     stats
 }
@@ -345,10 +346,24 @@ fn quad_strip(positions: &[[f64; 3]], long: &[u32], short: &[u32]) -> Vec<Vec<u3
 
 /// Removes every interior vertex that only two quads share (its corners
 /// there are flat, scaled Jacobian ≈ 0): `[v, a, x, b]` and `[v, b, y, a]`
-/// become `[a, x, b, y]`. Vertices on a `barrier` edge stay (a feature
-/// would lose its edges). The removed vertices are left unreferenced.
+/// become `[a, x, b, y]`, repeatedly, since the merge takes an edge from
+/// `a` and from `b`. The removed vertices are left unreferenced.
 /// Returns how many were removed.
-fn dissolve_valence_two(faces: &mut Vec<Vec<u32>>, barrier: &HashSet<Edge>) -> usize {
+fn dissolve_valence_two(faces: &mut Vec<Vec<u32>>) -> usize {
+    // Dissolving `v` takes one edge from each of `a` and `b`, which may leave
+    // one of them with valence 2 in turn: repeat until a pass finds none.
+    let mut removed = 0;
+    loop {
+        let pass = dissolve_valence_two_once(faces);
+        if pass == 0 {
+            return removed;
+        }
+        removed += pass;
+    }
+}
+
+/// One pass of [`dissolve_valence_two`] over the vertices of valence 2 now.
+fn dissolve_valence_two_once(faces: &mut Vec<Vec<u32>>) -> usize {
     let mut faces_of: HashMap<u32, Vec<usize>> = HashMap::new();
     for (i, f) in faces.iter().enumerate() {
         for &v in f {
@@ -371,7 +386,11 @@ fn dissolve_valence_two(faces: &mut Vec<Vec<u32>>, barrier: &HashSet<Edge>) -> u
         };
         let ([_, a, x, b], [_, b2, y, a2]) = (rotate_to(&faces[i]), rotate_to(&faces[j]));
         // Interior and manifold at v: the two quads share both edges of v.
-        if (a, b) != (a2, b2) || x == y || barrier.contains(&key(v, a)) || barrier.contains(&key(v, b)) {
+        // Also on a feature line a–v–b: there the two quads are triangles
+        // with a straight corner at v (scaled Jacobian ≈ 0) whatever is
+        // done, and the merged quad keeps the feature as its diagonal a–b,
+        // within half a quad of its edges.
+        if (a, b) != (a2, b2) || x == y {
             continue;
         }
         faces[i] = vec![a, x, b, y];
@@ -602,10 +621,28 @@ mod tests {
         // The centre cell split through an extra vertex 16 joined to two opposite corners.
         faces.push(vec![16, v(1, 1), v(2, 1), v(2, 2)]);
         faces.push(vec![16, v(2, 2), v(1, 2), v(1, 1)]);
-        assert_eq!(dissolve_valence_two(&mut faces, &HashSet::new()), 1);
+        assert_eq!(dissolve_valence_two(&mut faces), 1);
         assert_eq!(faces.len(), 9);
         assert!(faces.iter().all(|f| f.len() == 4 && !f.contains(&16)));
         let t = poly_topology(17, faces.iter().map(|f| &f[..]));
+        assert!(t.is_oriented_manifold());
+        assert_eq!((t.euler_characteristic, t.boundary_loops), (1, 1));
+    }
+
+    /// Nested doublets: vertex 17 splits one of the two quads around 16.
+    /// Dissolving 17 leaves 16 with valence 2, and it goes too.
+    #[test]
+    fn dissolving_repeats_until_no_valence_two_vertex_is_left() {
+        let v = |x: u32, y: u32| y * 4 + x;
+        let (_, mut faces) = grid(3);
+        faces.remove(4);
+        faces.push(vec![16, v(2, 2), v(1, 2), v(1, 1)]);
+        faces.push(vec![17, 16, v(1, 1), v(2, 1)]);
+        faces.push(vec![17, v(2, 1), v(2, 2), 16]);
+        assert_eq!(dissolve_valence_two(&mut faces), 2);
+        assert_eq!(faces.len(), 9);
+        assert!(faces.iter().all(|f| f.len() == 4 && !f.contains(&16) && !f.contains(&17)));
+        let t = poly_topology(18, faces.iter().map(|f| &f[..]));
         assert!(t.is_oriented_manifold());
         assert_eq!((t.euler_characteristic, t.boundary_loops), (1, 1));
     }

@@ -1,15 +1,19 @@
 //! Local relaxation of badly shaped quads: the quads a residual fold of the
 //! map leaves near cones (reflex corners, scaled Jacobian ≤ 0) are mended
-//! by moving their free vertices towards the average of their neighbours
-//! and back onto the input surface, one vertex at a time, and only when the
-//! worst scaled Jacobian around that vertex gets better.
+//! by moving their free vertices, one at a time, and only when the worst
+//! scaled Jacobian around that vertex gets better. A free vertex tries two
+//! targets, the average of its neighbours and the corner that would make
+//! each of its quads a parallelogram (which straightens a flat or reflex
+//! corner that the average leaves in place), each at full, half and quarter
+//! length, and takes the best of the six, projected back onto the input.
 //!
 //! Because a move is accepted only if it improves the worst incident quad
-//! (a quad turned against the input's normal counting as worst of all),
-//! the minimum scaled Jacobian of the region never decreases. Vertices on a
-//! feature or boundary line only slide along it (projected back onto the
-//! input's feature edges), and feature corners never move, so the features
-//! the extraction placed on quad edges stay there.
+//! (a quad turned against the input's normal counting as worst of all, with
+//! the same test as the quality report's flipped quads), the minimum scaled
+//! Jacobian of the region never decreases. Vertices on a feature or boundary
+//! line only slide along it (projected back onto the input's feature edges),
+//! and feature corners never move, so the features the extraction placed on
+//! quad edges stay there.
 
 use super::report::{input_grid, quad_normal, scaled_jacobian};
 use super::spatial::PrimitiveGrid;
@@ -102,19 +106,16 @@ pub fn relax_bad_quads(mesh: &mut QuadMesh, input: &SurfaceMesh, freedom: &[Free
     let surface = input_grid(input);
     let normals = input.face_normals();
     let lines = PrimitiveGrid::segments(feature_segments);
-    // The input's normal at every region quad: a move must not turn a quad
-    // against the surface, which its own scaled Jacobian cannot tell.
-    let mut reference = vec![Vec3::zeros(); mesh.quads.len()];
-    for (i, q) in mesh.quads.iter().enumerate().filter(|&(i, _)| in_region[i]) {
-        let centre = q.iter().map(|&v| Vec3::from(mesh.positions[v as usize])).sum::<Vec3>() / 4.0;
-        if let Some(hit) = surface.closest(&centre) {
-            reference[i] = normals.as_slice()[hit.index];
-        }
-    }
+    // A quad turned against the input's normal where it lies counts as worst
+    // of all (its own scaled Jacobian cannot tell); "where it lies" is the
+    // input triangle closest to its centroid, as in the quality report, so a
+    // move the relaxation accepts never shows up there as a flipped quad.
     let quality = |positions: &[[f64; 3]], i: u32| {
         let q = mesh.quads[i as usize];
         let corners = q.map(|v| Vec3::from(positions[v as usize]));
-        if quad_normal(&corners).dot(&reference[i as usize]) <= 0.0 {
+        let centre = corners.iter().sum::<Vec3>() / 4.0;
+        let facing = surface.closest(&centre).is_none_or(|hit| quad_normal(&corners).dot(&normals.as_slice()[hit.index]) > 0.0);
+        if !facing {
             return -2.0;
         }
         sj(positions, &q)
@@ -126,7 +127,11 @@ pub fn relax_bad_quads(mesh: &mut QuadMesh, input: &SurfaceMesh, freedom: &[Free
         let mut moved = false;
         for &v in &movable {
             let position = |w: u32| Vec3::from(mesh.positions[w as usize]);
-            let target = match freedom[v as usize] {
+            let here = position(v);
+            // Where v could go: for a line vertex one point on its line, for
+            // a free vertex two (see `free_targets`), each tried at full,
+            // half and quarter length.
+            let targets: Vec<Vec3> = match freedom[v as usize] {
                 Freedom::Fixed => continue,
                 // Along the line: the midpoint of its two line neighbours, on
                 // the input's feature edges, if that is not a jump elsewhere.
@@ -137,35 +142,37 @@ pub fn relax_bad_quads(mesh: &mut QuadMesh, input: &SurfaceMesh, freedom: &[Free
                     if (hit.point - middle).norm() > 0.25 * (position(a) - position(b)).norm() {
                         continue;
                     }
-                    hit.point
+                    vec![hit.point]
                 }
-                // Umbrella: the mean of the corners next to v in its quads, on the surface.
-                Freedom::Free => {
-                    let mut sum = Vec3::zeros();
-                    let mut count = 0.0;
-                    for &i in &quads_of[v as usize] {
-                        let q = mesh.quads[i as usize];
-                        let k = q.iter().position(|&w| w == v).expect("v is a corner");
-                        for w in [q[(k + 1) % 4], q[(k + 3) % 4]] {
-                            sum += position(w);
-                            count += 1.0;
-                        }
-                    }
-                    if count == 0.0 {
-                        continue;
-                    }
-                    let Some(hit) = surface.closest(&(sum / count)) else { continue };
-                    hit.point
-                }
+                Freedom::Free => free_targets(&mesh.quads, &quads_of[v as usize], v, &position),
             };
             let before = worst(&mesh.positions, v);
             let old = mesh.positions[v as usize];
-            mesh.positions[v as usize] = [target.x, target.y, target.z];
-            if worst(&mesh.positions, v) > before + 1e-9 {
+            let mut best = (before + 1e-9, None);
+            for target in targets {
+                for step in [1.0, 0.5, 0.25] {
+                    let mut p = here + (target - here) * step;
+                    if freedom[v as usize] == Freedom::Free {
+                        let Some(hit) = surface.closest(&p) else { continue };
+                        // Farther from the surface than the move is long: the
+                        // nearest point is on another sheet of a thin part.
+                        if (hit.point - p).norm() > (p - here).norm() {
+                            continue;
+                        }
+                        p = hit.point;
+                    }
+                    mesh.positions[v as usize] = [p.x, p.y, p.z];
+                    let after = worst(&mesh.positions, v);
+                    if after > best.0 {
+                        best = (after, Some(mesh.positions[v as usize]));
+                    }
+                }
+            }
+            mesh.positions[v as usize] = old;
+            if let (_, Some(p)) = best {
+                mesh.positions[v as usize] = p;
                 stats.moves += 1;
                 moved = true;
-            } else {
-                mesh.positions[v as usize] = old;
             }
         }
         if !moved {
@@ -174,6 +181,28 @@ pub fn relax_bad_quads(mesh: &mut QuadMesh, input: &SurfaceMesh, freedom: &[Free
     }
     stats.bad_after = mesh.quads.iter().filter(|q| sj(&mesh.positions, q) < RELAX_BELOW).count();
     stats
+}
+
+/// Two places a free vertex `v` (corner of the quads `star`) could move to:
+/// the umbrella, the mean of its neighbours along quad edges (smooths sizes),
+/// and the mean over its quads `(v, a, x, b)` of `a + b − x`, the corner
+/// that would make each quad a parallelogram (straightens a quad with a
+/// flat or reflex corner at `v`, which the umbrella can leave in place).
+/// Neither is on the surface yet.
+fn free_targets(quads: &[[u32; 4]], star: &[u32], v: u32, position: &impl Fn(u32) -> Vec3) -> Vec<Vec3> {
+    if star.is_empty() {
+        return Vec::new();
+    }
+    let (mut umbrella, mut parallelogram) = (Vec3::zeros(), Vec3::zeros());
+    for &i in star {
+        let q = quads[i as usize];
+        let k = q.iter().position(|&w| w == v).expect("v is a corner");
+        let (a, x, b) = (position(q[(k + 1) % 4]), position(q[(k + 2) % 4]), position(q[(k + 3) % 4]));
+        umbrella += a + b;
+        parallelogram += a + b - x;
+    }
+    let count = star.len() as f64;
+    vec![umbrella / (2.0 * count), parallelogram / count]
 }
 
 #[cfg(test)]
