@@ -99,6 +99,16 @@ export interface RemeshOptions extends InputOptions {
    */
   minComponentFaces?: number;
   /**
+   * Refine the grid where the quads miss the input by more than this
+   * fraction of the bounding-box diagonal (sampled input-to-quad distance):
+   * the parameterization and extraction run again, up to 3 times, with a
+   * denser grid there and the same total number of quads (CLI
+   * `--refine-hausdorff`). What each pass did is in
+   * `report.components[i].refinement`. Default 0.008; 0 never refines.
+   * Range: 0 or in (0, 1).
+   */
+  refineHausdorff?: number;
+  /**
    * What happens to those small components (CLI `--small-components`):
    * `"drop"` leaves them out, `"copy"` copies their triangles unchanged (the
    * output is then not all quads). Both are listed in
@@ -481,6 +491,8 @@ export interface ComponentReport {
     relaxation: { bad_before: number; bad_after: number; moves: number };
     [defect: string]: unknown;
   };
+  /** One entry per refinement pass (see `refineHausdorff`); empty when the first quad mesh was close enough. Distances are relative to the bounding-box diagonal. */
+  refinement: { refined_faces: number; max_factor: number; hausdorff_before: number; hausdorff_after: number | null; kept: boolean }[];
   timings_ms: StageTimings;
 }
 

@@ -18,10 +18,11 @@ use crate::clock::Stopwatch;
 use crate::error::Error;
 use crate::features::{detect_features, FeatureOptions, Features};
 use crate::field::{compute_cross_field, CrossField, FieldOptions, FieldSummary};
-use crate::mesh::{topology, EdgeData, SurfaceMesh, VertexId};
-use crate::param::{parameterize, ParamDiagnostics, ParamOptions, Parameterization};
+use crate::mesh::{topology, EdgeData, FaceData, SurfaceMesh, VertexId};
+use crate::param::sizing::refine;
+use crate::param::{parameterize_refined, ParamDiagnostics, ParamOptions, Parameterization};
 use crate::quad::{ExtractionDefects, 
-    extract, motorcycle_graph, poly_topology, quality_report, Extraction, GridMap, MotorcycleGraph, QualityReport,
+    extract, input_face_distances, motorcycle_graph, poly_topology, quality_report, Extraction, GridMap, MotorcycleGraph, QualityReport,
     QuadMesh,
 };
 use crate::repair::RepairReport;
@@ -60,6 +61,12 @@ pub struct RemeshOptions {
     /// Check the output (all quads, manifold, genus) and fail with
     /// [`Error::Internal`] naming what is wrong. Default true.
     pub validate_output: bool,
+    /// When the first quad mesh of a component is farther from the input
+    /// than this fraction of the bounding-box diagonal (input-to-quad
+    /// sampled Hausdorff distance), stages 5–6 run once more with the grid
+    /// refined where it missed ([`crate::param::sizing`]); `None` never
+    /// refines. Default `Some(0.008)`, under the 1% a quad mesh is accepted at.
+    pub refine_hausdorff: Option<f64>,
 }
 
 impl RemeshOptions {
@@ -72,6 +79,7 @@ impl RemeshOptions {
         min_component_faces: 20,
         small_components: SmallComponents::Drop,
         validate_output: true,
+        refine_hausdorff: Some(0.008),
     };
 }
 
@@ -89,7 +97,9 @@ pub const MIN_COMPONENT_TARGET_FACES: usize = 48;
 pub const STAGES: [&str; 6] = ["features", "cross_field", "ricci", "param", "extraction", "report"];
 
 /// One progress event: `stage` of component `component` (of `components`)
-/// has just finished.
+/// has just finished. Refinement passes
+/// ([`RemeshOptions::refine_hausdorff`]) run between a component's
+/// `extraction` and `report` events and report nothing themselves.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Progress {
     pub stage: &'static str,
@@ -169,7 +179,27 @@ pub struct ComponentReport {
     /// What the extraction could not make perfect, and the local all-quad
     /// repair of its non-quad faces ([`crate::quad::make_all_quads`]).
     pub extraction: ExtractionDefects,
+    /// The refinement passes, when the first quad mesh was farther from the
+    /// input than [`RemeshOptions::refine_hausdorff`] allows (empty otherwise).
+    pub refinement: Vec<Refinement>,
     pub timings_ms: StageTimings,
+}
+
+/// What one refinement pass of a component did.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Refinement {
+    /// Input faces whose grid density is raised (by this and earlier passes).
+    pub refined_faces: usize,
+    /// The largest density factor on a face.
+    pub max_factor: f64,
+    /// Input-to-quad sampled Hausdorff distance before the pass, relative
+    /// to the bounding-box diagonal.
+    pub hausdorff_before: f64,
+    /// The same after it (`None` if the pass failed).
+    pub hausdorff_after: Option<f64>,
+    /// Whether the pass's quad mesh replaced the previous one (if not, the
+    /// refinement stops there).
+    pub kept: bool,
 }
 
 /// A component that was not remeshed.
@@ -279,7 +309,7 @@ pub fn remesh(
         };
         let (component, report) = remesh_component(part, original_vertices, options, &param_options, &mut report_stage)?;
         if options.validate_output {
-            validate_component(&component, &report.quad)?;
+            validate_quads(&component.extraction.mesh, &component.mesh, &report.quad)?;
         }
         timings.add(&report.timings_ms);
         let offset = append(&mut merged, &component.extraction.mesh);
@@ -349,37 +379,48 @@ fn remesh_component(
     timings.ricci = split();
     report_stage("ricci", metric.diagnostics.residuals.last().copied());
 
-    let param = parameterize(&mesh, &features, &field, &metric, param_options)?;
-    if options.validate_output {
-        // The stage's own guarantees (seams R^k + integer t, integer cones and
-        // iso-values, to 1e-9), so a violation is reported where it arises.
-        param.validate(&mesh)?;
+    let mut pass = quad_pass(&mesh, &features, &field, &metric, options, param_options, None, report_stage)?;
+    // Where the quads cut across a thin or sharply bent part, one more pass
+    // with the grid refined there (param::sizing); kept only if it is closer
+    // to the input and no worse otherwise.
+    let diagonal = mesh.bbox_diagonal();
+    let mut refinement = Vec::new();
+    if let Some(limit) = options.refine_hausdorff {
+        let mut factors = FaceData::from_vec(vec![1.0; mesh.face_count()]);
+        while refinement.len() < MAX_REFINEMENT_PASSES && pass.quad.hausdorff.input_to_quad > limit * diagonal {
+            let distances = input_face_distances(&pass.extraction.mesh, &mesh);
+            factors = refine(&mesh, &factors, &distances, REFINE_TARGET * limit * diagonal);
+            let mut summary = Refinement {
+                refined_faces: mesh.faces().filter(|&f| factors[f] > 1.0).count(),
+                max_factor: factors.iter().fold(1.0, |m, (_, &x)| m.max(x)),
+                hausdorff_before: pass.quad.hausdorff.input_to_quad / diagonal,
+                hausdorff_after: None,
+                kept: false,
+            };
+            // A refinement pass reports no stage of its own: progress stays
+            // at "extraction" until the final report is chosen.
+            let mut silent = |_: &'static str, _: Option<f64>| {};
+            if let Ok(next) = quad_pass(&mesh, &features, &field, &metric, options, param_options, Some(&factors), &mut silent) {
+                summary.hausdorff_after = Some(next.quad.hausdorff.input_to_quad / diagonal);
+                pass.timings.add(&next.timings);
+                summary.kept = next.improves_on(&pass, &mesh);
+                if summary.kept {
+                    pass = QuadPass { timings: pass.timings, ..next };
+                }
+            }
+            let kept = summary.kept;
+            refinement.push(summary);
+            if !kept {
+                break;
+            }
+        }
     }
-    timings.param = split();
-    let sub = &param.diagnostics.timings;
-    (timings.cut, timings.layout, timings.poisson, timings.quantization) =
-        (sub.cut_ms, sub.layout_ms, sub.solve_ms, sub.quantize_ms + sub.stiffen_ms);
-    report_stage("param", None);
-
-    let map = GridMap {
-        mesh: mesh.connectivity(),
-        positions: mesh.positions(),
-        uv: &param.uv,
-        transition: &param.transition,
-    };
-    let mut extraction = extract(&map)?;
-    let boundary = EdgeData::from_vec(mesh.edges().map(|e| mesh.is_boundary_edge(e)).collect());
-    extraction.make_all_quads(&features.is_feature, &boundary);
-    extraction.relax_bad_quads(&mesh, &features.is_feature);
-    timings.extraction = split();
-    report_stage("extraction", None);
-
-    let feature_quad_edges = extraction.quad_edges_along(&features.is_feature);
-    let motorcycle = motorcycle_graph(&extraction.mesh, &feature_quad_edges);
-    let quad = quality_report(&extraction.mesh, &mesh, &features.edges);
-    timings.report = split();
-    timings.total = clock.elapsed_ms();
     report_stage("report", None);
+    let QuadPass { param, extraction, motorcycle, quad, timings: pass_timings } = pass;
+    (timings.cut, timings.layout, timings.poisson, timings.quantization) =
+        (pass_timings.cut, pass_timings.layout, pass_timings.poisson, pass_timings.quantization);
+    (timings.param, timings.extraction, timings.report) = (pass_timings.param, pass_timings.extraction, pass_timings.report);
+    timings.total = clock.elapsed_ms();
 
     let report = ComponentReport {
         input_faces: mesh.face_count(),
@@ -391,6 +432,7 @@ fn remesh_component(
         },
         quad,
         extraction: extraction.defects.clone(),
+        refinement,
         timings_ms: timings,
     };
     let stages = ComponentStages {
@@ -407,10 +449,108 @@ fn remesh_component(
     Ok((stages, report))
 }
 
+/// Stages 5–6 of one component at one grid density: what a refinement
+/// pass redoes.
+struct QuadPass {
+    param: Parameterization,
+    extraction: Extraction,
+    motorcycle: MotorcycleGraph,
+    quad: QualityReport,
+    /// Only the parameterization's, extraction's and report's entries.
+    timings: StageTimings,
+}
+
+impl QuadPass {
+    /// Whether `self` (a refined pass) should replace `first`: valid whenever
+    /// the first is, closer to the input, no more flipped quads, and no new
+    /// scaled Jacobian below the acceptance bound of 0.2.
+    fn improves_on(&self, first: &QuadPass, input: &SurfaceMesh) -> bool {
+        let valid = |p: &QuadPass| validate_quads(&p.extraction.mesh, input, &p.quad).is_ok();
+        let (sj, first_sj) = (self.quad.scaled_jacobian.min, first.quad.scaled_jacobian.min);
+        (valid(self) || !valid(first))
+            && self.quad.hausdorff.input_to_quad < first.quad.hausdorff.input_to_quad
+            && self.quad.flipped_quads <= first.quad.flipped_quads
+            && sj >= first_sj.min(ACCEPTABLE_SCALED_JACOBIAN)
+    }
+}
+
+/// The minimum scaled Jacobian a refinement pass may not newly fall below.
+const ACCEPTABLE_SCALED_JACOBIAN: f64 = 0.2;
+
+/// Checks a user's [`RemeshOptions::refine_hausdorff`] value: 0 turns the
+/// refinement off, otherwise a fraction of the diagonal below 1.
+///
+/// # Errors
+/// The reason, for a negative, non-finite or ≥ 1 value.
+pub fn refine_limit(fraction: f64) -> Result<Option<f64>, String> {
+    match fraction {
+        f if f == 0.0 => Ok(None),
+        f if f.is_finite() && f > 0.0 && f < 1.0 => Ok(Some(f)),
+        f => Err(format!("must be 0 (off) or a fraction of the diagonal in (0, 1), got {f}")),
+    }
+}
+
+/// Refinement passes at most (each reruns stages 5–6).
+const MAX_REFINEMENT_PASSES: usize = 3;
+
+/// Refinement aims each refined face at this share of
+/// [`RemeshOptions::refine_hausdorff`] (a margin: the density factors are
+/// estimates).
+const REFINE_TARGET: f64 = 0.7;
+
+#[allow(clippy::too_many_arguments)]
+fn quad_pass(
+    mesh: &SurfaceMesh,
+    features: &Features,
+    field: &CrossField,
+    metric: &ConformalMetric,
+    options: &RemeshOptions,
+    param_options: &ParamOptions,
+    refinement: Option<&FaceData<f64>>,
+    report_stage: &mut dyn FnMut(&'static str, Option<f64>),
+) -> Result<QuadPass, Error> {
+    let mut timings = StageTimings::default();
+    let mut lap = Stopwatch::start();
+    let mut split = || {
+        let ms = lap.elapsed_ms();
+        lap = Stopwatch::start();
+        ms
+    };
+    let param = parameterize_refined(mesh, features, field, metric, param_options, refinement)?;
+    if options.validate_output {
+        // The stage's own guarantees (seams R^k + integer t, integer cones and
+        // iso-values, to 1e-9), so a violation is reported where it arises.
+        param.validate(mesh)?;
+    }
+    timings.param = split();
+    let sub = &param.diagnostics.timings;
+    (timings.cut, timings.layout, timings.poisson, timings.quantization) =
+        (sub.cut_ms, sub.layout_ms, sub.solve_ms, sub.quantize_ms + sub.stiffen_ms);
+    report_stage("param", None);
+
+    let map = GridMap {
+        mesh: mesh.connectivity(),
+        positions: mesh.positions(),
+        uv: &param.uv,
+        transition: &param.transition,
+    };
+    let mut extraction = extract(&map)?;
+    let boundary = EdgeData::from_vec(mesh.edges().map(|e| mesh.is_boundary_edge(e)).collect());
+    extraction.make_all_quads(&features.is_feature, &boundary);
+    extraction.relax_bad_quads(mesh, &features.is_feature);
+    timings.extraction = split();
+    report_stage("extraction", None);
+
+    let feature_quad_edges = extraction.quad_edges_along(&features.is_feature);
+    let motorcycle = motorcycle_graph(&extraction.mesh, &feature_quad_edges);
+    let quad = quality_report(&extraction.mesh, mesh, &features.edges);
+    timings.report = split();
+    Ok(QuadPass { param, extraction, motorcycle, quad, timings })
+}
+
 /// The output invariants of the [module docs](self), checked on data the
 /// extraction did not build itself (a fresh topology pass over the faces).
-fn validate_component(stages: &ComponentStages, quality: &QualityReport) -> Result<(), Error> {
-    let quad = &stages.extraction.mesh;
+fn validate_quads(quad: &QuadMesh, input: &SurfaceMesh, quality: &QualityReport) -> Result<(), Error> {
     let fail = |message: String| Err(Error::Internal { stage: "extraction", message });
     if quad.quads.is_empty() {
         return fail("no quad was extracted".into());
@@ -429,7 +569,7 @@ fn validate_component(stages: &ComponentStages, quality: &QualityReport) -> Resu
             t.non_manifold_edges, t.non_manifold_vertices, t.misoriented_edges
         ));
     }
-    let expected = topology(stages.mesh.connectivity());
+    let expected = topology(input.connectivity());
     if (t.genus, t.boundary_loops) != (expected.genus, expected.boundary_loops) {
         return fail(format!(
             "the quad mesh has genus {} and {} boundary loops, the input {} and {}",

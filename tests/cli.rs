@@ -67,6 +67,14 @@ fn bad_inputs_exit_2_with_a_one_line_message() {
     assert_clean_failure(&["info", dir.join("missing.obj").to_str().unwrap()]);
     assert_clean_failure(&["info", nonmanifold.to_str().unwrap(), "--no-such-option", "1"]);
     assert_clean_failure(&["frobnicate"]);
+    let cube = dir.join("cube.obj");
+    let mesh = ricciquad::mesh::shapes::cube(4);
+    std::fs::write(&cube, ricciquad::io::write_obj(&mesh.positions, &mesh.triangles)).unwrap();
+    let out = dir.join("out.obj");
+    for bad in ["-0.1", "1", "NaN"] {
+        let message = assert_clean_failure(&["remesh", cube.to_str().unwrap(), "-o", out.to_str().unwrap(), "--refine-hausdorff", bad]);
+        assert!(message.contains("refine-hausdorff"), "{message}");
+    }
 }
 
 fn tempdir(name: &str) -> std::path::PathBuf {

@@ -225,6 +225,58 @@ fn smooth_feature_remeshes_to_an_acceptable_quad_mesh() {
     acceptable_shared("smooth_feature.off");
 }
 
+// The next three meet the Hausdorff bound only after refinement passes
+// (`RemeshOptions::refine_hausdorff`): bunny's tail, fertility's thin arms
+// and joint's folded first map.
+
+#[test]
+fn bunny_remeshes_to_an_acceptable_quad_mesh() {
+    acceptable_shared("bunny.off");
+}
+
+#[test]
+fn fertility_remeshes_to_an_acceptable_quad_mesh() {
+    acceptable_shared("fertility.off");
+}
+
+#[test]
+fn joint_remeshes_to_an_acceptable_quad_mesh() {
+    acceptable_shared("joint.off");
+}
+
+/// A refinement pass runs where the first quad mesh misses the input by
+/// more than the limit, is kept only if it comes closer, and the limit 0
+/// turns it off.
+#[test]
+fn refinement_passes_bring_the_quads_closer_and_can_be_turned_off() {
+    let Some(mesh) = common::load_shared("bunny.off") else { return };
+    let run = |refine: Option<f64>| {
+        let mut options = RemeshOptions::default();
+        options.refine_hausdorff = refine;
+        remesh(&mesh, &options, &mut |_| {}).expect("bunny remeshes")
+    };
+    let refined = run(RemeshOptions::default().refine_hausdorff);
+    let passes = &refined.report.components[0].refinement;
+    assert!(!passes.is_empty(), "bunny's first quad mesh misses its tail");
+    let limit = RemeshOptions::default().refine_hausdorff.unwrap();
+    assert!(passes[0].hausdorff_before > limit && passes[0].refined_faces > 0, "{passes:?}");
+    for pass in passes {
+        assert!(pass.max_factor > 1.0 && pass.max_factor <= ricciquad::param::sizing::MAX_TOTAL_REFINEMENT);
+        if pass.kept {
+            assert!(pass.hausdorff_after.unwrap() < pass.hausdorff_before, "{pass:?}");
+        }
+    }
+    let last_kept = passes.iter().rev().find(|p| p.kept).expect("a kept pass");
+    let diagonal = mesh.bbox_diagonal();
+    let final_distance = refined.report.quad.hausdorff.input_to_quad / diagonal;
+    assert!((final_distance - last_kept.hausdorff_after.unwrap()).abs() < 1e-12);
+    assert!(final_distance < passes[0].hausdorff_before);
+
+    let unrefined = run(None);
+    assert!(unrefined.report.components[0].refinement.is_empty());
+    assert!((unrefined.report.quad.hausdorff.input_to_quad / diagonal - passes[0].hausdorff_before).abs() < 1e-12);
+}
+
 /// Issue 8: `remesh --repair` from the CLI on the two shared meshes that
 /// need repair (beetle.off has coincident vertex pairs, block.obj slivers)
 /// writes a valid quad mesh.

@@ -337,6 +337,8 @@ fn remesh_rejects_bad_options_and_bad_callbacks() {
         options(&[("edgeLength", (-1.0).into())]),
         options(&[("smallComponents", "keep".into())]),
         options(&[("validate", 1.0.into())]),
+        options(&[("refineHausdorff", (-0.01).into())]),
+        options(&[("refineHausdorff", 1.5.into())]),
     ];
     for case in cases {
         let thrown = remesh_js(JsValue::from_str(&obj), case.clone(), JsValue::UNDEFINED).err().expect("an error");

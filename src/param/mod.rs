@@ -78,6 +78,7 @@ pub mod injective;
 pub mod layout;
 pub mod poisson;
 pub mod quantize;
+pub mod sizing;
 pub mod untangle;
 mod transition;
 
@@ -364,7 +365,32 @@ pub fn parameterize(
     metric: &ConformalMetric,
     options: &ParamOptions,
 ) -> Result<Parameterization, Error> {
-    let mut p = parameterize_with_matchings(mesh, features, &field.angle, Some(&field.period_jump), &metric.u, options)?;
+    parameterize_refined(mesh, features, field, metric, options, None)
+}
+
+/// [`parameterize`] with the grid density of face `f` multiplied by
+/// `refinement[f]` (see [`sizing::refinement_factors`]) before the density
+/// is normalized to the requested number of quads: where a factor is above
+/// 1 the quads are smaller, elsewhere slightly larger.
+///
+/// # Errors
+/// As [`parameterize_with_angles`]; [`Error::InvalidOption`] if
+/// `refinement` does not have one positive finite factor per face.
+pub fn parameterize_refined(
+    mesh: &SurfaceMesh,
+    features: &Features,
+    field: &CrossField,
+    metric: &ConformalMetric,
+    options: &ParamOptions,
+    refinement: Option<&FaceData<f64>>,
+) -> Result<Parameterization, Error> {
+    if let Some(r) = refinement {
+        if r.len() != mesh.face_count() || !r.iter().all(|(_, &x)| x.is_finite() && x > 0.0) {
+            let message = format!("needs one positive finite factor per face ({} faces, {} factors)", mesh.face_count(), r.len());
+            return Err(Error::InvalidOption { name: "refinement".into(), message });
+        }
+    }
+    let mut p = parameterize_with_matchings(mesh, features, &field.angle, Some(&field.period_jump), &metric.u, options, refinement)?;
     let ours: Vec<VertexId> = p.cones.iter().map(|c| c.vertex).collect();
     let theirs: Vec<VertexId> =
         field.singularities.iter().filter(|s| !mesh.is_boundary_vertex(s.vertex)).map(|s| s.vertex).collect();
@@ -392,7 +418,7 @@ pub fn parameterize_with_angles(
     u: &VertexData<f64>,
     options: &ParamOptions,
 ) -> Result<Parameterization, Error> {
-    parameterize_with_matchings(mesh, features, theta, None, u, options)
+    parameterize_with_matchings(mesh, features, theta, None, u, options, None)
 }
 
 /// [`parameterize_with_angles`] with the period jumps given (the cross
@@ -405,6 +431,7 @@ fn parameterize_with_matchings(
     given_jumps: Option<&EdgeData<u8>>,
     u: &VertexData<f64>,
     options: &ParamOptions,
+    refinement: Option<&FaceData<f64>>,
 ) -> Result<Parameterization, Error> {
     let total = Stopwatch::start();
     check_inputs(mesh, features, theta, u, options)?;
@@ -438,7 +465,7 @@ fn parameterize_with_matchings(
 
     // 3. Energy terms and constraints.
     let watch = Stopwatch::start();
-    let (terms, scale) = face_terms(mesh, &frames, &cut_mesh, &theta_combed, &face_lengths, options);
+    let (terms, scale) = face_terms(mesh, &frames, &cut_mesh, &theta_combed, &face_lengths, options, refinement);
     let seam_rotation: Vec<u8> = cut_mesh.seams.iter().map(|s| (4 - r_edge[s.edge]) % 4).collect();
     let vertex_vars = 2 * cut_mesh.vertex_count();
     let mut elim = Eliminator::new(vertex_vars);
@@ -688,6 +715,7 @@ fn face_terms(
     theta: &FaceData<f64>,
     flat_lengths: &FaceData<[f64; 3]>,
     options: &ParamOptions,
+    refinement: Option<&FaceData<f64>>,
 ) -> (FaceTerms, f64) {
     let mut corners = Vec::with_capacity(mesh.face_count());
     let mut gradients = Vec::with_capacity(mesh.face_count());
@@ -707,7 +735,11 @@ fn face_terms(
         };
         gradients.push([grad(0), grad(1), grad(2)]);
         areas.push(0.5 * twice_area);
-        let a = flat_map(q, flat_lengths[f]);
+        let mut a = flat_map(q, flat_lengths[f]);
+        // A refined face gets a proportionally denser grid: its target map
+        // is scaled, so the normalization below sees its raised density.
+        let factor = refinement.map_or(1.0, |r| r[f]);
+        a = a.map(|row| row.map(|x| x * factor));
         density.push((a[0][0] * a[1][1] - a[0][1] * a[1][0]).abs().sqrt());
         shape.push(a);
     }

@@ -73,7 +73,7 @@ pub use extract::{extract, Extraction, ExtractionDefects, GridMap, GridPointSour
 pub use relax::{relax_bad_quads, Freedom, Relaxation};
 pub use motorcycle::{motorcycle_graph, MotorcycleGraph, Separatrix, Stop};
 pub use report::{
-    aspect_ratio, corner_angle_deviations, feature_preservation, hausdorff_distance, quad_normal, quality_report,
+    aspect_ratio, corner_angle_deviations, feature_preservation, hausdorff_distance, input_face_distances, quad_normal, quality_report,
     scaled_jacobian, summarize, t_junctions, FeaturePreservation, HausdorffDistance, QualityReport, Summary,
     FEATURE_TOLERANCE,
 };

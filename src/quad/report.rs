@@ -9,7 +9,7 @@
 use super::spatial::PrimitiveGrid;
 use super::topology::{poly_topology, PolyTopology};
 use super::QuadMesh;
-use crate::mesh::{EdgeId, SurfaceMesh, Vec3};
+use crate::mesh::{EdgeId, FaceData, SurfaceMesh, Vec3};
 use serde::Serialize;
 use std::collections::{BTreeMap, HashSet};
 
@@ -227,20 +227,14 @@ fn hausdorff_with(
     input: &SurfaceMesh,
     diagonal: f64,
 ) -> HausdorffDistance {
-    // Input samples: vertices and face centroids (edge midpoints would
-    // double the queries and add little on a triangle mesh).
-    let p = input.positions();
-    let mut input_samples: Vec<Vec3> = p.as_slice().to_vec();
-    input_samples.extend(input.faces().map(|f| {
-        let [a, b, c] = input.face_vertices(f).map(|v| p[v]);
-        (a + b + c) / 3.0
-    }));
-    let quad_grid = PrimitiveGrid::triangles(quad_triangles(quad));
     let (forward, forward_mean) = directed_distance(quad_samples, input_grid);
-    let (backward, backward_mean) = directed_distance(&input_samples, &quad_grid);
+    let (at_vertices, at_centroids) = input_sample_distances(quad, input);
+    let input_samples = at_vertices.len() + at_centroids.len();
+    let backward = at_vertices.iter().chain(&at_centroids).fold(0.0f64, |m, &d| m.max(d));
+    let backward_sum: f64 = at_vertices.iter().chain(&at_centroids).sum();
     let two_sided = forward.max(backward);
-    let n = (quad_samples.len() + input_samples.len()).max(1) as f64;
-    let mean = (forward_mean * quad_samples.len() as f64 + backward_mean * input_samples.len() as f64) / n;
+    let n = (quad_samples.len() + input_samples).max(1) as f64;
+    let mean = (forward_mean * quad_samples.len() as f64 + backward_sum) / n;
     HausdorffDistance {
         quad_to_input: forward,
         input_to_quad: backward,
@@ -248,6 +242,37 @@ fn hausdorff_with(
         relative: two_sided / diagonal,
         mean_relative: mean / diagonal,
     }
+}
+
+/// Distances from the input's samples to `quad`: at every vertex, and at
+/// every face centroid (edge midpoints would double the queries and add
+/// little on a triangle mesh).
+fn input_sample_distances(quad: &QuadMesh, input: &SurfaceMesh) -> (Vec<f64>, Vec<f64>) {
+    let quad_grid = PrimitiveGrid::triangles(quad_triangles(quad));
+    let distance = |q: &Vec3| quad_grid.closest(q).map_or(f64::INFINITY, |c| c.distance);
+    let p = input.positions();
+    let at_vertices = p.as_slice().iter().map(distance).collect();
+    let at_centroids = input
+        .faces()
+        .map(|f| {
+            let [a, b, c] = input.face_vertices(f).map(|v| p[v]);
+            distance(&((a + b + c) / 3.0))
+        })
+        .collect();
+    (at_vertices, at_centroids)
+}
+
+/// How far each input face lies from `quad`: the largest distance of its
+/// centroid and its corners (the input side of the Hausdorff distance, per
+/// face), which says where [`crate::param::sizing`] should refine.
+pub fn input_face_distances(quad: &QuadMesh, input: &SurfaceMesh) -> FaceData<f64> {
+    let (at_vertices, at_centroids) = input_sample_distances(quad, input);
+    FaceData::from_vec(
+        input
+            .faces()
+            .map(|f| input.face_vertices(f).iter().fold(at_centroids[f.idx()], |m, v| m.max(at_vertices[v.idx()])))
+            .collect(),
+    )
 }
 
 /// The closest-point grid over the input's faces (indices are face ids).

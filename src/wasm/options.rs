@@ -19,6 +19,7 @@
 //! | `curvatureAlignment` | number ≥ 0 | `--curvature-alignment W` | the field's default |
 //! | `minComponentFaces` | integer ≥ 0 | `--min-component-faces K` | 20 |
 //! | `smallComponents` | "drop" \| "copy" | `--small-components` | "drop" |
+//! | `refineHausdorff` | number ≥ 0 | `--refine-hausdorff F` | 0.008 (0: never refine) |
 //! | `validate`     | boolean | `--no-validate` (negated) | true |
 //! | `compareCg`    | boolean | (none)            | false: no CG comparison (paper Fig. 9) |
 //!
@@ -43,12 +44,13 @@ const MESH_KEYS: [&str; 6] = [
 ];
 
 /// The keys `remesh` accepts on top of [`MESH_KEYS`].
-const REMESH_KEYS: [&str; 7] = [
+const REMESH_KEYS: [&str; 8] = [
     "faces",
     "edgeLength",
     "curvatureAlignment",
     "minComponentFaces",
     "smallComponents",
+    "refineHausdorff",
     "validate",
     "compareCg",
 ];
@@ -108,6 +110,8 @@ pub(super) struct RemeshJsOptions {
     pub min_component_faces: Option<usize>,
     /// `--small-components drop|copy`.
     pub small_components: Option<SmallComponents>,
+    /// `--refine-hausdorff F` (already checked; `Some(None)`: never refine).
+    pub refine_hausdorff: Option<Option<f64>>,
     /// `!--no-validate`; `None`: validate (the default).
     pub validate: Option<bool>,
     /// Run the CG comparison of paper Fig. 9 (no CLI flag). Default false.
@@ -166,6 +170,11 @@ impl RemeshJsOptions {
                             ))
                         }
                     })
+                }
+                "refineHausdorff" => {
+                    let limit = parse_non_negative("refineHausdorff", field)?;
+                    let limit = crate::pipeline::refine_limit(limit).map_err(|m| Error::invalid_option("refineHausdorff", m))?;
+                    options.refine_hausdorff = Some(limit);
                 }
                 "validate" => options.validate = Some(expect_bool("validate", field)?),
                 "compareCg" => options.compare_cg = expect_bool("compareCg", field)?,

@@ -27,6 +27,8 @@ export interface RemeshOptions extends MeshOptions {
   minComponentFaces?: number;
   /** What happens to those: left out, or copied as triangles (CLI `--small-components`). Default "drop". */
   smallComponents?: "drop" | "copy";
+  /** Refine the grid where the quads miss the input by more than this fraction of the bounding-box diagonal, rerunning the parameterization and extraction up to 3 times (CLI `--refine-hausdorff F`; result in `report.components[i].refinement`). Default 0.008; 0 never refines. */
+  refineHausdorff?: number;
   /** Check the output (all quads, manifold, genus, no T-junctions) and throw `code: "internal"` if it fails (CLI: `--no-validate` turns it off). Default true. */
   validate?: boolean;
   /** Also run the conjugate-gradient comparison of paper Fig. 9 (Ricci start vs zero start): fills `cgRicciStart`/`cgZeroStart`. Default false. */
@@ -105,6 +107,9 @@ fn pipeline_options(js: &RemeshJsOptions, input_vertices: usize) -> RemeshOption
     }
     if let Some(action) = js.small_components {
         options.small_components = action;
+    }
+    if let Some(limit) = js.refine_hausdorff {
+        options.refine_hausdorff = limit;
     }
     options.validate_output = js.validate.unwrap_or(true);
     options

@@ -6,7 +6,7 @@ use crate::args::Args;
 use crate::field;
 use crate::input;
 use crate::stages::write_stages;
-use ricciquad::pipeline::{remesh, RemeshOptions, SmallComponents};
+use ricciquad::pipeline::{refine_limit, remesh, RemeshOptions, SmallComponents};
 use ricciquad::Error;
 
 /// Options of `remesh` on top of the input options.
@@ -17,6 +17,7 @@ const REMESH_OPTIONS: &[&str] = &[
     "report",
     "stages",
     "min-component-faces",
+    "refine-hausdorff",
     "small-components",
     "no-validate",
 ];
@@ -48,6 +49,9 @@ pub fn run(raw: &[String]) -> Result<serde_json::Value, Error> {
         Some(other) => return Err(Error::invalid_option("--small-components", format!("expected drop or copy, got {other:?}"))),
     };
     options.validate_output = !args.flag("no-validate");
+    if let Some(limit) = args.value::<f64>("refine-hausdorff")? {
+        options.refine_hausdorff = refine_limit(limit).map_err(|message| Error::invalid_option("--refine-hausdorff", message))?;
+    }
 
     let mut result = remesh(&input.mesh, &options, &mut |_| {})?;
     result.report.repair = input.repair;
