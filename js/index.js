@@ -26,6 +26,7 @@ const OPTION_CHECKS = {
   curvatureAlignment: number({ min: 0 }),
   minComponentFaces: integer({ min: 0 }),
   smallComponents: oneOf(['drop', 'copy']),
+  refineHausdorff: number({ min: 0, max: 1, exclusive: true, exclusiveMin: false, unit: 'of the bounding-box diagonal' }),
   validate: boolean(),
   compareCg: boolean(),
 };
