@@ -537,7 +537,7 @@ fn quad_pass(
     let mut extraction = extract(&map)?;
     let boundary = EdgeData::from_vec(mesh.edges().map(|e| mesh.is_boundary_edge(e)).collect());
     extraction.make_all_quads(&features.is_feature, &boundary);
-    extraction.relax_bad_quads(mesh, &features.is_feature);
+    extraction.relax_bad_quads(mesh, &features.is_feature, &features.corners);
     timings.extraction = split();
     report_stage("extraction", None);
 

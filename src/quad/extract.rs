@@ -173,9 +173,10 @@ impl Extraction {
 
     /// Relaxes badly shaped quads ([`relax_bad_quads`](super::relax_bad_quads)):
     /// vertices on quad edges along marked input edges (the features,
-    /// boundary included) slide along them, feature corners and vertices of
+    /// boundary included) slide along them, feature corners (`corners`, and
+    /// any vertex on three or more feature quad edges) and vertices of
     /// non-quad faces stay; records what was done in [`ExtractionDefects::relaxation`].
-    pub fn relax_bad_quads(&mut self, input: &crate::mesh::SurfaceMesh, features: &EdgeData<bool>) {
+    pub fn relax_bad_quads(&mut self, input: &crate::mesh::SurfaceMesh, features: &EdgeData<bool>, corners: &[VertexId]) {
         use super::Freedom;
         let mut line: Vec<Vec<u32>> = vec![Vec::new(); self.mesh.positions.len()];
         for [a, b] in self.quad_edges_along(features) {
@@ -193,6 +194,14 @@ impl Extraction {
         for p in &self.mesh.polygons {
             for &v in p {
                 freedom[v as usize] = Freedom::Fixed;
+            }
+        }
+        // A corner where two feature curves meet has two feature quad edges,
+        // like a vertex inside one curve, but must not slide off the corner.
+        let corners: std::collections::HashSet<VertexId> = corners.iter().copied().collect();
+        for (v, source) in self.sources.iter().enumerate() {
+            if matches!(source, GridPointSource::Vertex { vertex } if corners.contains(vertex)) {
+                freedom[v] = Freedom::Fixed;
             }
         }
         // A boundary vertex whose boundary edges are not along input edges stays.
