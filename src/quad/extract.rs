@@ -901,6 +901,36 @@ fn edge_crossings(a: [f64; 2], b: [f64; 2]) -> Vec<(f64, [f64; 2], [Option<i64>;
 mod tests {
     use super::*;
 
+    /// The extraction of the unit square's own 4×4 grid (every quad vertex an
+    /// input vertex, the boundary a feature) with vertex (1, 1) dragged
+    /// towards the corner (0, 0), which makes the corner quad bad. The corner
+    /// has two feature quad edges, like a vertex inside a feature line, but
+    /// as an input corner it must not slide along either of them.
+    #[test]
+    fn relaxation_keeps_feature_corners_in_place() {
+        use crate::mesh::{shapes, SurfaceMesh};
+        let input = SurfaceMesh::new(&shapes::square_grid(4)).unwrap();
+        let v = |x: u32, y: u32| y * 5 + x;
+        let mut positions: Vec<[f64; 3]> = input.positions().as_slice().iter().map(|p| [p.x, p.y, p.z]).collect();
+        positions[v(1, 1) as usize] = [0.02, 0.03, 0.0];
+        let quads = (0..16).map(|c| (c % 4, c / 4)).map(|(x, y)| [v(x, y), v(x + 1, y), v(x + 1, y + 1), v(x, y + 1)]).collect();
+        let boundary = EdgeData::from_vec(input.edges().map(|e| input.is_boundary_edge(e)).collect());
+        let along_input_edges = input
+            .edges()
+            .filter(|&e| boundary[e])
+            .map(|e| (input.edge_vertices(e).map(|w| w.0), e))
+            .collect();
+        let mut extraction = Extraction {
+            mesh: QuadMesh { positions, quads, polygons: Vec::new() },
+            sources: (0..25).map(|i| GridPointSource::Vertex { vertex: VertexId(i) }).collect(),
+            along_input_edges,
+            defects: ExtractionDefects::default(),
+        };
+        extraction.relax_bad_quads(&input, &boundary, &[VertexId(v(0, 0))]);
+        assert!(extraction.defects.relaxation.moves > 0, "{:?}", extraction.defects.relaxation);
+        assert_eq!(extraction.mesh.positions[v(0, 0) as usize], [0.0, 0.0, 0.0], "the corner stays");
+    }
+
     #[test]
     fn transitions_compose_with_their_inverse() {
         for k in 0..4 {
