@@ -197,8 +197,9 @@ pub struct Refinement {
     pub hausdorff_before: f64,
     /// The same after it (`None` if the pass failed).
     pub hausdorff_after: Option<f64>,
-    /// Whether the pass's quad mesh replaced the previous one (if not, the
-    /// refinement stops there).
+    /// Whether the pass's quad mesh replaced the previous one: valid, fewer
+    /// quality bounds missed, or as many and closer (if not, the next pass
+    /// refines the same misses more strongly).
     pub kept: bool,
 }
 
@@ -380,9 +381,9 @@ fn remesh_component(
     report_stage("ricci", metric.diagnostics.residuals.last().copied());
 
     let mut pass = quad_pass(&mesh, &features, &field, &metric, options, param_options, None, report_stage)?;
-    // Where the quads cut across a thin or sharply bent part, one more pass
-    // with the grid refined there (param::sizing); kept only if it is closer
-    // to the input and no worse otherwise.
+    // Where the quads cut across a thin or sharply bent part, more passes
+    // with the grid refined there (param::sizing), each kept only if it
+    // misses fewer quality bounds (QuadPass::improves_on).
     let diagonal = mesh.bbox_diagonal();
     let mut refinement = Vec::new();
     if let Some(limit) = options.refine_hausdorff {
@@ -408,11 +409,9 @@ fn remesh_component(
                     pass = QuadPass { timings: pass.timings, ..next };
                 }
             }
-            let kept = summary.kept;
+            // A pass that is not kept still raises the factors for the next
+            // one: the same misses, refined more strongly.
             refinement.push(summary);
-            if !kept {
-                break;
-            }
         }
     }
     report_stage("report", None);
@@ -462,20 +461,39 @@ struct QuadPass {
 
 impl QuadPass {
     /// Whether `self` (a refined pass) should replace `first`: valid whenever
-    /// the first is, closer to the input, no more flipped quads, and no new
-    /// scaled Jacobian below the acceptance bound of 0.2.
+    /// the first is, then fewer of the quality bounds missed
+    /// ([`QuadPass::missed_bounds`]), then fewer flipped quads, then closer
+    /// to the input.
     fn improves_on(&self, first: &QuadPass, input: &SurfaceMesh) -> bool {
         let valid = |p: &QuadPass| validate_quads(&p.extraction.mesh, input, &p.quad).is_ok();
-        let (sj, first_sj) = (self.quad.scaled_jacobian.min, first.quad.scaled_jacobian.min);
-        (valid(self) || !valid(first))
-            && self.quad.hausdorff.input_to_quad < first.quad.hausdorff.input_to_quad
-            && self.quad.flipped_quads <= first.quad.flipped_quads
-            && sj >= first_sj.min(ACCEPTABLE_SCALED_JACOBIAN)
+        let rank = |p: &QuadPass| (p.missed_bounds(), p.quad.flipped_quads);
+        let closer = self.quad.hausdorff.input_to_quad < first.quad.hausdorff.input_to_quad;
+        (valid(self) || !valid(first)) && (rank(self) < rank(first) || (rank(self) == rank(first) && closer))
+    }
+
+    /// How many of the quality bounds a quad mesh is accepted at it misses:
+    /// no flipped quad, minimum scaled Jacobian above 0.2, two-sided
+    /// Hausdorff distance below 1% of the diagonal, at least 95% of the
+    /// feature samples on quad edges. A refinement that fixes the distance
+    /// but folds a quad is no better.
+    fn missed_bounds(&self) -> usize {
+        let q = &self.quad;
+        [
+            q.flipped_quads > 0,
+            q.scaled_jacobian.min <= ACCEPTABLE_SCALED_JACOBIAN,
+            q.hausdorff.relative >= ACCEPTABLE_HAUSDORFF,
+            q.feature_preservation.fraction < ACCEPTABLE_FEATURE_FRACTION,
+        ]
+        .into_iter()
+        .filter(|&missed| missed)
+        .count()
     }
 }
 
-/// The minimum scaled Jacobian a refinement pass may not newly fall below.
+/// The quality bounds of [`QuadPass::missed_bounds`].
 const ACCEPTABLE_SCALED_JACOBIAN: f64 = 0.2;
+const ACCEPTABLE_HAUSDORFF: f64 = 0.01;
+const ACCEPTABLE_FEATURE_FRACTION: f64 = 0.95;
 
 /// Checks a user's [`RemeshOptions::refine_hausdorff`] value: 0 turns the
 /// refinement off, otherwise a fraction of the diagonal below 1.
