@@ -26,6 +26,9 @@ const RELAX_BELOW: f64 = 0.3;
 const RELAX_RINGS: usize = 2;
 /// Gauss–Seidel sweeps over the region.
 const RELAX_SWEEPS: usize = 30;
+/// A move must raise the worst scaled Jacobian around its vertex by this
+/// much (smaller gains would keep all sweeps busy for nothing visible).
+const MIN_GAIN: f64 = 1e-4;
 
 /// What [`relax_bad_quads`] did.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
@@ -107,21 +110,31 @@ pub fn relax_bad_quads(mesh: &mut QuadMesh, input: &SurfaceMesh, freedom: &[Free
     let normals = input.face_normals();
     let lines = PrimitiveGrid::segments(feature_segments);
     // A quad turned against the input's normal where it lies counts as worst
-    // of all (its own scaled Jacobian cannot tell); "where it lies" is the
+    // of all (its own scaled Jacobian cannot tell). "Where it lies" is the
     // input triangle closest to its centroid, as in the quality report, so a
     // move the relaxation accepts never shows up there as a flipped quad.
-    let quality = |positions: &[[f64; 3]], i: u32| {
-        let q = mesh.quads[i as usize];
-        let corners = q.map(|v| Vec3::from(positions[v as usize]));
-        let centre = corners.iter().sum::<Vec3>() / 4.0;
-        let facing = surface.closest(&centre).is_none_or(|hit| quad_normal(&corners).dot(&normals.as_slice()[hit.index]) > 0.0);
-        if !facing {
+    // Candidates are compared against each quad's triangle before the move
+    // (cached: a closest-point query per candidate and quad would dominate
+    // the extraction); the move taken is then checked against the triangles
+    // its quads lie over after it.
+    let facing_triangle = |positions: &[[f64; 3]], i: u32| {
+        let corners = mesh.quads[i as usize].map(|v| Vec3::from(positions[v as usize]));
+        surface.closest(&(corners.iter().sum::<Vec3>() / 4.0)).map(|hit| hit.index)
+    };
+    let mut under: Vec<Option<usize>> =
+        (0..mesh.quads.len()).map(|i| if in_region[i] { facing_triangle(&mesh.positions, i as u32) } else { None }).collect();
+    let faces_input = |positions: &[[f64; 3]], i: u32, triangle: Option<usize>| {
+        let corners = mesh.quads[i as usize].map(|v| Vec3::from(positions[v as usize]));
+        triangle.is_none_or(|t| quad_normal(&corners).dot(&normals.as_slice()[t]) > 0.0)
+    };
+    let quality = |positions: &[[f64; 3]], under: &[Option<usize>], i: u32| {
+        if !faces_input(positions, i, under[i as usize]) {
             return -2.0;
         }
-        sj(positions, &q)
+        sj(positions, &mesh.quads[i as usize])
     };
-    let worst = |positions: &[[f64; 3]], v: u32| {
-        quads_of[v as usize].iter().map(|&i| quality(positions, i)).fold(f64::INFINITY, f64::min)
+    let worst = |positions: &[[f64; 3]], under: &[Option<usize>], v: u32| {
+        quads_of[v as usize].iter().map(|&i| quality(positions, under, i)).fold(f64::INFINITY, f64::min)
     };
     for _ in 0..RELAX_SWEEPS {
         let mut moved = false;
@@ -146,9 +159,9 @@ pub fn relax_bad_quads(mesh: &mut QuadMesh, input: &SurfaceMesh, freedom: &[Free
                 }
                 Freedom::Free => free_targets(&mesh.quads, &quads_of[v as usize], v, &position),
             };
-            let before = worst(&mesh.positions, v);
+            let before = worst(&mesh.positions, &under, v);
             let old = mesh.positions[v as usize];
-            let mut best = (before + 1e-9, None);
+            let mut best = (before + MIN_GAIN, None);
             for target in targets {
                 for step in [1.0, 0.5, 0.25] {
                     let mut p = here + (target - here) * step;
@@ -162,17 +175,25 @@ pub fn relax_bad_quads(mesh: &mut QuadMesh, input: &SurfaceMesh, freedom: &[Free
                         p = hit.point;
                     }
                     mesh.positions[v as usize] = [p.x, p.y, p.z];
-                    let after = worst(&mesh.positions, v);
+                    let after = worst(&mesh.positions, &under, v);
                     if after > best.0 {
                         best = (after, Some(mesh.positions[v as usize]));
                     }
                 }
             }
             mesh.positions[v as usize] = old;
-            if let (_, Some(p)) = best {
-                mesh.positions[v as usize] = p;
+            let Some(p) = best.1 else { continue };
+            mesh.positions[v as usize] = p;
+            let moved_under: Vec<(u32, Option<usize>)> =
+                quads_of[v as usize].iter().map(|&i| (i, facing_triangle(&mesh.positions, i))).collect();
+            if moved_under.iter().all(|&(i, t)| faces_input(&mesh.positions, i, t)) {
+                for (i, t) in moved_under {
+                    under[i as usize] = t;
+                }
                 stats.moves += 1;
                 moved = true;
+            } else {
+                mesh.positions[v as usize] = old;
             }
         }
         if !moved {
