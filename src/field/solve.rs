@@ -28,8 +28,18 @@ use nalgebra::Complex;
 const EIGEN_SHIFT: f64 = 1e-8;
 /// Inverse iteration stops when the unit iterate changes by less than this.
 const EIGEN_TOLERANCE: f64 = 1e-10;
-/// … or when the eigenvalue estimate changes by less than this, relatively.
-const EIGEN_QUOTIENT_TOLERANCE: f64 = 1e-6;
+/// … or when the eigenvalue estimate changes by less than this, relatively,
+/// in one step. Where the smallest eigenvalues cluster (surfaces without
+/// features: eight, sphere, torus) the estimate creeps down by 1e-5 per
+/// step for a hundred steps while the singularities wander between equally
+/// smooth places. Measured: stopping at 1e-6 ran into the 100-step cap on
+/// eight.off and sphere.obj; at 1e-4 eight's field energy is 3% above the
+/// capped run's (278.7 vs 269.6; on eight subdivided to 100k triangles 1%
+/// *below* it) with the same singularity counts, the quad meshes of eight,
+/// sphere and torus are as good or better (minimum scaled Jacobian 0.46,
+/// 0.58, 0.56), and the field stage at 100k triangles takes 1.4 s instead
+/// of 4.3 s.
+const EIGEN_QUOTIENT_TOLERANCE: f64 = 1e-4;
 /// Steps always taken, so the start's high frequencies are damped.
 const MIN_EIGEN_STEPS: usize = 8;
 
