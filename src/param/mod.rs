@@ -562,7 +562,7 @@ fn parameterize_with_matchings(
         let rounded = quantize::round_by_conditioning(
             &columns,
             &y_int,
-            |e| solver.solve_again(e),
+            |b, count| solver.solve_again_many(b, count),
             reduced.rhs.len(),
             &guard,
         )?;

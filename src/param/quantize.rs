@@ -7,8 +7,9 @@
 //! integer variables, and raises the energy by `½ δᵀ C_SS⁻¹ δ`. Fixing one
 //! variable `j` at a time is a rank-one update of `C` (the Schur complement,
 //! as in conditioning a Gaussian), so the whole greedy loop needs one
-//! factorization of `K` and one solve per integer variable — instead of a
-//! new elimination, assembly and factorization after every batch.
+//! factorization of `K` and one solve per integer variable (done 16 at a
+//! time, reading `L` once for each block) — instead of a new elimination,
+//! assembly and factorization after every batch.
 //!
 //! Order: at each step the pending variable whose rounding raises the
 //! energy least, `δ_j² / C_jj` (the brief of MIQ §4, "round the variables
@@ -194,8 +195,14 @@ impl CollisionGuard {
     }
 }
 
+/// Right-hand sides per call of `solve_many` in [`round_by_conditioning`]:
+/// enough to read `L` once for many columns, few enough that the block
+/// (`dim × 16` numbers) stays small next to the factorization.
+const SOLVE_BLOCK: usize = 16;
+
 /// Rounds the integer columns greedily. `y_int[k]` is the current value of
-/// column `k`, `solve(e)` returns `K⁻¹ e`; a rounding that `guard` reports
+/// column `k`, `solve_many(b, count)` overwrites the `count` column-major
+/// right-hand sides `b` (each of length `dim`) with `K⁻¹ b`; a rounding that `guard` reports
 /// as a collision goes to the second-nearest integer instead. Returns the
 /// rounded value of every integer column, in the given order of `columns`.
 ///
@@ -204,20 +211,26 @@ impl CollisionGuard {
 pub fn round_by_conditioning(
     columns: &[usize],
     y_int: &[f64],
-    mut solve: impl FnMut(&[f64]) -> Result<Vec<f64>, Error>,
+    mut solve_many: impl FnMut(&mut [f64], usize) -> Result<(), Error>,
     dim: usize,
     guard: &CollisionGuard,
 ) -> Result<Vec<f64>, Error> {
     let m = columns.len();
     // C[i*m + k] = (K⁻¹)_{columns[i], columns[k]}: an m × m matrix over the integer variables only.
     let mut c = vec![0.0; m * m];
-    let mut unit = vec![0.0; dim];
-    for (k, &col) in columns.iter().enumerate() {
-        unit[col] = 1.0;
-        let z = solve(&unit)?;
-        unit[col] = 0.0;
-        for (i, &row) in columns.iter().enumerate() {
-            c[i * m + k] = z[row];
+    let mut block = vec![0.0; dim * SOLVE_BLOCK.min(m)];
+    for (first, chunk) in (0..m).step_by(SOLVE_BLOCK).zip(columns.chunks(SOLVE_BLOCK)) {
+        let block = &mut block[..dim * chunk.len()];
+        block.fill(0.0);
+        for (b, &col) in chunk.iter().enumerate() {
+            block[b * dim + col] = 1.0;
+        }
+        solve_many(block, chunk.len())?;
+        for b in 0..chunk.len() {
+            let z = &block[b * dim..(b + 1) * dim];
+            for (i, &row) in columns.iter().enumerate() {
+                c[i * m + first + b] = z[row];
+            }
         }
     }
     let scale = (0..m).map(|i| c[i * m + i].abs()).fold(0.0, f64::max);
@@ -268,14 +281,25 @@ pub fn round_by_conditioning(
 mod tests {
     use super::*;
 
+    /// `solve_many` for a 2 × 2 `K` given by its inverse.
+    fn times(inv: [[f64; 2]; 2]) -> impl FnMut(&mut [f64], usize) -> Result<(), Error> {
+        move |b: &mut [f64], count: usize| {
+            for e in b.chunks_exact_mut(2).take(count) {
+                let (x, y) = (e[0], e[1]);
+                e[0] = inv[0][0] * x + inv[0][1] * y;
+                e[1] = inv[1][0] * x + inv[1][1] * y;
+            }
+            Ok(())
+        }
+    }
+
     /// K = [[2, −1], [−1, 2]] on two integer variables with minimizer
     /// (0.4, 0.9): rounding the cheaper one (0.9 → 1) moves the other by
     /// the conditional mean to 0.4 + 0.5·0.1 = 0.45, which rounds to 0.
     #[test]
     fn conditioning_updates_the_pending_values() {
         let inv = [[2.0 / 3.0, 1.0 / 3.0], [1.0 / 3.0, 2.0 / 3.0]];
-        let solve = |e: &[f64]| Ok((0..2).map(|i| inv[i][0] * e[0] + inv[i][1] * e[1]).collect());
-        let x = round_by_conditioning(&[0, 1], &[0.4, 0.9], solve, 2, &CollisionGuard::default()).unwrap();
+        let x = round_by_conditioning(&[0, 1], &[0.4, 0.9], times(inv), 2, &CollisionGuard::default()).unwrap();
         assert_eq!(x, vec![0.0, 1.0]);
     }
 
@@ -285,8 +309,7 @@ mod tests {
     #[test]
     fn coupled_variables_round_together() {
         let inv = [[1.0, 0.99], [0.99, 1.0]];
-        let solve = |e: &[f64]| Ok((0..2).map(|i| inv[i][0] * e[0] + inv[i][1] * e[1]).collect());
-        let x = round_by_conditioning(&[0, 1], &[0.55, 0.45], solve, 2, &CollisionGuard::default()).unwrap();
+        let x = round_by_conditioning(&[0, 1], &[0.55, 0.45], times(inv), 2, &CollisionGuard::default()).unwrap();
         assert_eq!(x[0], x[1]);
     }
 }

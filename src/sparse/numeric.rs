@@ -370,6 +370,80 @@ impl Ldlt {
         Ok(())
     }
 
+    /// Solves `A X = B` for `count` right-hand sides at once, in place:
+    /// `b` holds them column-major (`n × count`, each one contiguous).
+    /// Equivalent to `count` calls of [`Ldlt::try_solve_in_place`], but `L`
+    /// is read once for all of them (a solve is bound by reading `L`, so
+    /// this is several times faster than one at a time for 8–16 columns);
+    /// the rounding of the parameterization needs `K⁻¹ e_j` for every
+    /// integer variable `j` of one factorization.
+    ///
+    /// # Errors
+    /// [`SparseError::DimensionMismatch`] if `b.len() != self.dim() · count`.
+    pub fn try_solve_many_in_place(&self, b: &mut [f64], count: usize) -> Result<(), SparseError> {
+        let s = &*self.symbolic;
+        let (n, r) = (s.n, count);
+        if b.len() != n * r {
+            return Err(SparseError::DimensionMismatch { expected: n * r, got: b.len() });
+        }
+        if r == 0 {
+            return Ok(());
+        }
+        // w[i·r + c] = (P b_c)[i]: the right-hand sides interleaved, so that
+        // every entry of L updates r contiguous numbers.
+        let mut w = vec![0.0; n * r];
+        for (i, &p) in s.perm.iter().enumerate() {
+            for c in 0..r {
+                w[i * r + c] = b[c * n + p as usize];
+            }
+        }
+        let ns = s.supernode_count();
+        // Forward, L W' = W: column j (row list `rows`, its own row first)
+        // updates the rows below it, which all come after j.
+        for sn in 0..ns {
+            let (f, k, rows, range) = s.supernode(sn);
+            let (m, block) = (rows.len(), &self.lx[range]);
+            for jj in 0..k {
+                let j = f + jj;
+                let (head, tail) = w.split_at_mut((j + 1) * r);
+                let wj = &head[j * r..];
+                for (&row, &l) in rows[jj + 1..].iter().zip(&block[jj * m + jj + 1..(jj + 1) * m]) {
+                    let target = &mut tail[(row as usize - j - 1) * r..][..r];
+                    for (t, &v) in target.iter_mut().zip(wj) {
+                        *t -= l * v;
+                    }
+                }
+            }
+        }
+        for (i, &d) in self.d.iter().enumerate() {
+            for v in &mut w[i * r..(i + 1) * r] {
+                *v /= d;
+            }
+        }
+        // Backward, Lᵀ X = W'': column j gathers from the rows below it.
+        for sn in (0..ns).rev() {
+            let (f, k, rows, range) = s.supernode(sn);
+            let (m, block) = (rows.len(), &self.lx[range]);
+            for jj in (0..k).rev() {
+                let j = f + jj;
+                let (head, tail) = w.split_at_mut((j + 1) * r);
+                let wj = &mut head[j * r..];
+                for (&row, &l) in rows[jj + 1..].iter().zip(&block[jj * m + jj + 1..(jj + 1) * m]) {
+                    let source = &tail[(row as usize - j - 1) * r..][..r];
+                    for (t, &v) in wj.iter_mut().zip(source) {
+                        *t -= l * v;
+                    }
+                }
+            }
+        }
+        for (i, &p) in s.perm.iter().enumerate() {
+            for c in 0..r {
+                b[c * n + p as usize] = w[i * r + c];
+            }
+        }
+        Ok(())
+    }
+
     /// The dimension `n`.
     pub fn dim(&self) -> usize {
         self.symbolic.dim()

@@ -103,6 +103,34 @@ fn random_spd_laplacians_solve_to_small_residual() {
     }
 }
 
+/// Many right-hand sides at once give what one solve each gives (to
+/// rounding: the operations are the same, in another order), on a grid with
+/// wide supernodes and on a random pattern; 0 columns is a no-op and a
+/// wrong length an error.
+#[test]
+fn many_right_hand_sides_solve_like_one_at_a_time() {
+    let mut rng = Rng(11);
+    for a in [grid_laplacian(30, 20, 1e-2), random_laplacian(300, 900, 1e-2, &mut rng)] {
+        let n = a.rows();
+        let ldlt = Ldlt::factor(&a, PivotCheck::PositiveDefinite).unwrap();
+        for count in [1, 3, 16] {
+            let columns: Vec<Vec<f64>> = (0..count).map(|_| random_rhs(n, &mut rng)).collect();
+            let mut block: Vec<f64> = columns.concat();
+            ldlt.try_solve_many_in_place(&mut block, count).unwrap();
+            for (c, b) in columns.iter().enumerate() {
+                let one = ldlt.solve(b);
+                let many = &block[c * n..(c + 1) * n];
+                let diff = one.iter().zip(many).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+                let size = one.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                assert!(diff <= 1e-12 * size, "n = {n}, {count} columns, column {c}: {diff:e}");
+                assert!(relative_residual(&a, many, b) < 1e-10);
+            }
+        }
+        ldlt.try_solve_many_in_place(&mut [], 0).unwrap();
+        assert!(matches!(ldlt.try_solve_many_in_place(&mut vec![0.0; n + 1], 1), Err(SparseError::DimensionMismatch { .. })));
+    }
+}
+
 #[test]
 fn csr_input_gives_the_same_solution() {
     let mut rng = Rng(11);
