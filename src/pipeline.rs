@@ -501,10 +501,12 @@ const ACCEPTABLE_FEATURE_FRACTION: f64 = 0.95;
 /// # Errors
 /// The reason, for a negative, non-finite or ≥ 1 value.
 pub fn refine_limit(fraction: f64) -> Result<Option<f64>, String> {
-    match fraction {
-        f if f == 0.0 => Ok(None),
-        f if f.is_finite() && f > 0.0 && f < 1.0 => Ok(Some(f)),
-        f => Err(format!("must be 0 (off) or a fraction of the diagonal in (0, 1), got {f}")),
+    if fraction == 0.0 {
+        Ok(None)
+    } else if fraction > 0.0 && fraction < 1.0 {
+        Ok(Some(fraction))
+    } else {
+        Err(format!("must be 0 (off) or a fraction of the diagonal in (0, 1), got {fraction}"))
     }
 }
 
