@@ -35,10 +35,10 @@ const EIGEN_TOLERANCE: f64 = 1e-10;
 /// smooth places. Measured: stopping at 1e-6 ran into the 100-step cap on
 /// eight.off and sphere.obj; at 1e-4 eight's field energy is 3% above the
 /// capped run's (278.7 vs 269.6; on eight subdivided to 100k triangles 1%
-/// *below* it) with the same singularity counts, the quad meshes of eight,
-/// sphere and torus are as good or better (minimum scaled Jacobian 0.46,
-/// 0.58, 0.56), and the field stage at 100k triangles takes 1.4 s instead
-/// of 4.3 s.
+/// *below* it) with the same singularity counts; the quad meshes of eight,
+/// sphere and torus still meet every quality bound (minimum scaled Jacobian
+/// 0.41 → 0.46, 0.47 → 0.58, 0.61 → 0.56); and the field stage at 100k
+/// triangles takes 1.4 s instead of 4.3 s.
 const EIGEN_QUOTIENT_TOLERANCE: f64 = 1e-4;
 /// Steps always taken, so the start's high frequencies are damped.
 const MIN_EIGEN_STEPS: usize = 8;
