@@ -63,9 +63,9 @@ pub struct RemeshOptions {
     pub validate_output: bool,
     /// When the first quad mesh of a component is farther from the input
     /// than this fraction of the bounding-box diagonal (input-to-quad
-    /// sampled Hausdorff distance), stages 5–6 run once more with the grid
-    /// refined where it missed ([`crate::param::sizing`]); `None` never
-    /// refines. Default `Some(0.008)`, under the 1% a quad mesh is accepted at.
+    /// sampled Hausdorff distance), stages 5–6 run again, up to 3 times,
+    /// with the grid refined where it missed ([`crate::param::sizing`]);
+    /// `None` never refines. Default `Some(0.008)`, under the 1% a quad mesh is accepted at.
     pub refine_hausdorff: Option<f64>,
 }
 

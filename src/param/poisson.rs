@@ -157,25 +157,18 @@ impl DirectSolver {
 }
 
 impl DirectSolver {
-    /// Solves with the last factorization (of the last [`Self::solve`]d matrix).
+    /// Solves `count` column-major right-hand sides `b` in place with the
+    /// last factorization (of the last [`Self::solve`]d matrix), reading it
+    /// once for all of them ([`Ldlt::try_solve_many_in_place`]).
     ///
     /// # Errors
     /// [`Error::Internal`] before any factorization; [`Error::Linear`] on a size mismatch.
-    pub fn solve_again(&self, rhs: &[f64]) -> Result<Vec<f64>, Error> {
-        Ok(self.factorization()?.try_solve(rhs)?)
-    }
-
-    /// [`DirectSolver::solve_again`] for `count` column-major right-hand
-    /// sides at once, in place ([`Ldlt::try_solve_many_in_place`]).
-    ///
-    /// # Errors
-    /// As [`DirectSolver::solve_again`].
     pub fn solve_again_many(&self, b: &mut [f64], count: usize) -> Result<(), Error> {
-        Ok(self.factorization()?.try_solve_many_in_place(b, count)?)
-    }
-
-    fn factorization(&self) -> Result<&Ldlt, Error> {
-        self.ldlt.as_ref().ok_or_else(|| Error::Internal { stage: "param", message: "no factorization to reuse".into() })
+        let ldlt = self
+            .ldlt
+            .as_ref()
+            .ok_or_else(|| Error::Internal { stage: "param", message: "no factorization to reuse".into() })?;
+        Ok(ldlt.try_solve_many_in_place(b, count)?)
     }
 }
 

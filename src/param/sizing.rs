@@ -15,7 +15,7 @@
 //! density afterwards, so the number of quads stays the requested one and
 //! the quads elsewhere grow a little.
 
-use crate::mesh::{FaceData, FaceId, SurfaceMesh};
+use crate::mesh::{FaceData, SurfaceMesh};
 
 /// The largest factor one pass puts on the density of a face.
 pub const MAX_REFINEMENT: f64 = 1.6;
@@ -39,9 +39,10 @@ pub fn refinement_factors(mesh: &SurfaceMesh, distance: &FaceData<f64>, target: 
     for _ in 0..SPREAD_RINGS {
         factor = neighbourhood(mesh, &factor, f64::max);
     }
+    // Each face and its edge neighbours: the same count every round.
+    let counts = neighbourhood(mesh, &FaceData::from_vec(vec![1.0; mesh.face_count()]), |a, b| a + b);
     for _ in 0..SMOOTHING_ROUNDS {
         let sums = neighbourhood(mesh, &factor, |a, b| a + b);
-        let counts = neighbourhood(mesh, &FaceData::from_vec(vec![1.0; mesh.face_count()]), |a, b| a + b);
         // Clamped: an average of equal factors can round one ulp past them.
         factor = FaceData::from_vec(mesh.faces().map(|f| (sums[f] / counts[f]).clamp(1.0, MAX_REFINEMENT)).collect());
     }
@@ -68,15 +69,10 @@ fn neighbourhood(mesh: &SurfaceMesh, value: &FaceData<f64>, combine: impl Fn(f64
     out
 }
 
-/// Whether every factor is 1 (nothing to refine).
-pub fn is_uniform(factor: &FaceData<f64>, mesh: &SurfaceMesh) -> bool {
-    mesh.faces().all(|f: FaceId| factor[f] == 1.0)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mesh::shapes;
+    use crate::mesh::{shapes, FaceId};
 
     /// One face missed by 4× the target: its factor is √4 = 2 capped at the
     /// maximum before smoothing, its neighbours get most of it, far faces
@@ -92,8 +88,7 @@ mod tests {
         assert!(factor[missed] > 1.4, "{}", factor[missed]);
         let far = mesh.faces().filter(|&f| factor[f] == 1.0).count();
         assert!(far > mesh.face_count() / 2, "{far} of {} faces untouched", mesh.face_count());
-        assert!(!is_uniform(&factor, &mesh));
         let none = refinement_factors(&mesh, &FaceData::from_vec(vec![0.5; mesh.face_count()]), 1.0);
-        assert!(is_uniform(&none, &mesh));
+        assert!(mesh.faces().all(|f| none[f] == 1.0));
     }
 }

@@ -622,9 +622,16 @@ mod tests {
         faces.push(vec![16, v(1, 1), v(2, 1), v(2, 2)]);
         faces.push(vec![16, v(2, 2), v(1, 2), v(1, 1)]);
         assert_eq!(dissolve_valence_two(&mut faces), 1);
+        assert_is_the_grid_without(&faces, &[16]);
+    }
+
+    /// `faces` are the nine quads of the 3 × 3 grid again: none uses the
+    /// dissolved vertices `gone` (numbered after the grid's 16), and they
+    /// form an oriented disk.
+    fn assert_is_the_grid_without(faces: &[Vec<u32>], gone: &[u32]) {
         assert_eq!(faces.len(), 9);
-        assert!(faces.iter().all(|f| f.len() == 4 && !f.contains(&16)));
-        let t = poly_topology(17, faces.iter().map(|f| &f[..]));
+        assert!(faces.iter().all(|f| f.len() == 4 && !gone.iter().any(|v| f.contains(v))));
+        let t = poly_topology(16 + gone.len(), faces.iter().map(|f| &f[..]));
         assert!(t.is_oriented_manifold());
         assert_eq!((t.euler_characteristic, t.boundary_loops), (1, 1));
     }
@@ -640,11 +647,7 @@ mod tests {
         faces.push(vec![17, 16, v(1, 1), v(2, 1)]);
         faces.push(vec![17, v(2, 1), v(2, 2), 16]);
         assert_eq!(dissolve_valence_two(&mut faces), 2);
-        assert_eq!(faces.len(), 9);
-        assert!(faces.iter().all(|f| f.len() == 4 && !f.contains(&16) && !f.contains(&17)));
-        let t = poly_topology(18, faces.iter().map(|f| &f[..]));
-        assert!(t.is_oriented_manifold());
-        assert_eq!((t.euler_characteristic, t.boundary_loops), (1, 1));
+        assert_is_the_grid_without(&faces, &[16, 17]);
     }
 
     /// A closed cube missing one face: the hole is closed by a quad.

@@ -334,28 +334,44 @@ fn singular_laplacian_is_detected() {
     }
 }
 
+/// The symmetric quasi-definite `[[H, Bᵀ], [B, −C]]`: `H` given (`n × n`),
+/// `B` with `per_row` entries `coupling(rng)` in random columns of each of
+/// its `m` rows, and `−C` diagonal with entries `diagonal(rng)` (negative
+/// for a quasi-definite matrix).
+fn quasi_definite(
+    h: &CsMat<f64>,
+    m: usize,
+    per_row: usize,
+    coupling: impl Fn(&mut Rng) -> f64,
+    diagonal: impl Fn(&mut Rng) -> f64,
+    rng: &mut Rng,
+) -> CsMat<f64> {
+    let n = h.rows();
+    let mut t = TriMat::new((n + m, n + m));
+    for (j, col) in h.outer_iterator().enumerate() {
+        for (i, &v) in col.iter() {
+            t.add_triplet(i, j, v);
+        }
+    }
+    for r in 0..m {
+        for _ in 0..per_row {
+            let c = rng.below(n);
+            let v = coupling(rng);
+            t.add_triplet(n + r, c, v);
+            t.add_triplet(c, n + r, v);
+        }
+        t.add_triplet(n + r, n + r, diagonal(rng));
+    }
+    t.to_csc()
+}
+
 #[test]
 fn quasi_definite_kkt_is_solved_with_nonzero_check() {
     // [[H, Bᵀ], [B, −εI]] with H SPD, B a sparse random m × n block.
     let mut rng = Rng(23);
     let (n, m, eps) = (120, 30, 1e-2);
     let h = random_laplacian(n, 400, 1.0, &mut rng);
-    let mut t = TriMat::new((n + m, n + m));
-    for (j, vec) in h.outer_iterator().enumerate() {
-        for (i, &v) in vec.iter() {
-            t.add_triplet(i, j, v);
-        }
-    }
-    for r in 0..m {
-        for _ in 0..4 {
-            let c = rng.below(n);
-            let v = rng.unit() + 0.5;
-            t.add_triplet(n + r, c, v);
-            t.add_triplet(c, n + r, v);
-        }
-        t.add_triplet(n + r, n + r, -eps);
-    }
-    let k = t.to_csc();
+    let k = quasi_definite(&h, m, 4, |rng| rng.unit() + 0.5, |_| -eps, &mut rng);
     assert!(matches!(
         Ldlt::factor(&k, PivotCheck::PositiveDefinite),
         Err(SparseError::NotPositiveDefinite { .. })
@@ -666,22 +682,7 @@ fn quasi_definite_with_supernodes_has_the_right_inertia() {
     let s2: [&[f64]; 2] = [&[1.0, 0.5], &[0.5, 1.0]];
     let h = kron_dense(&grid_laplacian(20, 20, 0.1), &s2);
     let (n, m) = (h.rows(), 150);
-    let mut t = TriMat::new((n + m, n + m));
-    for (j, col) in h.outer_iterator().enumerate() {
-        for (i, &v) in col.iter() {
-            t.add_triplet(i, j, v);
-        }
-    }
-    for r in 0..m {
-        for _ in 0..6 {
-            let c = rng.below(n);
-            let v = rng.unit() - 0.5;
-            t.add_triplet(n + r, c, v);
-            t.add_triplet(c, n + r, v);
-        }
-        t.add_triplet(n + r, n + r, -0.1 - rng.unit());
-    }
-    let kkt = t.to_csc();
+    let kkt = quasi_definite(&h, m, 6, |rng| rng.unit() - 0.5, |rng| -0.1 - rng.unit(), &mut rng);
     let ldlt = Ldlt::factor(&kkt, PivotCheck::NonZero).unwrap();
     assert_eq!(ldlt.inertia(), Inertia { positive: n, negative: m });
     let b = random_rhs(n + m, &mut rng);
