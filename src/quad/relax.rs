@@ -159,21 +159,33 @@ pub fn relax_bad_quads(mesh: &mut QuadMesh, input: &SurfaceMesh, freedom: &[Free
                 }
                 Freedom::Free => free_targets(&mesh.quads, &quads_of[v as usize], v, &position),
             };
+            // How far a line vertex may land from where it aims before the
+            // nearest feature edge counts as another line's.
+            let line_slack = match freedom[v as usize] {
+                Freedom::Line([a, b]) => 0.25 * (position(a) - position(b)).norm(),
+                _ => 0.0,
+            };
             let before = worst(&mesh.positions, &under, v);
             let old = mesh.positions[v as usize];
             let mut best = (before + MIN_GAIN, None);
             for target in targets {
                 for step in [1.0, 0.5, 0.25] {
-                    let mut p = here + (target - here) * step;
-                    if freedom[v as usize] == Freedom::Free {
-                        let Some(hit) = surface.closest(&p) else { continue };
+                    let aim = here + (target - here) * step;
+                    let p = match freedom[v as usize] {
+                        // Between two points of a feature line is not on it
+                        // where the line bends: back onto it, unless the
+                        // nearest feature edge is another line's.
+                        Freedom::Line(_) => match lines.closest(&aim) {
+                            Some(hit) if (hit.point - aim).norm() <= line_slack => hit.point,
+                            _ => continue,
+                        },
                         // Farther from the surface than the move is long: the
                         // nearest point is on another sheet of a thin part.
-                        if (hit.point - p).norm() > (p - here).norm() {
-                            continue;
-                        }
-                        p = hit.point;
-                    }
+                        _ => match surface.closest(&aim) {
+                            Some(hit) if (hit.point - aim).norm() <= (aim - here).norm() => hit.point,
+                            _ => continue,
+                        },
+                    };
                     mesh.positions[v as usize] = [p.x, p.y, p.z];
                     let after = worst(&mesh.positions, &under, v);
                     if after > best.0 {
