@@ -11,6 +11,7 @@ use ricciquad::mesh::{FaceData, IndexedMesh, SurfaceMesh, Vec3, VertexData};
 use ricciquad::param::comb::FaceFrames;
 use ricciquad::param::{parameterize_with_angles, ParamOptions, Parameterization};
 use std::collections::HashMap;
+use std::f64::consts::FRAC_PI_2;
 
 /// The cube [0, n]³ as an n × n grid of split squares per side, and per
 /// triangle the axis (0, 1, 2) of its side's normal.
@@ -213,13 +214,15 @@ fn shared_meshes_get_exact_integer_grid_maps() {
 }
 
 /// Around every interior vertex on feature curves, each sector between two
-/// consecutive feature edges opens to at least a quarter turn in uv: none
-/// collapses onto one iso-line (fandisk has a 21.6° wedge between two
-/// creases). block.obj is not in the list: its field opens 10 such sectors,
-/// but its rounded map still folds (136 flipped triangles), which turns
-/// some sectors inside out.
+/// consecutive feature edges opens in uv to its surface angle rounded to
+/// quarter turns, and to at least one: none collapses onto one iso-line
+/// (fandisk has a 21.6° wedge between two creases), and the cone that
+/// opening the wedge leaves behind does not bend a straight crease (it did,
+/// by a quarter turn at fandisk's vertex 1033). block.obj is not in the
+/// list: its field opens 10 such sectors, but its rounded map still folds,
+/// which turns some sectors inside out.
 #[test]
-fn feature_sectors_never_collapse() {
+fn feature_sectors_open_to_their_rounded_surface_angle() {
     for name in ["fandisk.off", "joint.off", "smooth_feature.off"] {
         let Some(mesh) = common::load_shared(name) else { return };
         let (features, field, p) = stages_to_param(&mesh, &ParamOptions::default());
@@ -228,6 +231,7 @@ fn feature_sectors_never_collapse() {
             let (x, y) = ([a[0] - o[0], a[1] - o[1]], [b[0] - o[0], b[1] - o[1]]);
             (x[0] * y[1] - x[1] * y[0]).atan2(x[0] * y[0] + x[1] * y[1])
         };
+        let surface_angles = ricciquad::mesh::corner_angles(mesh.connectivity(), &mesh.edge_lengths());
         let mut sectors = 0;
         for v in mesh.vertices().filter(|&v| !mesh.is_boundary_vertex(v)) {
             let fan: Vec<_> = mesh.outgoing(v).collect();
@@ -239,11 +243,19 @@ fn feature_sectors_never_collapse() {
                 let end = sharp[(s + 1) % sharp.len()];
                 let count = (end + fan.len() - start) % fan.len();
                 let angle: f64 = (0..count).map(|d| uv_corner_angle(fan[(start + d) % fan.len()])).sum();
-                assert!(angle > std::f64::consts::FRAC_PI_4, "{name}: a sector at vertex {v} has uv angle {:.1}°", angle.to_degrees());
+                let surface: f64 = (0..count).map(|d| surface_angles[fan[(start + d) % fan.len()]]).sum();
+                // The nearest multiple of a quarter turn, at least one.
+                let quarters = (surface / FRAC_PI_2).round().max(1.0);
+                assert!(
+                    (angle - quarters * FRAC_PI_2).abs() < 1e-6,
+                    "{name}: a sector of {:.1}° at vertex {v} has uv angle {:.1}°",
+                    surface.to_degrees(),
+                    angle.to_degrees()
+                );
                 sectors += 1;
             }
         }
-        eprintln!("{name}: {sectors} feature sectors at interior vertices, {} opened by the field, none collapsed", field.opened_sectors);
+        eprintln!("{name}: {sectors} feature sectors at interior vertices, {} opened by the field, all at their rounded angle", field.opened_sectors);
     }
 }
 

@@ -225,6 +225,14 @@ fn smooth_feature_remeshes_to_an_acceptable_quad_mesh() {
     acceptable_shared("smooth_feature.off");
 }
 
+/// fandisk's two creases leaving one vertex 21.6° apart: the wedge opens to
+/// a quarter turn, and the cone that leaves moves off the straight crease
+/// beside it (which had kept one quad at a scaled Jacobian of 0.003).
+#[test]
+fn fandisk_remeshes_to_an_acceptable_quad_mesh() {
+    acceptable_shared("fandisk.off");
+}
+
 // The next three meet the Hausdorff bound only after refinement passes
 // (`RemeshOptions::refine_hausdorff`): bunny's tail, fertility's thin arms
 // and joint's folded first map.

@@ -23,10 +23,21 @@
 //! sector inside bends by π/2). The edge chosen is the one the sector's face
 //! beside it is less aligned with (the face a wedge of one triangle was
 //! fixed to the other edge's direction), so the misfit stays in that face.
+//!
+//! Left there, the cone of a quarter less sits on a crease, usually a
+//! straight one: its sector on the opened side turns by π/2 in the map while
+//! it is flat on the surface, and the single quad left in it has a corner of
+//! nearly 180° (fandisk: scaled Jacobian 0.003). So the same quarter is also
+//! added along the shortest path of non-feature edges from that end into
+//! the open surface, staying in the sector it entered by at every curve
+//! vertex it passes. At each vertex on the way the two changes cancel, the
+//! bent sector gets its quarter back, and the cone lands at the path's end,
+//! an ordinary vertex of valence 3 off every curve (in a narrow wedge: a
+//! zigzag across it to where it is wide enough to hold such a vertex).
 
 use super::frames::{corner_angle, directed_transport, wrap_quarter};
 use crate::features::Features;
-use crate::mesh::{EdgeData, EdgeId, FaceData, HalfedgeData, HalfedgeId, SurfaceMesh};
+use crate::mesh::{EdgeData, EdgeId, FaceData, HalfedgeData, HalfedgeId, SurfaceMesh, VertexData};
 use std::f64::consts::FRAC_PI_2;
 
 /// Opens every collapsed sector (see the [module docs](self)) at interior
@@ -58,7 +69,7 @@ pub(crate) fn open_collapsed_sectors(
             let end = sharp[(s + 1) % sharp.len()];
             let faces: Vec<HalfedgeId> = (0..(end + fan.len() - start) % fan.len()).map(|d| fan[(start + d) % fan.len()]).collect();
             if !faces.is_empty() && sector_quarters(mesh, transport, theta, matching, &faces) == 0 {
-                changed.push(open_sector(mesh, angles, theta, matching, &faces));
+                changed.push(open_sector(mesh, features, angles, theta, matching, &faces));
             }
         }
     }
@@ -93,8 +104,10 @@ fn residual_turning(mesh: &SurfaceMesh, transport: &EdgeData<f64>, theta: &FaceD
 
 /// Changes the matching across the sector's feature edge its face is less
 /// aligned with, so that the index of `v` drops by one quarter (q_v =
-/// 4n_v − Σ sign·m over v's crossings, [`super::index`]); returns the edge.
-fn open_sector(mesh: &SurfaceMesh, angles: &HalfedgeData<f64>, theta: &FaceData<f64>, matching: &mut EdgeData<i32>, sector: &[HalfedgeId]) -> EdgeId {
+/// 4n_v − Σ sign·m over v's crossings, [`super::index`]), and along the
+/// path that moves the compensating cone off the curves (module docs);
+/// returns the feature edge.
+fn open_sector(mesh: &SurfaceMesh, features: &Features, angles: &HalfedgeData<f64>, theta: &FaceData<f64>, matching: &mut EdgeData<i32>, sector: &[HalfedgeId]) -> EdgeId {
     let (first, last) = (sector[0], sector[sector.len() - 1]);
     let face = |h: HalfedgeId| mesh.face(h).expect("interior vertex");
     let misfit = |h: HalfedgeId| wrap_quarter(angles[h] - theta[face(h)]).abs();
@@ -103,8 +116,69 @@ fn open_sector(mesh: &SurfaceMesh, angles: &HalfedgeData<f64>, theta: &FaceData<
     // Its crossing at v is the halfedge pointing into v.
     let into_v = if misfit(first) > misfit(closing) { mesh.twin(first) } else { closing };
     let edge = mesh.edge(into_v);
-    matching[edge] += if mesh.edge_halfedge(edge) == into_v { 1 } else { -1 };
+    let onward = path_off_the_curves(mesh, features, into_v, into_v == closing);
+    for h in std::iter::once(into_v).chain(onward) {
+        let e = mesh.edge(h);
+        matching[e] += if mesh.edge_halfedge(e) == h { 1 } else { -1 };
+    }
     edge
+}
+
+/// How many edges from a curve the cone of an opened sector may be put.
+const MAX_CONE_PATH_EDGES: usize = 12;
+
+/// The halfedges, each pointing back towards `w = tail(into_v)`, of the
+/// shortest path of non-feature edges from `w` to a vertex off every
+/// feature curve that starts in `w`'s sector on the opened side (CCW from
+/// `into_v` when `ccw`, else CW) and leaves every vertex it passes in the
+/// sector it entered by; empty when there is none within
+/// [`MAX_CONE_PATH_EDGES`].
+///
+/// Every path edge is a 90° misfit between the field and the map's chart,
+/// hence the shortest path and the cap (module docs for why the path).
+fn path_off_the_curves(mesh: &SurfaceMesh, features: &Features, into_v: HalfedgeId, ccw: bool) -> Vec<HalfedgeId> {
+    let is_feature = |h: HalfedgeId| features.is_feature[mesh.edge(h)] || mesh.is_boundary_halfedge(h) || mesh.is_boundary_halfedge(mesh.twin(h));
+    let turn_ccw = |h: HalfedgeId| mesh.twin(mesh.prev(h));
+    let turn_cw = |h: HalfedgeId| mesh.next(mesh.twin(h));
+    // The outgoing non-feature halfedges met turning from `from` (excluded) until a feature edge.
+    let sector_from = |from: HalfedgeId, turn: &dyn Fn(HalfedgeId) -> HalfedgeId, out: &mut Vec<HalfedgeId>| {
+        let mut h = turn(from);
+        while !is_feature(h) && h != from {
+            out.push(h);
+            h = turn(h);
+        }
+    };
+    let off_curves = |x| !mesh.is_boundary_vertex(x) && mesh.outgoing(x).all(|h| !is_feature(h));
+    // toward_w[x]: the halfedge from x to the vertex it was reached from.
+    let mut toward_w: VertexData<Option<HalfedgeId>> = VertexData::filled(mesh.vertex_count(), None);
+    let w = mesh.tail(into_v);
+    let mut first = Vec::new();
+    sector_from(into_v, if ccw { &turn_ccw } else { &turn_cw }, &mut first);
+    let mut layer: Vec<HalfedgeId> = first;
+    for _ in 0..MAX_CONE_PATH_EDGES {
+        let mut next_layer = Vec::new();
+        for &h in &layer {
+            let x = mesh.head(h);
+            if x == w || toward_w[x].is_some() {
+                continue;
+            }
+            toward_w[x] = Some(mesh.twin(h));
+            if off_curves(x) {
+                let mut path = Vec::new();
+                let mut at = x;
+                while let Some(back) = toward_w[at] {
+                    path.push(back);
+                    at = mesh.head(back);
+                }
+                return path;
+            }
+            // x lies on a curve: stay in the sector the path came in by.
+            sector_from(mesh.twin(h), &turn_ccw, &mut next_layer);
+            sector_from(mesh.twin(h), &turn_cw, &mut next_layer);
+        }
+        layer = next_layer;
+    }
+    Vec::new()
 }
 
 #[cfg(test)]
@@ -114,31 +188,68 @@ mod tests {
     use crate::field::frames::{angle_defects_from_positions, face_frames, halfedge_angles, transport_angles};
     use crate::field::index::tests::fan;
     use crate::field::index::{matchings, vertex_indices};
-    use crate::mesh::{Vec3, VertexId};
+    use crate::mesh::{IndexedMesh, Vec3, VertexData, VertexId};
+
+    /// Opens the collapsed sectors of a flat `mesh` with the user feature
+    /// `edges` under a constant field (the x axis everywhere, no turning):
+    /// the features, the opened edges and the indices before and after.
+    fn open_under_constant_field(mesh: &SurfaceMesh, edges: Vec<[u32; 2]>) -> (Features, Vec<EdgeId>, VertexData<i32>, VertexData<i32>) {
+        let features = detect_features(mesh, &FeatureOptions::default().with_user_edges(edges, true)).unwrap();
+        let frames = face_frames(mesh);
+        let angles = halfedge_angles(mesh, &frames);
+        let transport = transport_angles(mesh, &angles);
+        let x = Vec3::new(1.0, 0.0, 0.0);
+        let theta = FaceData::from_vec(mesh.faces().map(|f| wrap_quarter(x.dot(&frames[f][1]).atan2(x.dot(&frames[f][0])))).collect());
+        let mut matching = matchings(mesh, &transport, &theta);
+        let defects = angle_defects_from_positions(mesh);
+        let indices = |m: &EdgeData<i32>| vertex_indices(mesh, &angles, &transport, &theta, m, &defects).unwrap();
+        let before = indices(&matching);
+        let opened = open_collapsed_sectors(mesh, &features, &angles, &transport, &theta, &mut matching);
+        (features, opened, before, indices(&matching))
+    }
 
     /// A flat disk fanned into 16 triangles of 22.5° around vertex 0, with
-    /// two neighbouring spokes as feature edges, and a constant field (no
-    /// turning anywhere): the one-triangle sector between the spokes has
-    /// k = 0 and is opened, the other (337.5° → four quarters) is not; the
-    /// centre's index drops from 0 to −1 (90° + 360° around it).
+    /// two neighbouring spokes as feature edges: the one-triangle sector
+    /// between the spokes has k = 0 and is opened, the other (337.5° → four
+    /// quarters) is not; the centre's index drops from 0 to −1 (90° + 360°
+    /// around it). The spokes end on the boundary, so the compensating cone
+    /// stays there.
     #[test]
     fn a_narrow_sector_opens_to_a_quarter_turn() {
         let mesh = fan(16, 0.0);
-        let options = FeatureOptions::default().with_user_edges(vec![[0, 1], [0, 2]], true);
-        let features = detect_features(&mesh, &options).unwrap();
-        let frames = face_frames(&mesh);
-        let angles = halfedge_angles(&mesh, &frames);
-        let transport = transport_angles(&mesh, &angles);
-        // The x axis in every face's frame.
-        let x = Vec3::new(1.0, 0.0, 0.0);
-        let theta = FaceData::from_vec(mesh.faces().map(|f| wrap_quarter(x.dot(&frames[f][1]).atan2(x.dot(&frames[f][0])))).collect());
-        let mut matching = matchings(&mesh, &transport, &theta);
-        let defects = angle_defects_from_positions(&mesh);
-        let centre = |m: &EdgeData<i32>| vertex_indices(&mesh, &angles, &transport, &theta, m, &defects).unwrap()[VertexId(0)];
-        assert_eq!(centre(&matching), 0);
-        let opened = open_collapsed_sectors(&mesh, &features, &angles, &transport, &theta, &mut matching);
+        let (features, opened, before, after) = open_under_constant_field(&mesh, vec![[0, 1], [0, 2]]);
+        assert_eq!(before[VertexId(0)], 0);
         assert_eq!(opened.len(), 1);
         assert!(features.is_feature[opened[0]]);
-        assert_eq!(centre(&matching), -1);
+        assert_eq!(after[VertexId(0)], -1);
+    }
+
+    /// A 9×9 grid squashed to half height, so that its diagonals make 26.6°
+    /// with its rows, with two creases from the centre to the boundary: along
+    /// the row and along the diagonal. Opening the wedge between them leaves
+    /// the compensating cone (+1) at an interior vertex off both creases, not
+    /// at the crease vertex next to the centre, and every crease vertex keeps
+    /// index 0.
+    #[test]
+    fn the_cone_an_opened_sector_leaves_moves_off_the_curves() {
+        let id = |i: i32, j: i32| ((i + 4) * 9 + (j + 4)) as u32;
+        let positions = (-4..=4).flat_map(|i| (-4..=4).map(move |j| [i as f64, 0.5 * j as f64, 0.0])).collect();
+        let triangles = (-4..4)
+            .flat_map(|i| (-4..4).flat_map(move |j| [[id(i, j), id(i + 1, j), id(i + 1, j + 1)], [id(i, j), id(i + 1, j + 1), id(i, j + 1)]]))
+            .collect();
+        let mesh = SurfaceMesh::new(&IndexedMesh { positions, triangles }).unwrap();
+        let creases = (0..4).flat_map(|k| [[id(k, 0), id(k + 1, 0)], [id(k, k), id(k + 1, k + 1)]]).collect();
+        let (features, opened, before, after) = open_under_constant_field(&mesh, creases);
+        assert_eq!(opened.len(), 1);
+        let interior_cones = |q: &VertexData<i32>| -> Vec<(VertexId, i32)> {
+            mesh.vertices().filter(|&v| !mesh.is_boundary_vertex(v) && q[v] != 0).map(|v| (v, q[v])).collect()
+        };
+        assert!(interior_cones(&before).is_empty());
+        let cones = interior_cones(&after);
+        assert_eq!(cones.len(), 2, "{cones:?}");
+        assert!(cones.contains(&(VertexId(id(0, 0)), -1)), "{cones:?}");
+        let &(moved, quarter) = cones.iter().find(|c| c.0 != VertexId(id(0, 0))).unwrap();
+        assert_eq!(quarter, 1);
+        assert!(mesh.outgoing(moved).all(|h| !features.is_feature[mesh.edge(h)]), "the cone {moved:?} is on a crease");
     }
 }
