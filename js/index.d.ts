@@ -109,6 +109,17 @@ export interface RemeshOptions extends InputOptions {
    */
   refineHausdorff?: number;
   /**
+   * When a component's quads still miss a quality bound after refinement
+   * (a flipped quad, scaled Jacobian ≤ 0.2, Hausdorff distance ≥ 1% of the
+   * diagonal, or under 95% of the features on quad edges), the method runs
+   * once more from the cross field on, with the field aligned to principal
+   * curvature at this weight, and the result that misses fewer bounds is
+   * kept (CLI `--retry-curvature-alignment`). What happened is in
+   * `report.components[i].curvature_retry`. Default 0.1; 0 never retries.
+   * Range: ≥ 0.
+   */
+  retryCurvatureAlignment?: number;
+  /**
    * What happens to those small components (CLI `--small-components`):
    * `"drop"` leaves them out, `"copy"` copies their triangles unchanged (the
    * output is then not all quads). Both are listed in
@@ -493,6 +504,8 @@ export interface ComponentReport {
   };
   /** One entry per refinement pass (see `refineHausdorff`); empty when the first quad mesh was close enough. Distances are relative to the bounding-box diagonal. */
   refinement: { refined_faces: number; max_factor: number; hausdorff_before: number; hausdorff_after: number | null; kept: boolean }[];
+  /** The curvature-aligned retry (see `retryCurvatureAlignment`), null when the first result met every bound. `missed_before`/`missed_after`: quality bounds missed by the first result and by the retry (null if it failed, with `error` saying why). When `kept`, the stage reports from `cross_field` on describe the retry. */
+  curvature_retry: { curvature_alignment: number; missed_before: number; missed_after: number | null; error: string | null; kept: boolean } | null;
   timings_ms: StageTimings;
 }
 

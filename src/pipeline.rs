@@ -67,6 +67,16 @@ pub struct RemeshOptions {
     /// with the grid refined where it missed ([`crate::param::sizing`]);
     /// `None` never refines. Default `Some(0.008)`, under the 1% a quad mesh is accepted at.
     pub refine_hausdorff: Option<f64>,
+    /// When a component's best quad mesh (after refinement) still misses a
+    /// quality bound, the whole method from the cross field on runs once
+    /// more with the field aligned to principal curvature at this weight
+    /// ([`FieldOptions::curvature_alignment`]), and the result that misses
+    /// fewer bounds is kept ([`CurvatureRetry`]). Curvature-aligned cones
+    /// sit where the surface bends, so a protrusion that a smooth field's
+    /// flat metric shrinks (spot's muzzle, at half the mean grid density)
+    /// gets its share of quads. `None`, or the weight the field already
+    /// uses, never retries. Default `Some(0.1)`.
+    pub retry_curvature_alignment: Option<f64>,
 }
 
 impl RemeshOptions {
@@ -80,6 +90,7 @@ impl RemeshOptions {
         small_components: SmallComponents::Drop,
         validate_output: true,
         refine_hausdorff: Some(0.008),
+        retry_curvature_alignment: Some(0.1),
     };
 }
 
@@ -182,7 +193,27 @@ pub struct ComponentReport {
     /// The refinement passes, when the first quad mesh was farther from the
     /// input than [`RemeshOptions::refine_hausdorff`] allows (empty otherwise).
     pub refinement: Vec<Refinement>,
+    /// The curvature-aligned retry, when the first result missed a quality
+    /// bound ([`RemeshOptions::retry_curvature_alignment`]). When it is
+    /// kept, every stage report from `cross_field` on and `refinement`
+    /// describe the retry.
+    pub curvature_retry: Option<CurvatureRetry>,
     pub timings_ms: StageTimings,
+}
+
+/// What the curvature-aligned retry of a component did.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CurvatureRetry {
+    /// The field's curvature-alignment weight in the retry.
+    pub curvature_alignment: f64,
+    /// Quality bounds the first result missed ([`QuadPass::missed_bounds`]).
+    pub missed_before: usize,
+    /// The same for the retry (`None` when it failed).
+    pub missed_after: Option<usize>,
+    /// Why the retry failed, if it did (the first result is kept).
+    pub error: Option<String>,
+    /// Whether the retry's result replaced the first one.
+    pub kept: bool,
 }
 
 /// What one refinement pass of a component did.
@@ -370,55 +401,41 @@ fn remesh_component(
     timings.features = split();
     report_stage("features", None);
 
-    let field = compute_cross_field(&mesh, &features, &options.field)?;
-    timings.cross_field = split();
-    report_stage("cross_field", None);
-
-    // Paper §3.2: cone curvature K̄_v = q_v·π/2 from the field's quarter indices.
-    let targets = CurvatureTargets::from_quarter_indices(mesh.connectivity(), &field.vertex_index);
-    let metric = ricci_flow(&mesh, &targets, &options.ricci)?;
-    timings.ricci = split();
-    report_stage("ricci", metric.diagnostics.residuals.last().copied());
-
-    let mut pass = quad_pass(&mesh, &features, &field, &metric, options, param_options, None, report_stage)?;
-    // Where the quads cut across a thin or sharply bent part, more passes
-    // with the grid refined there (param::sizing), each kept only if it
-    // misses fewer quality bounds (QuadPass::improves_on).
-    let diagonal = mesh.bbox_diagonal();
-    let mut refinement = Vec::new();
-    if let Some(limit) = options.refine_hausdorff {
-        let mut factors = FaceData::from_vec(vec![1.0; mesh.face_count()]);
-        while refinement.len() < MAX_REFINEMENT_PASSES && pass.quad.hausdorff.input_to_quad > limit * diagonal {
-            let distances = input_face_distances(&pass.extraction.mesh, &mesh);
-            factors = refine(&mesh, &factors, &distances, REFINE_TARGET * limit * diagonal);
-            let mut summary = Refinement {
-                refined_faces: mesh.faces().filter(|&f| factors[f] > 1.0).count(),
-                max_factor: factors.iter().fold(1.0, |m, (_, &x)| m.max(x)),
-                hausdorff_before: pass.quad.hausdorff.input_to_quad / diagonal,
-                hausdorff_after: None,
-                kept: false,
-            };
-            // A refinement pass reports no stage of its own: progress stays
-            // at "extraction" until the final report is chosen.
-            let mut silent = |_: &'static str, _: Option<f64>| {};
-            if let Ok(next) = quad_pass(&mesh, &features, &field, &metric, options, param_options, Some(&factors), &mut silent) {
-                summary.hausdorff_after = Some(next.quad.hausdorff.input_to_quad / diagonal);
-                pass.timings.add(&next.timings);
-                summary.kept = next.improves_on(&pass, &mesh);
-                if summary.kept {
-                    pass = QuadPass { timings: pass.timings, ..next };
+    let mut chosen = field_onwards(&mesh, &features, &options.field, options, param_options, report_stage)?;
+    let mut curvature_retry = None;
+    let retry_weight = options.retry_curvature_alignment.filter(|&w| w != options.field.curvature_alignment);
+    if let (Some(weight), false) = (retry_weight, chosen.pass.is_acceptable(&mesh)) {
+        let mut retry = CurvatureRetry {
+            curvature_alignment: weight,
+            missed_before: chosen.pass.missed_bounds(),
+            missed_after: None,
+            error: None,
+            kept: false,
+        };
+        // Like a refinement pass, the retry reports no stage of its own.
+        let mut silent = |_: &'static str, _: Option<f64>| {};
+        let field_options = options.field.clone().with_curvature_alignment(weight);
+        match field_onwards(&mesh, &features, &field_options, options, param_options, &mut silent) {
+            Ok(second) => {
+                retry.missed_after = Some(second.pass.missed_bounds());
+                retry.kept = second.pass.improves_on(&chosen.pass, &mesh);
+                let mut spent = chosen.timings;
+                spent.add(&second.timings);
+                if retry.kept {
+                    chosen = second;
                 }
+                chosen.timings = spent;
             }
-            // A pass that is not kept still raises the factors for the next
-            // one: the same misses, refined more strongly.
-            refinement.push(summary);
+            Err(error) => retry.error = Some(error.to_string()),
         }
+        curvature_retry = Some(retry);
     }
     report_stage("report", None);
-    let QuadPass { param, extraction, motorcycle, quad, timings: pass_timings } = pass;
-    (timings.cut, timings.layout, timings.poisson, timings.quantization) =
-        (pass_timings.cut, pass_timings.layout, pass_timings.poisson, pass_timings.quantization);
-    (timings.param, timings.extraction, timings.report) = (pass_timings.param, pass_timings.extraction, pass_timings.report);
+    let FieldOnwards { field, metric, pass, refinement, timings: spent } = chosen;
+    let QuadPass { param, extraction, motorcycle, quad, .. } = pass;
+    (timings.cross_field, timings.ricci) = (spent.cross_field, spent.ricci);
+    (timings.cut, timings.layout, timings.poisson, timings.quantization) = (spent.cut, spent.layout, spent.poisson, spent.quantization);
+    (timings.param, timings.extraction, timings.report) = (spent.param, spent.extraction, spent.report);
     timings.total = clock.elapsed_ms();
 
     let report = ComponentReport {
@@ -432,6 +449,7 @@ fn remesh_component(
         quad,
         extraction: extraction.defects.clone(),
         refinement,
+        curvature_retry,
         timings_ms: timings,
     };
     let stages = ComponentStages {
@@ -446,6 +464,80 @@ fn remesh_component(
         quad_vertex_offset: 0,
     };
     Ok((stages, report))
+}
+
+/// Stages 2–6 of one component with one field: what the curvature retry
+/// redoes.
+struct FieldOnwards {
+    field: CrossField,
+    metric: ConformalMetric,
+    /// The best quad pass: the first or a kept refinement.
+    pass: QuadPass,
+    refinement: Vec<Refinement>,
+    /// The field's, Ricci flow's and every quad pass's entries.
+    timings: StageTimings,
+}
+
+/// The cross field, Ricci flow and quad passes (the first, then refinement
+/// passes while the quads miss the input by more than
+/// [`RemeshOptions::refine_hausdorff`]).
+fn field_onwards(
+    mesh: &SurfaceMesh,
+    features: &Features,
+    field_options: &FieldOptions,
+    options: &RemeshOptions,
+    param_options: &ParamOptions,
+    report_stage: &mut dyn FnMut(&'static str, Option<f64>),
+) -> Result<FieldOnwards, Error> {
+    let mut lap = Stopwatch::start();
+    let field = compute_cross_field(mesh, features, field_options)?;
+    let field_ms = lap.elapsed_ms();
+    report_stage("cross_field", None);
+
+    lap = Stopwatch::start();
+    // Paper §3.2: cone curvature K̄_v = q_v·π/2 from the field's quarter indices.
+    let targets = CurvatureTargets::from_quarter_indices(mesh.connectivity(), &field.vertex_index);
+    let metric = ricci_flow(mesh, &targets, &options.ricci)?;
+    let ricci_ms = lap.elapsed_ms();
+    report_stage("ricci", metric.diagnostics.residuals.last().copied());
+
+    let mut pass = quad_pass(mesh, features, &field, &metric, options, param_options, None, report_stage)?;
+    // Where the quads cut across a thin or sharply bent part, more passes
+    // with the grid refined there (param::sizing), each kept only if it
+    // misses fewer quality bounds (QuadPass::improves_on).
+    let diagonal = mesh.bbox_diagonal();
+    let mut refinement = Vec::new();
+    if let Some(limit) = options.refine_hausdorff {
+        let mut factors = FaceData::from_vec(vec![1.0; mesh.face_count()]);
+        while refinement.len() < MAX_REFINEMENT_PASSES && pass.quad.hausdorff.input_to_quad > limit * diagonal {
+            let distances = input_face_distances(&pass.extraction.mesh, mesh);
+            factors = refine(mesh, &factors, &distances, REFINE_TARGET * limit * diagonal);
+            let mut summary = Refinement {
+                refined_faces: mesh.faces().filter(|&f| factors[f] > 1.0).count(),
+                max_factor: factors.iter().fold(1.0, |m, (_, &x)| m.max(x)),
+                hausdorff_before: pass.quad.hausdorff.input_to_quad / diagonal,
+                hausdorff_after: None,
+                kept: false,
+            };
+            // A refinement pass reports no stage of its own: progress stays
+            // at "extraction" until the final report is chosen.
+            let mut silent = |_: &'static str, _: Option<f64>| {};
+            if let Ok(next) = quad_pass(mesh, features, &field, &metric, options, param_options, Some(&factors), &mut silent) {
+                summary.hausdorff_after = Some(next.quad.hausdorff.input_to_quad / diagonal);
+                pass.timings.add(&next.timings);
+                summary.kept = next.improves_on(&pass, mesh);
+                if summary.kept {
+                    pass = QuadPass { timings: pass.timings, ..next };
+                }
+            }
+            // A pass that is not kept still raises the factors for the next
+            // one: the same misses, refined more strongly.
+            refinement.push(summary);
+        }
+    }
+    let mut timings = pass.timings;
+    (timings.cross_field, timings.ricci) = (field_ms, ricci_ms);
+    Ok(FieldOnwards { field, metric, pass, refinement, timings })
 }
 
 /// Stages 5–6 of one component at one grid density: what a refinement
@@ -469,6 +561,11 @@ impl QuadPass {
         let rank = |p: &QuadPass| (p.missed_bounds(), p.quad.flipped_quads);
         let closer = self.quad.hausdorff.input_to_quad < first.quad.hausdorff.input_to_quad;
         (valid(self) || !valid(first)) && (rank(self) < rank(first) || (rank(self) == rank(first) && closer))
+    }
+
+    /// Valid and within every quality bound.
+    fn is_acceptable(&self, input: &SurfaceMesh) -> bool {
+        self.missed_bounds() == 0 && validate_quads(&self.extraction.mesh, input, &self.quad).is_ok()
     }
 
     /// How many of the quality bounds a quad mesh is accepted at it misses:
@@ -507,6 +604,21 @@ pub fn refine_limit(fraction: f64) -> Result<Option<f64>, String> {
         Ok(Some(fraction))
     } else {
         Err(format!("must be 0 (off) or a fraction of the diagonal in (0, 1), got {fraction}"))
+    }
+}
+
+/// Checks a user's [`RemeshOptions::retry_curvature_alignment`] weight: 0
+/// turns the retry off, otherwise a finite positive weight.
+///
+/// # Errors
+/// The reason, for a negative or non-finite value.
+pub fn retry_weight(weight: f64) -> Result<Option<f64>, String> {
+    if weight == 0.0 {
+        Ok(None)
+    } else if weight > 0.0 && weight.is_finite() {
+        Ok(Some(weight))
+    } else {
+        Err(format!("must be 0 (off) or a finite curvature-alignment weight > 0, got {weight}"))
     }
 }
 

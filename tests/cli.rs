@@ -75,6 +75,11 @@ fn bad_inputs_exit_2_with_a_one_line_message() {
         let message = assert_clean_failure(&["remesh", cube.to_str().unwrap(), "-o", out.to_str().unwrap(), "--refine-hausdorff", bad]);
         assert!(message.contains("refine-hausdorff"), "{message}");
     }
+    for bad in ["-0.1", "inf", "NaN"] {
+        let message =
+            assert_clean_failure(&["remesh", cube.to_str().unwrap(), "-o", out.to_str().unwrap(), "--retry-curvature-alignment", bad]);
+        assert!(message.contains("retry-curvature-alignment"), "{message}");
+    }
 }
 
 fn tempdir(name: &str) -> std::path::PathBuf {

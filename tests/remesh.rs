@@ -233,6 +233,32 @@ fn fandisk_remeshes_to_an_acceptable_quad_mesh() {
     acceptable_shared("fandisk.off");
 }
 
+/// spot meets the bounds only through the curvature-aligned retry: the
+/// smooth field's flat metric gives its muzzle half the mean grid density
+/// (Hausdorff 1.31% even after refinement). The retry is reported as kept,
+/// its stage reports are the ones returned, and turning it off gives the
+/// smooth field's result, which misses bounds.
+#[test]
+fn spot_remeshes_to_an_acceptable_quad_mesh_through_the_curvature_retry() {
+    acceptable_shared("spot.obj");
+    let Some(mesh) = common::load_shared("spot.obj") else { return };
+    let run = |retry: Option<f64>| {
+        let mut options = RemeshOptions::default();
+        options.param = options.param.with_target_faces(mesh.vertex_count());
+        options.retry_curvature_alignment = retry;
+        remesh(&mesh, &options, &mut |_| {}).expect("spot remeshes")
+    };
+    let retried = run(RemeshOptions::default().retry_curvature_alignment);
+    let component = &retried.report.components[0];
+    let retry = component.curvature_retry.as_ref().expect("the first result misses a bound");
+    assert!(retry.kept && retry.missed_before > 0 && retry.missed_after == Some(0), "{retry:?}");
+    assert_eq!(retried.stages[0].field.singularities.len(), component.stages.cross_field.singularities.len());
+    let smooth = run(None);
+    let first = &smooth.report.components[0];
+    assert!(first.curvature_retry.is_none());
+    assert!(first.quad.hausdorff.relative > component.quad.hausdorff.relative, "the retry is closer");
+}
+
 // The next three meet the Hausdorff bound only after refinement passes
 // (`RemeshOptions::refine_hausdorff`): bunny's tail, fertility's thin arms
 // and joint's folded first map.
@@ -261,6 +287,8 @@ fn refinement_passes_bring_the_quads_closer_and_can_be_turned_off() {
     let run = |refine: Option<f64>| {
         let mut options = RemeshOptions::default();
         options.refine_hausdorff = refine;
+        // Unrefined, bunny misses a bound: keep the field's retry out of this.
+        options.retry_curvature_alignment = None;
         remesh(&mesh, &options, &mut |_| {}).expect("bunny remeshes")
     };
     let refined = run(RemeshOptions::default().refine_hausdorff);

@@ -339,6 +339,9 @@ fn remesh_rejects_bad_options_and_bad_callbacks() {
         options(&[("validate", 1.0.into())]),
         options(&[("refineHausdorff", (-0.01).into())]),
         options(&[("refineHausdorff", 1.5.into())]),
+        options(&[("retryCurvatureAlignment", (-0.1).into())]),
+        options(&[("retryCurvatureAlignment", f64::INFINITY.into())]),
+        options(&[("retryCurvatureAlignment", "0.1".into())]),
     ];
     for case in cases {
         let thrown = remesh_js(JsValue::from_str(&obj), case.clone(), JsValue::UNDEFINED).err().expect("an error");

@@ -20,6 +20,7 @@
 //! | `minComponentFaces` | integer ≥ 0 | `--min-component-faces K` | 20 |
 //! | `smallComponents` | "drop" \| "copy" | `--small-components` | "drop" |
 //! | `refineHausdorff` | number ≥ 0 | `--refine-hausdorff F` | 0.008 (0: never refine) |
+//! | `retryCurvatureAlignment` | number ≥ 0 | `--retry-curvature-alignment W` | 0.1 (0: never retry) |
 //! | `validate`     | boolean | `--no-validate` (negated) | true |
 //! | `compareCg`    | boolean | (none)            | false: no CG comparison (paper Fig. 9) |
 //!
@@ -44,13 +45,14 @@ const MESH_KEYS: [&str; 6] = [
 ];
 
 /// The keys `remesh` accepts on top of [`MESH_KEYS`].
-const REMESH_KEYS: [&str; 8] = [
+const REMESH_KEYS: [&str; 9] = [
     "faces",
     "edgeLength",
     "curvatureAlignment",
     "minComponentFaces",
     "smallComponents",
     "refineHausdorff",
+    "retryCurvatureAlignment",
     "validate",
     "compareCg",
 ];
@@ -112,6 +114,8 @@ pub(super) struct RemeshJsOptions {
     pub small_components: Option<SmallComponents>,
     /// `--refine-hausdorff F` (already checked; `Some(None)`: never refine).
     pub refine_hausdorff: Option<Option<f64>>,
+    /// `--retry-curvature-alignment W` (already checked; `Some(None)`: never retry).
+    pub retry_curvature_alignment: Option<Option<f64>>,
     /// `!--no-validate`; `None`: validate (the default).
     pub validate: Option<bool>,
     /// Run the CG comparison of paper Fig. 9 (no CLI flag). Default false.
@@ -175,6 +179,12 @@ impl RemeshJsOptions {
                     let limit = parse_non_negative("refineHausdorff", field)?;
                     let limit = crate::pipeline::refine_limit(limit).map_err(|m| Error::invalid_option("refineHausdorff", m))?;
                     options.refine_hausdorff = Some(limit);
+                }
+                "retryCurvatureAlignment" => {
+                    let weight = parse_non_negative("retryCurvatureAlignment", field)?;
+                    let weight =
+                        crate::pipeline::retry_weight(weight).map_err(|m| Error::invalid_option("retryCurvatureAlignment", m))?;
+                    options.retry_curvature_alignment = Some(weight);
                 }
                 "validate" => options.validate = Some(expect_bool("validate", field)?),
                 "compareCg" => options.compare_cg = expect_bool("compareCg", field)?,

@@ -29,6 +29,8 @@ export interface RemeshOptions extends MeshOptions {
   smallComponents?: "drop" | "copy";
   /** Refine the grid where the quads miss the input by more than this fraction of the bounding-box diagonal, rerunning the parameterization and extraction up to 3 times (CLI `--refine-hausdorff F`; result in `report.components[i].refinement`). Default 0.008; 0 never refines. */
   refineHausdorff?: number;
+  /** When a component's quads still miss a quality bound after refinement, run the method once more from the cross field on with the field aligned to principal curvature at this weight, and keep the result that misses fewer bounds (CLI `--retry-curvature-alignment W`; result in `report.components[i].curvature_retry`). Default 0.1; 0 never retries. */
+  retryCurvatureAlignment?: number;
   /** Check the output (all quads, manifold, genus, no T-junctions) and throw `code: "internal"` if it fails (CLI: `--no-validate` turns it off). Default true. */
   validate?: boolean;
   /** Also run the conjugate-gradient comparison of paper Fig. 9 (Ricci start vs zero start): fills `cgRicciStart`/`cgZeroStart`. Default false. */
@@ -110,6 +112,9 @@ fn pipeline_options(js: &RemeshJsOptions, input_vertices: usize) -> RemeshOption
     }
     if let Some(limit) = js.refine_hausdorff {
         options.refine_hausdorff = limit;
+    }
+    if let Some(weight) = js.retry_curvature_alignment {
+        options.retry_curvature_alignment = weight;
     }
     options.validate_output = js.validate.unwrap_or(true);
     options

@@ -31,7 +31,8 @@ commands:
       --stages DIR writes cut.obj, layout.obj and param.obj (uv per corner)
 
   remesh MESH -o OUT.obj [--faces N | --edge-length L] [--report REPORT.json] [--stages DIR]
-           [--curvature-alignment W] [--min-component-faces K] [--small-components drop|copy] [--refine-hausdorff F] [--no-validate]
+           [--curvature-alignment W] [--min-component-faces K] [--small-components drop|copy] [--refine-hausdorff F]
+           [--retry-curvature-alignment W] [--no-validate]
            [input options]
       the whole method: an all-quad mesh following the features; prints the report as JSON
 

@@ -6,7 +6,7 @@ use crate::args::Args;
 use crate::field;
 use crate::input;
 use crate::stages::write_stages;
-use ricciquad::pipeline::{refine_limit, remesh, RemeshOptions, SmallComponents};
+use ricciquad::pipeline::{refine_limit, remesh, retry_weight, RemeshOptions, SmallComponents};
 use ricciquad::Error;
 
 /// Options of `remesh` on top of the input options.
@@ -18,6 +18,7 @@ const REMESH_OPTIONS: &[&str] = &[
     "stages",
     "min-component-faces",
     "refine-hausdorff",
+    "retry-curvature-alignment",
     "small-components",
     "no-validate",
 ];
@@ -51,6 +52,10 @@ pub fn run(raw: &[String]) -> Result<serde_json::Value, Error> {
     options.validate_output = !args.flag("no-validate");
     if let Some(limit) = args.value::<f64>("refine-hausdorff")? {
         options.refine_hausdorff = refine_limit(limit).map_err(|message| Error::invalid_option("--refine-hausdorff", message))?;
+    }
+    if let Some(weight) = args.value::<f64>("retry-curvature-alignment")? {
+        options.retry_curvature_alignment =
+            retry_weight(weight).map_err(|message| Error::invalid_option("--retry-curvature-alignment", message))?;
     }
 
     let mut result = remesh(&input.mesh, &options, &mut |_| {})?;
