@@ -491,6 +491,8 @@ export interface StageTimings {
 export interface ComponentReport {
   /** Faces of the input component. */
   input_faces: number;
+  /** Cap triangles (a corner over 179°) whose long edge was flipped before feature detection: a cap on a crease would double it. */
+  flipped_caps: number;
   features: FeatureSummary;
   cross_field: FieldSummary;
   ricci: RicciDiagnostics;

@@ -18,7 +18,7 @@ use crate::clock::Stopwatch;
 use crate::error::Error;
 use crate::features::{detect_features, FeatureOptions, Features};
 use crate::field::{compute_cross_field, CrossField, FieldOptions, FieldSummary};
-use crate::mesh::{topology, EdgeData, FaceData, SurfaceMesh, VertexId};
+use crate::mesh::{flip_caps, topology, EdgeData, FaceData, SurfaceMesh, VertexId};
 use crate::param::sizing::refine;
 use crate::param::{parameterize_refined, ParamDiagnostics, ParamOptions, Parameterization};
 use crate::quad::{ExtractionDefects, 
@@ -184,6 +184,10 @@ pub struct StageReports {
 pub struct ComponentReport {
     /// Faces of the input component.
     pub input_faces: usize,
+    /// Cap triangles (a corner over 179°) whose long edge was flipped
+    /// before the features were detected ([`crate::mesh::flip_caps`]); the
+    /// component's stage outputs are on the flipped mesh (same vertices).
+    pub flipped_caps: usize,
     #[serde(flatten)]
     pub stages: StageReports,
     pub quad: QualityReport,
@@ -397,6 +401,8 @@ fn remesh_component(
         ms
     };
 
+    // A cap triangle on a crease would double it (mesh::caps).
+    let (mesh, flipped_caps) = flip_caps(&mesh);
     let features = detect_features(&mesh, &options.features)?;
     timings.features = split();
     report_stage("features", None);
@@ -440,6 +446,7 @@ fn remesh_component(
 
     let report = ComponentReport {
         input_faces: mesh.face_count(),
+        flipped_caps,
         stages: StageReports {
             features: FeatureSummary::of(&features),
             cross_field: field.summary(),

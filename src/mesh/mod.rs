@@ -18,6 +18,7 @@
 //! assert_eq!((t.euler_characteristic, t.genus, t.boundary_loops), (2, 0, 0));
 //! ```
 
+mod caps;
 mod error;
 mod geometry;
 mod halfedge;
@@ -26,6 +27,7 @@ mod indexed;
 pub mod shapes;
 mod topology;
 
+pub use caps::{flip_caps, CAP_ANGLE};
 pub use error::MeshError;
 pub use geometry::*;
 pub use halfedge::{HalfedgeMesh, Outgoing};
