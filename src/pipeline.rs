@@ -393,24 +393,16 @@ fn remesh_component(
     report_stage: &mut dyn FnMut(&'static str, Option<f64>),
 ) -> Result<(ComponentStages, ComponentReport), Error> {
     let clock = Stopwatch::start();
-    let mut timings = StageTimings::default();
-    let mut lap = Stopwatch::start();
-    let mut split = || {
-        let ms = lap.elapsed_ms();
-        lap = Stopwatch::start();
-        ms
-    };
-
     // A cap triangle on a crease would double it (mesh::caps).
-    let (mesh, flipped_caps) = flip_caps(&mesh);
+    let (mesh, flipped_caps) = flip_caps(mesh);
     let features = detect_features(&mesh, &options.features)?;
-    timings.features = split();
+    let features_ms = clock.elapsed_ms();
     report_stage("features", None);
 
     let mut chosen = field_onwards(&mesh, &features, &options.field, options, param_options, report_stage)?;
     let mut curvature_retry = None;
     let retry_weight = options.retry_curvature_alignment.filter(|&w| w != options.field.curvature_alignment);
-    if let (Some(weight), false) = (retry_weight, chosen.pass.is_acceptable(&mesh)) {
+    if let (Some(weight), false) = (retry_weight, chosen.pass.is_acceptable()) {
         let mut retry = CurvatureRetry {
             curvature_alignment: weight,
             missed_before: chosen.pass.missed_bounds(),
@@ -424,7 +416,7 @@ fn remesh_component(
         match field_onwards(&mesh, &features, &field_options, options, param_options, &mut silent) {
             Ok(second) => {
                 retry.missed_after = Some(second.pass.missed_bounds());
-                retry.kept = second.pass.improves_on(&chosen.pass, &mesh);
+                retry.kept = second.pass.improves_on(&chosen.pass);
                 let mut spent = chosen.timings;
                 spent.add(&second.timings);
                 if retry.kept {
@@ -439,10 +431,7 @@ fn remesh_component(
     report_stage("report", None);
     let FieldOnwards { field, metric, pass, refinement, timings: spent } = chosen;
     let QuadPass { param, extraction, motorcycle, quad, .. } = pass;
-    (timings.cross_field, timings.ricci) = (spent.cross_field, spent.ricci);
-    (timings.cut, timings.layout, timings.poisson, timings.quantization) = (spent.cut, spent.layout, spent.poisson, spent.quantization);
-    (timings.param, timings.extraction, timings.report) = (spent.param, spent.extraction, spent.report);
-    timings.total = clock.elapsed_ms();
+    let timings = StageTimings { features: features_ms, total: clock.elapsed_ms(), ..spent };
 
     let report = ComponentReport {
         input_faces: mesh.face_count(),
@@ -532,7 +521,7 @@ fn field_onwards(
             if let Ok(next) = quad_pass(mesh, features, &field, &metric, options, param_options, Some(&factors), &mut silent) {
                 summary.hausdorff_after = Some(next.quad.hausdorff.input_to_quad / diagonal);
                 pass.timings.add(&next.timings);
-                summary.kept = next.improves_on(&pass, mesh);
+                summary.kept = next.improves_on(&pass);
                 if summary.kept {
                     pass = QuadPass { timings: pass.timings, ..next };
                 }
@@ -542,8 +531,7 @@ fn field_onwards(
             refinement.push(summary);
         }
     }
-    let mut timings = pass.timings;
-    (timings.cross_field, timings.ricci) = (field_ms, ricci_ms);
+    let timings = StageTimings { cross_field: field_ms, ricci: ricci_ms, ..pass.timings };
     Ok(FieldOnwards { field, metric, pass, refinement, timings })
 }
 
@@ -554,6 +542,8 @@ struct QuadPass {
     extraction: Extraction,
     motorcycle: MotorcycleGraph,
     quad: QualityReport,
+    /// Whether the quad mesh passes [`validate_quads`].
+    valid: bool,
     /// Only the parameterization's, extraction's and report's entries.
     timings: StageTimings,
 }
@@ -563,16 +553,15 @@ impl QuadPass {
     /// the first is, then fewer of the quality bounds missed
     /// ([`QuadPass::missed_bounds`]), then fewer flipped quads, then closer
     /// to the input.
-    fn improves_on(&self, first: &QuadPass, input: &SurfaceMesh) -> bool {
-        let valid = |p: &QuadPass| validate_quads(&p.extraction.mesh, input, &p.quad).is_ok();
+    fn improves_on(&self, first: &QuadPass) -> bool {
         let rank = |p: &QuadPass| (p.missed_bounds(), p.quad.flipped_quads);
         let closer = self.quad.hausdorff.input_to_quad < first.quad.hausdorff.input_to_quad;
-        (valid(self) || !valid(first)) && (rank(self) < rank(first) || (rank(self) == rank(first) && closer))
+        (self.valid || !first.valid) && (rank(self) < rank(first) || (rank(self) == rank(first) && closer))
     }
 
     /// Valid and within every quality bound.
-    fn is_acceptable(&self, input: &SurfaceMesh) -> bool {
-        self.missed_bounds() == 0 && validate_quads(&self.extraction.mesh, input, &self.quad).is_ok()
+    fn is_acceptable(&self) -> bool {
+        self.valid && self.missed_bounds() == 0
     }
 
     /// How many of the quality bounds a quad mesh is accepted at it misses:
@@ -683,8 +672,9 @@ fn quad_pass(
     let feature_quad_edges = extraction.quad_edges_along(&features.is_feature);
     let motorcycle = motorcycle_graph(&extraction.mesh, &feature_quad_edges);
     let quad = quality_report(&extraction.mesh, mesh, &features.edges);
+    let valid = validate_quads(&extraction.mesh, mesh, &quad).is_ok();
     timings.report = split();
-    Ok(QuadPass { param, extraction, motorcycle, quad, timings })
+    Ok(QuadPass { param, extraction, motorcycle, quad, valid, timings })
 }
 
 /// The output invariants of the [module docs](self), checked on data the

@@ -148,13 +148,13 @@ fn path_off_the_curves(mesh: &SurfaceMesh, features: &Features, into_v: Halfedge
             h = turn(h);
         }
     };
-    let off_curves = |x| !mesh.is_boundary_vertex(x) && mesh.outgoing(x).all(|h| !is_feature(h));
+    // `is_feature` counts boundary edges, so this excludes boundary vertices too.
+    let off_curves = |x| mesh.outgoing(x).all(|h| !is_feature(h));
     // toward_w[x]: the halfedge from x to the vertex it was reached from.
     let mut toward_w: VertexData<Option<HalfedgeId>> = VertexData::filled(mesh.vertex_count(), None);
     let w = mesh.tail(into_v);
-    let mut first = Vec::new();
-    sector_from(into_v, if ccw { &turn_ccw } else { &turn_cw }, &mut first);
-    let mut layer: Vec<HalfedgeId> = first;
+    let mut layer = Vec::new();
+    sector_from(into_v, if ccw { &turn_ccw } else { &turn_cw }, &mut layer);
     for _ in 0..MAX_CONE_PATH_EDGES {
         let mut next_layer = Vec::new();
         for &h in &layer {

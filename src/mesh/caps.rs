@@ -24,8 +24,8 @@ const MAX_PASSES: usize = 8;
 /// `mesh` with the long edge of every cap ([`CAP_ANGLE`]) flipped where the
 /// flip is valid: the edge is interior, the apex and the far corner are not
 /// adjacent yet, and both new triangles face the way the neighbour did.
-/// Returns the mesh and the number of flips (0: `mesh` unchanged).
-pub fn flip_caps(mesh: &SurfaceMesh) -> (SurfaceMesh, usize) {
+/// Returns the mesh and the number of flips (0: `mesh` itself, unchanged).
+pub fn flip_caps(mesh: SurfaceMesh) -> (SurfaceMesh, usize) {
     let p = mesh.positions();
     let mut connectivity = mesh.connectivity().clone();
     let mut flips = 0;
@@ -62,14 +62,15 @@ pub fn flip_caps(mesh: &SurfaceMesh) -> (SurfaceMesh, usize) {
         }
     }
     if flips == 0 {
-        return (mesh.clone(), 0);
+        return (mesh, 0);
     }
-    let flipped = IndexedMesh { positions: mesh.to_indexed().positions, triangles: connectivity.triangles() };
+    let positions = p.as_slice().iter().map(|x| [x.x, x.y, x.z]).collect();
+    let flipped = IndexedMesh { positions, triangles: connectivity.triangles() };
     // The flips keep the surface manifold and oriented; a mesh the checks
     // would still reject (a new triangle collinear to rounding) stays as it was.
     match SurfaceMesh::new(&flipped) {
         Ok(flipped) => (flipped, flips),
-        Err(_) => (mesh.clone(), 0),
+        Err(_) => (mesh, 0),
     }
 }
 
@@ -77,6 +78,7 @@ pub fn flip_caps(mesh: &SurfaceMesh) -> (SurfaceMesh, usize) {
 mod tests {
     use super::*;
     use crate::features::{detect_features, FeatureOptions};
+    use crate::mesh::corner_angles;
 
     /// A crease along the x axis between a top face (towards −y) and a side
     /// face (towards −z), the top one meeting it at vertex 4, 1.4e-4 off the
@@ -95,22 +97,19 @@ mod tests {
             let f = detect_features(m, &FeatureOptions::default().with_min_curve_edges(0)).unwrap();
             m.edges().filter(|&e| f.is_feature[e] && !m.is_boundary_edge(e)).count()
         };
-        let largest_corner = |m: &SurfaceMesh| {
-            let p = m.positions();
-            m.halfedges()
-                .filter(|&h| !m.is_boundary_halfedge(h))
-                .map(|h| (p[m.head(h)] - p[m.tail(h)]).angle(&(p[m.tail(m.prev(h))] - p[m.tail(h)])))
-                .fold(0.0, f64::max)
-        };
+        let largest_corner =
+            |m: &SurfaceMesh| corner_angles(m.connectivity(), &m.edge_lengths()).iter().fold(0.0, |l, (_, &a)| f64::max(l, a));
         assert_eq!(interior_sharp(&mesh), 3);
         assert!(largest_corner(&mesh) > CAP_ANGLE);
-        let (flipped, flips) = flip_caps(&mesh);
+        let faces = mesh.face_count();
+        let (flipped, flips) = flip_caps(mesh);
         assert_eq!(flips, 1);
-        assert_eq!(flipped.face_count(), mesh.face_count());
+        assert_eq!(flipped.face_count(), faces);
         assert_eq!(interior_sharp(&flipped), 2);
         assert!(largest_corner(&flipped) < CAP_ANGLE);
         // A mesh without caps comes back unchanged.
-        let (same, none) = flip_caps(&flipped);
-        assert_eq!((none, same.connectivity().triangles()), (0, flipped.connectivity().triangles()));
+        let triangles = flipped.connectivity().triangles();
+        let (same, none) = flip_caps(flipped);
+        assert_eq!((none, same.connectivity().triangles()), (0, triangles));
     }
 }

@@ -611,13 +611,24 @@ mod tests {
         (positions, faces)
     }
 
+    /// Vertex `(x, y)` of `grid(3)`.
+    fn at(x: u32, y: u32) -> u32 {
+        y * 4 + x
+    }
+
+    /// The quads of `grid(3)` without its centre cell.
+    fn grid3_without_centre() -> Vec<Vec<u32>> {
+        let (_, mut faces) = grid(3);
+        faces.remove(4);
+        faces
+    }
+
     /// Two quads folded flat around an interior vertex of valence 2 (inside
     /// a grid) become one quad, and the vertex is no longer used.
     #[test]
     fn a_valence_two_vertex_is_dissolved() {
-        let v = |x: u32, y: u32| y * 4 + x;
-        let (_, mut faces) = grid(3);
-        faces.remove(4);
+        let v = at;
+        let mut faces = grid3_without_centre();
         // The centre cell split through an extra vertex 16 joined to two opposite corners.
         faces.push(vec![16, v(1, 1), v(2, 1), v(2, 2)]);
         faces.push(vec![16, v(2, 2), v(1, 2), v(1, 1)]);
@@ -640,9 +651,8 @@ mod tests {
     /// Dissolving 17 leaves 16 with valence 2, and it goes too.
     #[test]
     fn dissolving_repeats_until_no_valence_two_vertex_is_left() {
-        let v = |x: u32, y: u32| y * 4 + x;
-        let (_, mut faces) = grid(3);
-        faces.remove(4);
+        let v = at;
+        let mut faces = grid3_without_centre();
         faces.push(vec![16, v(2, 2), v(1, 2), v(1, 1)]);
         faces.push(vec![17, 16, v(1, 1), v(2, 1)]);
         faces.push(vec![17, v(2, 1), v(2, 2), 16]);
@@ -668,7 +678,7 @@ mod tests {
     #[test]
     fn two_triangles_become_quads() {
         let (mut positions, mut faces) = grid(3);
-        let v = |x: u32, y: u32| y * 4 + x;
+        let v = at;
         faces.remove(4);
         faces.push(vec![v(1, 1), v(2, 1), v(2, 2)]);
         faces.push(vec![v(1, 1), v(2, 2), v(1, 2)]);

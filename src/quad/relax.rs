@@ -141,6 +141,12 @@ pub fn relax_bad_quads(mesh: &mut QuadMesh, input: &SurfaceMesh, freedom: &[Free
         for &v in &movable {
             let position = |w: u32| Vec3::from(mesh.positions[w as usize]);
             let here = position(v);
+            // How far a line vertex may land from where it aims before the
+            // nearest feature edge counts as another line's.
+            let line_slack = match freedom[v as usize] {
+                Freedom::Line([a, b]) => 0.25 * (position(a) - position(b)).norm(),
+                _ => 0.0,
+            };
             // Where v could go: for a line vertex one point on its line, for
             // a free vertex two (see `free_targets`), each tried at full,
             // half and quarter length.
@@ -150,20 +156,12 @@ pub fn relax_bad_quads(mesh: &mut QuadMesh, input: &SurfaceMesh, freedom: &[Free
                 // the input's feature edges, if that is not a jump elsewhere.
                 Freedom::Line([a, b]) => {
                     let middle = (position(a) + position(b)) / 2.0;
-                    let Some(hit) = lines.closest(&middle) else { continue };
-                    // Far from the middle: the nearest feature edge is another line's.
-                    if (hit.point - middle).norm() > 0.25 * (position(a) - position(b)).norm() {
-                        continue;
+                    match lines.closest(&middle) {
+                        Some(hit) if (hit.point - middle).norm() <= line_slack => vec![hit.point],
+                        _ => continue,
                     }
-                    vec![hit.point]
                 }
                 Freedom::Free => free_targets(&mesh.quads, &quads_of[v as usize], v, &position),
-            };
-            // How far a line vertex may land from where it aims before the
-            // nearest feature edge counts as another line's.
-            let line_slack = match freedom[v as usize] {
-                Freedom::Line([a, b]) => 0.25 * (position(a) - position(b)).norm(),
-                _ => 0.0,
             };
             let before = worst(&mesh.positions, &under, v);
             let old = mesh.positions[v as usize];

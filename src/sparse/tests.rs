@@ -41,6 +41,15 @@ fn random_laplacian(n: usize, m: usize, shift: f64, rng: &mut Rng) -> CsMat<f64>
     t.to_csc()
 }
 
+/// The `n × n` matrix with the given `(row, col, value)` entries, in CSC.
+fn matrix(n: usize, entries: &[(usize, usize, f64)]) -> CsMat<f64> {
+    let mut t = TriMat::new((n, n));
+    for &(i, j, v) in entries {
+        t.add_triplet(i, j, v);
+    }
+    t.to_csc()
+}
+
 /// 5-point Laplacian of an `nx × ny` grid plus `shift · I`.
 fn grid_laplacian(nx: usize, ny: usize, shift: f64) -> CsMat<f64> {
     let n = nx * ny;
@@ -289,11 +298,8 @@ fn refactor_rejects_a_different_pattern() {
 
 #[test]
 fn indefinite_diagonal_reports_the_negative_pivot() {
-    let mut t = TriMat::new((5, 5));
-    for (i, v) in [2.0, 3.0, 1.0, -4.0, 5.0].into_iter().enumerate() {
-        t.add_triplet(i, i, v);
-    }
-    let err = Ldlt::factor(&t.to_csc(), PivotCheck::PositiveDefinite).unwrap_err();
+    let a = matrix(5, &[(0, 0, 2.0), (1, 1, 3.0), (2, 2, 1.0), (3, 3, -4.0), (4, 4, 5.0)]);
+    let err = Ldlt::factor(&a, PivotCheck::PositiveDefinite).unwrap_err();
     assert_eq!(err, SparseError::NotPositiveDefinite { pivot: 3, value: -4.0 });
     assert_eq!(err.code(), "not_positive_definite");
 }
@@ -301,11 +307,7 @@ fn indefinite_diagonal_reports_the_negative_pivot() {
 #[test]
 fn indefinite_schur_complement_names_the_second_pivot() {
     // [[1, 2], [2, 1]]: both diagonals positive, the second pivot is 1 − 4 = −3.
-    let mut t = TriMat::new((2, 2));
-    for (i, j, v) in [(0, 0, 1.0), (1, 1, 1.0), (0, 1, 2.0), (1, 0, 2.0)] {
-        t.add_triplet(i, j, v);
-    }
-    let a = t.to_csc();
+    let a = matrix(2, &[(0, 0, 1.0), (1, 1, 1.0), (0, 1, 2.0), (1, 0, 2.0)]);
     let second = LdltSymbolic::analyze(&a).unwrap().permutation()[1] as usize;
     match Ldlt::factor(&a, PivotCheck::PositiveDefinite) {
         Err(SparseError::NotPositiveDefinite { pivot, value }) => {
@@ -403,9 +405,7 @@ fn non_finite_entries_are_located() {
     assert_eq!(solve_spd(&csc, &[1.0; 3]).unwrap_err(), SparseError::NonFinite { row: 2, col: 1 });
     let csr = t.to_csr();
     assert_eq!(solve_spd(&csr, &[1.0; 3]).unwrap_err(), SparseError::NonFinite { row: 2, col: 1 });
-    let mut t = TriMat::new((1, 1));
-    t.add_triplet(0, 0, f64::INFINITY);
-    assert_eq!(solve_spd(&t.to_csc(), &[1.0]).unwrap_err(), SparseError::NonFinite { row: 0, col: 0 });
+    assert_eq!(solve_spd(&matrix(1, &[(0, 0, f64::INFINITY)]), &[1.0]).unwrap_err(), SparseError::NonFinite { row: 0, col: 0 });
 }
 
 #[test]
@@ -415,13 +415,9 @@ fn edge_cases_empty_and_one_by_one() {
     assert_eq!((ldlt.dim(), ldlt.nnz_l()), (0, 0));
     assert!(ldlt.solve(&[]).is_empty());
 
-    let mut t = TriMat::new((1, 1));
-    t.add_triplet(0, 0, 4.0);
-    assert_eq!(solve_spd(&t.to_csc(), &[2.0]).unwrap(), vec![0.5]);
-
-    let mut t = TriMat::new((1, 1));
-    t.add_triplet(0, 0, 0.0);
-    assert_eq!(Ldlt::factor(&t.to_csc(), PivotCheck::NonZero).unwrap_err(), SparseError::ZeroPivot { pivot: 0 });
+    assert_eq!(solve_spd(&matrix(1, &[(0, 0, 4.0)]), &[2.0]).unwrap(), vec![0.5]);
+    let zero = matrix(1, &[(0, 0, 0.0)]);
+    assert_eq!(Ldlt::factor(&zero, PivotCheck::NonZero).unwrap_err(), SparseError::ZeroPivot { pivot: 0 });
 
     // No stored entries at all: every pivot is a structural zero.
     let hollow: CsMat<f64> = CsMat::zero((3, 3));
@@ -721,11 +717,7 @@ fn many_disconnected_components_are_factored_independently() {
 #[test]
 fn two_by_two_matrices() {
     // Coupled: one supernode of two columns (or two of one), L₂₁ = 1/2.
-    let mut t = TriMat::new((2, 2));
-    for (i, j, v) in [(0, 0, 2.0), (1, 1, 2.0), (0, 1, 1.0), (1, 0, 1.0)] {
-        t.add_triplet(i, j, v);
-    }
-    let a = t.to_csc();
+    let a = matrix(2, &[(0, 0, 2.0), (1, 1, 2.0), (0, 1, 1.0), (1, 0, 1.0)]);
     let ldlt = Ldlt::factor(&a, PivotCheck::PositiveDefinite).unwrap();
     assert_eq!(ldlt.nnz_l(), 1);
     assert_eq!(ldlt.l_columns().2, vec![0.5]);
@@ -733,10 +725,7 @@ fn two_by_two_matrices() {
     let x = ldlt.solve(&[3.0, 3.0]);
     assert!((x[0] - 1.0).abs() < 1e-15 && (x[1] - 1.0).abs() < 1e-15);
     // Decoupled: no entry of L at all.
-    let mut t = TriMat::new((2, 2));
-    t.add_triplet(0, 0, 4.0);
-    t.add_triplet(1, 1, -2.0);
-    let ldlt = Ldlt::factor(&t.to_csc(), PivotCheck::NonZero).unwrap();
+    let ldlt = Ldlt::factor(&matrix(2, &[(0, 0, 4.0), (1, 1, -2.0)]), PivotCheck::NonZero).unwrap();
     assert_eq!(ldlt.nnz_l(), 0);
     assert_eq!(ldlt.inertia(), Inertia { positive: 1, negative: 1 });
     assert_eq!(ldlt.solve(&[2.0, 2.0]), vec![0.5, -1.0]);
