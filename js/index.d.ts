@@ -491,6 +491,8 @@ export interface StageTimings {
 export interface ComponentReport {
   /** Faces of the input component. */
   input_faces: number;
+  /** Folded needles (shortest edge under a quarter of the next, turned over against a neighbour) whose short edge was collapsed before feature detection: near-duplicate vertices on a crease would double it. */
+  collapsed_needles: number;
   /** Cap triangles (a corner over 179°) whose long edge was flipped before feature detection: a cap on a crease would double it. */
   flipped_caps: number;
   features: FeatureSummary;

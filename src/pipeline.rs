@@ -18,7 +18,7 @@ use crate::clock::Stopwatch;
 use crate::error::Error;
 use crate::features::{detect_features, FeatureOptions, Features};
 use crate::field::{compute_cross_field, CrossField, FieldOptions, FieldSummary};
-use crate::mesh::{flip_caps, topology, EdgeData, FaceData, SurfaceMesh, VertexId};
+use crate::mesh::{collapse_folded_needles, flip_caps, topology, EdgeData, FaceData, SurfaceMesh, VertexId};
 use crate::param::sizing::refine;
 use crate::param::{parameterize_refined, ParamDiagnostics, ParamOptions, Parameterization};
 use crate::quad::{ExtractionDefects, 
@@ -29,6 +29,7 @@ use crate::repair::RepairReport;
 use crate::ricci::{ricci_flow, ConformalMetric, CurvatureTargets, RicciDiagnostics, RicciOptions};
 use crate::summary::{mesh_info, MeshInfo};
 use serde::Serialize;
+use std::collections::HashMap;
 
 /// What to do with components below [`RemeshOptions::min_component_faces`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -184,9 +185,14 @@ pub struct StageReports {
 pub struct ComponentReport {
     /// Faces of the input component.
     pub input_faces: usize,
+    /// Folded needles whose short edge was collapsed before the features
+    /// were detected ([`crate::mesh::collapse_folded_needles`]); the
+    /// component's stage outputs are on the collapsed mesh
+    /// ([`ComponentStages::original_vertices`] maps its vertices back).
+    pub collapsed_needles: usize,
     /// Cap triangles (a corner over 179°) whose long edge was flipped
-    /// before the features were detected ([`crate::mesh::flip_caps`]); the
-    /// component's stage outputs are on the flipped mesh (same vertices).
+    /// before the features were detected ([`crate::mesh::flip_caps`]), after
+    /// the needles were collapsed.
     pub flipped_caps: usize,
     #[serde(flatten)]
     pub stages: StageReports,
@@ -393,9 +399,10 @@ fn remesh_component(
     report_stage: &mut dyn FnMut(&'static str, Option<f64>),
 ) -> Result<(ComponentStages, ComponentReport), Error> {
     let clock = Stopwatch::start();
-    // A cap triangle on a crease would double it (mesh::caps).
-    let (mesh, flipped_caps) = flip_caps(mesh);
-    let features = detect_features(&mesh, &options.features)?;
+    let input_faces = mesh.face_count();
+    let CleanComponent { mesh, original_vertices, feature_options, collapsed_needles, flipped_caps } =
+        clean_triangulation(mesh, original_vertices, &options.features);
+    let features = detect_features(&mesh, &feature_options)?;
     let features_ms = clock.elapsed_ms();
     report_stage("features", None);
 
@@ -434,7 +441,8 @@ fn remesh_component(
     let timings = StageTimings { features: features_ms, total: clock.elapsed_ms(), ..spent };
 
     let report = ComponentReport {
-        input_faces: mesh.face_count(),
+        input_faces,
+        collapsed_needles,
         flipped_caps,
         stages: StageReports {
             features: FeatureSummary::of(&features),
@@ -460,6 +468,42 @@ fn remesh_component(
         quad_vertex_offset: 0,
     };
     Ok((stages, report))
+}
+
+/// A component ready for feature detection.
+struct CleanComponent {
+    mesh: SurfaceMesh,
+    /// The input vertex of each of its vertices.
+    original_vertices: Vec<VertexId>,
+    /// The user's feature edges in its numbering.
+    feature_options: FeatureOptions,
+    collapsed_needles: usize,
+    flipped_caps: usize,
+}
+
+/// `part` (vertex `i` is input vertex `original_vertices[i]`) with the two
+/// triangulation defects that double a crease removed: folded needles are
+/// collapsed ([`crate::mesh::needles`]), then caps flipped
+/// ([`crate::mesh::caps`]). The ends of a user's feature edge are never
+/// removed and its edges never flipped, so every user edge of the component
+/// is still an edge afterwards.
+fn clean_triangulation(part: SurfaceMesh, original_vertices: Vec<VertexId>, features: &FeatureOptions) -> CleanComponent {
+    let local: HashMap<u32, u32> = original_vertices.iter().enumerate().map(|(i, v)| (v.0, i as u32)).collect();
+    let in_part = features.renumbered(|i| local.get(&i).copied());
+    let mut fixed = vec![false; part.vertex_count()];
+    for &v in in_part.user_edges.iter().flatten().flatten() {
+        fixed[v as usize] = true;
+    }
+    let collapse = collapse_folded_needles(part, &fixed);
+    let feature_options = in_part.renumbered(|i| Some(collapse.new_index[i as usize]));
+    let (mesh, flipped_caps) = flip_caps(collapse.mesh, feature_options.user_edges.as_deref().unwrap_or(&[]));
+    CleanComponent {
+        mesh,
+        original_vertices: collapse.kept.iter().map(|v| original_vertices[v.0 as usize]).collect(),
+        feature_options,
+        collapsed_needles: collapse.collapses,
+        flipped_caps,
+    }
 }
 
 /// Stages 2–6 of one component with one field: what the curvature retry

@@ -252,6 +252,40 @@ fn tiny_components_are_dropped_or_copied_and_reported() {
 // ---------------------------------------------------------------------------
 // Random meshes
 
+/// User feature edges are vertex pairs of the whole input; each component
+/// takes the ones among its own vertices, in its own numbering (two tori
+/// side by side, no detected crease: a component's features are exactly
+/// its user edges, renumbered).
+#[test]
+fn user_feature_edges_reach_the_component_they_lie_on() {
+    let identity = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    let torus = shapes::torus(24, 12, 2.0, 0.5);
+    let shifted = shapes::transformed(&torus, identity, [10.0, 0.0, 0.0]);
+    let input = shapes::concatenate(&[torus.clone(), shifted]);
+    let offset = torus.positions.len() as u32;
+    let [a, b, c] = input.triangles[torus.triangles.len() + 7];
+    let user = vec![[a, b], [b, c], input.triangles[3][..2].try_into().unwrap()];
+    assert!(a >= offset && b >= offset && c >= offset);
+    let mesh = SurfaceMesh::new(&input).unwrap();
+    let mut options = small_options(600);
+    options.features = options.features.with_user_edges(user.clone(), false);
+    let result = remesh(&mesh, &options, &mut |_| {}).expect("user edges on both components");
+    assert_eq!(result.stages.len(), 2);
+    let mut found = 0;
+    for stage in &result.stages {
+        let local: std::collections::HashMap<u32, u32> =
+            stage.original_vertices.iter().enumerate().map(|(i, v)| (v.0, i as u32)).collect();
+        let mine: Vec<[u32; 2]> =
+            user.iter().filter_map(|&[i, j]| Some([*local.get(&i)?, *local.get(&j)?])).collect();
+        let features: Vec<[u32; 2]> =
+            stage.features.edges.iter().map(|&e| stage.mesh.edge_vertices(e).map(|v| v.0)).collect();
+        assert_eq!(features.len(), mine.len());
+        assert!(mine.iter().all(|&[i, j]| features.contains(&[i, j]) || features.contains(&[j, i])));
+        found += mine.len();
+    }
+    assert_eq!(found, user.len());
+}
+
 fn small_options(target_faces: usize) -> RemeshOptions {
     let mut options = RemeshOptions::default();
     options.param = options.param.with_target_faces(target_faces);

@@ -239,20 +239,30 @@ fn fandisk_remeshes_to_an_acceptable_quad_mesh() {
     acceptable_shared("fandisk.off");
 }
 
-/// block.obj's box edges carry 205 cap triangles (a corner over 179°) that
-/// doubled every crease they sit on, with sectors of 0.1° between the
-/// copies; flipped, its features lie on quad edges and no quad folds or
-/// degenerates. Its Hausdorff distance (1.55%: a curved crease on its top
-/// face) is the one bound it still misses, checked at 2%.
+/// block.obj's box edges carry 205 cap triangles (a corner over 179°) and
+/// its hole rims pairs of folded needles between near-duplicate vertices;
+/// both doubled the creases they sit on. Flipped and collapsed, the rim of
+/// the hole in the face x = −8.2 is one closed feature curve, its features
+/// lie on quad edges and no quad folds or degenerates. Its Hausdorff
+/// distance (1.21%: a quad cutting a rim corner next to a cone) is the one
+/// bound it still misses, checked at 1.5%.
 #[test]
-fn block_caps_are_flipped_and_its_creases_stay_on_quad_edges() {
+fn block_caps_and_needles_are_removed_and_its_creases_stay_on_quad_edges() {
     let Some(mesh) = common::load_shared("block.obj") else { return };
     let &(_, _, _, genus, loops) = common::SHARED_MESHES.iter().find(|m| m.0 == "block.obj").unwrap();
-    within_bounds("block.obj", &mesh, genus, loops, 0.02);
+    within_bounds("block.obj", &mesh, genus, loops, 0.015);
     let result = remesh(&mesh, &RemeshOptions::default(), &mut |_| {}).unwrap();
     let component = &result.report.components[0];
-    assert!(component.flipped_caps > 0);
+    assert!(component.flipped_caps > 0 && component.collapsed_needles > 0);
     assert_eq!(component.stages.cross_field.opened_sectors, 0, "no doubled crease is left to open");
+    let stage = &result.stages[0];
+    let on_rim = |v: &ricciquad::mesh::VertexId| {
+        let p = stage.mesh.positions()[*v];
+        (p.x + 8.2).abs() < 0.01 && (p.y.hypot(p.z) - 6.0).abs() < 0.1
+    };
+    let rims: Vec<_> = stage.features.curves.iter().filter(|c| c.vertices.iter().all(on_rim)).collect();
+    assert_eq!(rims.len(), 1, "one rim curve");
+    assert!(rims[0].closed && rims[0].edges.len() >= 24, "{:?}", (rims[0].closed, rims[0].edges.len()));
 }
 
 /// spot meets the bounds only through the curvature-aligned retry: the

@@ -80,6 +80,16 @@ impl FeatureOptions {
         self.replace_detected = replace_detected;
         self
     }
+    /// These options for a mesh whose vertices are renumbered (a component
+    /// of the input, a mesh with collapsed edges): user edge `[i, j]`
+    /// becomes `[new_index(i), new_index(j)]`, and is left out where an end
+    /// is not in that mesh or both ends became one vertex.
+    pub fn renumbered(&self, new_index: impl Fn(u32) -> Option<u32>) -> FeatureOptions {
+        let user_edges = self.user_edges.as_ref().map(|edges| {
+            edges.iter().filter_map(|&[i, j]| Some([new_index(i)?, new_index(j)?])).filter(|[i, j]| i != j).collect()
+        });
+        FeatureOptions { user_edges, ..self.clone() }
+    }
 }
 
 impl Default for FeatureOptions {

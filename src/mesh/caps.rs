@@ -14,6 +14,7 @@
 //! crease runs once, through the apex.
 
 use super::{IndexedMesh, SurfaceMesh, Vec3};
+use std::collections::HashSet;
 
 /// A triangle with a corner above this angle is a cap.
 pub const CAP_ANGLE: f64 = 179.0 * std::f64::consts::PI / 180.0;
@@ -22,10 +23,12 @@ pub const CAP_ANGLE: f64 = 179.0 * std::f64::consts::PI / 180.0;
 const MAX_PASSES: usize = 8;
 
 /// `mesh` with the long edge of every cap ([`CAP_ANGLE`]) flipped where the
-/// flip is valid: the edge is interior, the apex and the far corner are not
+/// flip is valid: the edge is interior and not one of `fixed` (a user's
+/// feature edges, as vertex pairs), the apex and the far corner are not
 /// adjacent yet, and both new triangles face the way the neighbour did.
 /// Returns the mesh and the number of flips (0: `mesh` itself, unchanged).
-pub fn flip_caps(mesh: SurfaceMesh) -> (SurfaceMesh, usize) {
+pub fn flip_caps(mesh: SurfaceMesh, fixed: &[[u32; 2]]) -> (SurfaceMesh, usize) {
+    let fixed: HashSet<[u32; 2]> = fixed.iter().map(|&[i, j]| [i.min(j), i.max(j)]).collect();
     let p = mesh.positions();
     let mut connectivity = mesh.connectivity().clone();
     let mut flips = 0;
@@ -44,6 +47,9 @@ pub fn flip_caps(mesh: SurfaceMesh) -> (SurfaceMesh, usize) {
                 continue;
             }
             let (a, b) = (connectivity.tail(long), connectivity.head(long));
+            if fixed.contains(&[a.0.min(b.0), a.0.max(b.0)]) {
+                continue;
+            }
             let (c, d) = (connectivity.tail(apex), connectivity.tail(connectivity.prev(beyond)));
             if c == d || connectivity.outgoing(c).any(|h| connectivity.head(h) == d) {
                 continue;
@@ -102,14 +108,17 @@ mod tests {
         assert_eq!(interior_sharp(&mesh), 3);
         assert!(largest_corner(&mesh) > CAP_ANGLE);
         let faces = mesh.face_count();
-        let (flipped, flips) = flip_caps(mesh);
+        // A user's feature edge is never flipped.
+        let (kept, none) = flip_caps(mesh.clone(), &[[1, 0]]);
+        assert_eq!((none, kept.connectivity().triangles()), (0, mesh.connectivity().triangles()));
+        let (flipped, flips) = flip_caps(mesh, &[]);
         assert_eq!(flips, 1);
         assert_eq!(flipped.face_count(), faces);
         assert_eq!(interior_sharp(&flipped), 2);
         assert!(largest_corner(&flipped) < CAP_ANGLE);
         // A mesh without caps comes back unchanged.
         let triangles = flipped.connectivity().triangles();
-        let (same, none) = flip_caps(flipped);
+        let (same, none) = flip_caps(flipped, &[]);
         assert_eq!((none, same.connectivity().triangles()), (0, triangles));
     }
 }

@@ -19,6 +19,7 @@
 //! ```
 
 mod caps;
+mod needles;
 mod error;
 mod geometry;
 mod halfedge;
@@ -28,6 +29,7 @@ pub mod shapes;
 mod topology;
 
 pub use caps::{flip_caps, CAP_ANGLE};
+pub use needles::{collapse_folded_needles, NeedleCollapse, FOLD_ANGLE, NEEDLE_RATIO};
 pub use error::MeshError;
 pub use geometry::*;
 pub use halfedge::{HalfedgeMesh, Outgoing};

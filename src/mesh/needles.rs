@@ -1,0 +1,251 @@
+//! Folded needles: a triangle with one edge much shorter than the other
+//! two, turned over against a neighbour.
+//!
+//! Where a tessellator left two near-duplicate vertices on a crease, the
+//! crease can run twice between the same two vertices, once through each
+//! duplicate, with a pair of needles between the copies that is folded back
+//! onto one of the faces (block.obj: duplicates 0.02 apart on its hole rims,
+//! the needles at 170° to the planar face). Both ends of the doubled stretch
+//! then read as corners (three sharp edges meet there), the closed rim
+//! breaks into fragments shorter than
+//! [`FeatureOptions::min_curve_edges`](crate::features::FeatureOptions::min_curve_edges)
+//! that feature detection drops, and the rim is no iso-line of the
+//! parameterization. Collapsing the needle's short edge removes the needle
+//! and its partner across that edge; the crease runs once, through the
+//! surviving vertex.
+
+use super::{HalfedgeId, IndexedMesh, SurfaceMesh, Vec3, VertexId};
+
+/// Two faces meet in a fold when their normals are further apart than this
+/// (a dihedral angle of 150°: a real knife edge is rarer than a fold, and
+/// the needle test below makes the collapse local).
+pub const FOLD_ANGLE: f64 = 150.0 * std::f64::consts::PI / 180.0;
+
+/// A folded triangle is a needle when its shortest edge is below this
+/// fraction of its second shortest.
+pub const NEEDLE_RATIO: f64 = 0.25;
+
+/// The faces around the removed vertex may turn by at most this much when
+/// it moves onto the survivor.
+const MAX_NORMAL_TURN: f64 = 30.0 * std::f64::consts::PI / 180.0;
+
+/// Passes over the faces at most (a collapse locks its neighbourhood for the
+/// rest of its pass).
+const MAX_PASSES: usize = 4;
+
+/// The result of [`collapse_folded_needles`].
+#[derive(Clone, Debug)]
+pub struct NeedleCollapse {
+    pub mesh: SurfaceMesh,
+    /// Number of edges collapsed (0: `mesh` is the input, unchanged).
+    pub collapses: usize,
+    /// Index in `mesh` of every input vertex; a removed vertex maps to the
+    /// vertex it was merged into.
+    pub new_index: Vec<u32>,
+    /// The input vertex of every vertex of `mesh` (it keeps its position).
+    pub kept: Vec<VertexId>,
+}
+
+/// `mesh` with the short edge of every folded needle ([`FOLD_ANGLE`],
+/// [`NEEDLE_RATIO`]) collapsed onto one of its ends where that is safe: the
+/// edge is interior and off the boundary, its ends share no neighbour but
+/// the two apexes beside it (the link condition, so the result stays
+/// manifold), and no face around the removed end turns by more than 30°.
+/// The survivor keeps its position; it is the end that turns its faces
+/// least, and a vertex with `fixed[v]` (the end of a user's feature edge) is
+/// never removed.
+pub fn collapse_folded_needles(mesh: SurfaceMesh, fixed: &[bool]) -> NeedleCollapse {
+    let unchanged = |mesh: SurfaceMesh| {
+        let n = mesh.vertex_count() as u32;
+        NeedleCollapse { mesh, collapses: 0, new_index: (0..n).collect(), kept: (0..n).map(VertexId).collect() }
+    };
+    let mut current = unchanged(mesh);
+    for _ in 0..MAX_PASSES {
+        let merges = needle_merges(&current.mesh, |v| fixed[current.kept[v.0 as usize].0 as usize]);
+        if merges.is_empty() {
+            break;
+        }
+        let Some(next) = apply_merges(&current.mesh, &merges) else { break };
+        current = NeedleCollapse {
+            collapses: current.collapses + merges.len(),
+            new_index: current.new_index.iter().map(|&i| next.new_index[i as usize]).collect(),
+            kept: next.kept.iter().map(|&v| current.kept[v.0 as usize]).collect(),
+            mesh: next.mesh,
+        };
+    }
+    current
+}
+
+/// One pass: (removed, survivor) pairs, no two touching the same
+/// neighbourhood, so that every check holds for all of them together.
+fn needle_merges(mesh: &SurfaceMesh, is_fixed: impl Fn(VertexId) -> bool) -> Vec<(VertexId, VertexId)> {
+    let normals = mesh.face_normals();
+    let lengths = mesh.edge_lengths();
+    let fold_cos = FOLD_ANGLE.cos();
+    let mut locked = vec![false; mesh.vertex_count()];
+    let mut merges = Vec::new();
+    for f in mesh.faces() {
+        let sides = mesh.face_halfedges(f);
+        let folded = sides.iter().any(|&h| mesh.face(mesh.twin(h)).is_some_and(|g| normals[f].dot(&normals[g]) < fold_cos));
+        if !folded {
+            continue;
+        }
+        let mut by_length = sides;
+        by_length.sort_by(|&a, &b| lengths[mesh.edge(a)].total_cmp(&lengths[mesh.edge(b)]));
+        let short = by_length[0];
+        if lengths[mesh.edge(short)] >= NEEDLE_RATIO * lengths[mesh.edge(by_length[1])] {
+            continue;
+        }
+        let (a, b) = (mesh.tail(short), mesh.head(short));
+        if locked[a.0 as usize] || locked[b.0 as usize] || mesh.is_boundary_vertex(a) || mesh.is_boundary_vertex(b) {
+            continue;
+        }
+        if !satisfies_link_condition(mesh, short) {
+            continue;
+        }
+        let candidates = [(b, a), (a, b)].into_iter().filter(|&(removed, _)| !is_fixed(removed));
+        let best = candidates
+            .filter_map(|(removed, survivor)| largest_turn(mesh, &normals, removed, survivor).map(|t| (t, removed, survivor)))
+            .filter(|&(turn, _, _)| turn < MAX_NORMAL_TURN)
+            .min_by(|x, y| x.0.total_cmp(&y.0));
+        if let Some((_, removed, survivor)) = best {
+            for v in [removed, survivor].into_iter().chain(mesh.vertex_neighbors(removed)).chain(mesh.vertex_neighbors(survivor)) {
+                locked[v.0 as usize] = true;
+            }
+            merges.push((removed, survivor));
+        }
+    }
+    merges
+}
+
+/// The ends of `h` share exactly the two apexes of the faces beside it.
+fn satisfies_link_condition(mesh: &SurfaceMesh, h: HalfedgeId) -> bool {
+    let (a, b) = (mesh.tail(h), mesh.head(h));
+    let apexes = [mesh.tail(mesh.prev(h)), mesh.tail(mesh.prev(mesh.twin(h)))];
+    mesh.vertex_neighbors(a).filter(|&v| mesh.vertex_neighbors(b).any(|w| w == v)).all(|v| apexes.contains(&v))
+}
+
+/// The largest angle by which a face around `removed` that stays (one
+/// without `survivor`) turns when `removed` moves onto `survivor`; `None`
+/// when one would become degenerate.
+fn largest_turn(
+    mesh: &SurfaceMesh,
+    normals: &super::FaceData<Vec3>,
+    removed: VertexId,
+    survivor: VertexId,
+) -> Option<f64> {
+    let p = mesh.positions();
+    let mut largest: f64 = 0.0;
+    for f in mesh.vertex_faces(removed) {
+        let corners = mesh.face_vertices(f);
+        if corners.contains(&survivor) {
+            continue;
+        }
+        let [x, y, z] = corners.map(|v| if v == removed { p[survivor] } else { p[v] });
+        let moved = (y - x).cross(&(z - x)).try_normalize(1e-300)?;
+        largest = largest.max(moved.angle(&normals[f]));
+    }
+    Some(largest)
+}
+
+/// `mesh` with every `(removed, survivor)` pair merged and the removed
+/// vertices dropped; `None` if the result is not a valid mesh (a new
+/// triangle collinear to rounding), and the caller keeps what it had.
+fn apply_merges(mesh: &SurfaceMesh, merges: &[(VertexId, VertexId)]) -> Option<NeedleCollapse> {
+    let mut target: Vec<u32> = (0..mesh.vertex_count() as u32).collect();
+    for &(removed, survivor) in merges {
+        target[removed.0 as usize] = survivor.0;
+    }
+    let mut new_index = vec![u32::MAX; mesh.vertex_count()];
+    let mut kept = Vec::new();
+    for v in mesh.vertices() {
+        if target[v.0 as usize] == v.0 {
+            new_index[v.0 as usize] = kept.len() as u32;
+            kept.push(v);
+        }
+    }
+    for v in mesh.vertices() {
+        new_index[v.0 as usize] = new_index[target[v.0 as usize] as usize];
+    }
+    let triangles = mesh
+        .connectivity()
+        .triangles()
+        .into_iter()
+        .map(|t| t.map(|v| new_index[v as usize]))
+        .filter(|t| t[0] != t[1] && t[1] != t[2] && t[2] != t[0])
+        .collect();
+    let positions = kept.iter().map(|&v| mesh.positions()[v]).map(|x| [x.x, x.y, x.z]).collect();
+    let mesh = SurfaceMesh::new(&IndexedMesh { positions, triangles }).ok()?;
+    Some(NeedleCollapse { mesh, collapses: merges.len(), new_index, kept })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::features::{detect_features, FeatureOptions};
+    use crate::mesh::dihedral_angles;
+
+    /// A crease along the x axis from A (0) to B (1) between a top face
+    /// (z = 0, towards +y, apex T = 2) and a side face (y = 0, towards −z,
+    /// apex S = 3). It runs twice: through P (4) on the crease and through
+    /// its near-duplicate Q (5), 0.02 away and just inside the solid, with
+    /// the needles P-A-Q and Q-B-P between the copies folded back against
+    /// the top face. After P–Q collapses the crease is A-P-B alone.
+    fn doubled_crease() -> SurfaceMesh {
+        SurfaceMesh::new(&IndexedMesh {
+            positions: vec![
+                [0.0, 0.0, 0.0],
+                [2.0, 0.0, 0.0],
+                [1.0, 1.0, 0.0],
+                [1.0, 0.0, -1.0],
+                [1.0, 0.0, 0.0],
+                [1.0, 0.02, -0.002],
+            ],
+            triangles: vec![[0, 4, 2], [4, 1, 2], [4, 0, 5], [5, 1, 4], [5, 0, 3], [1, 5, 3]],
+        })
+        .unwrap()
+    }
+
+    fn interior_sharp_edges(mesh: &SurfaceMesh) -> usize {
+        let f = detect_features(mesh, &FeatureOptions::default().with_min_curve_edges(0)).unwrap();
+        mesh.edges().filter(|&e| f.is_feature[e] && !mesh.is_boundary_edge(e)).count()
+    }
+
+    fn largest_dihedral(mesh: &SurfaceMesh) -> f64 {
+        dihedral_angles(mesh.connectivity(), &mesh.face_normals()).iter().fold(0.0, |m, (_, &d)| f64::max(m, d))
+    }
+
+    #[test]
+    fn a_folded_needle_on_a_crease_is_collapsed_and_the_crease_runs_once() {
+        let mesh = doubled_crease();
+        assert_eq!(interior_sharp_edges(&mesh), 4);
+        assert!(largest_dihedral(&mesh) > FOLD_ANGLE);
+        let collapsed = collapse_folded_needles(mesh, &[false; 6]);
+        assert_eq!(collapsed.collapses, 1);
+        assert_eq!((collapsed.mesh.vertex_count(), collapsed.mesh.face_count()), (5, 4));
+        assert_eq!(interior_sharp_edges(&collapsed.mesh), 2);
+        assert!(largest_dihedral(&collapsed.mesh) < FOLD_ANGLE);
+        // Q survives (moving P onto it turns the top faces by 0.2°, moving
+        // Q onto P the side faces by 1.2°); every vertex maps onto a kept
+        // one, and kept vertices keep their place.
+        assert_eq!(collapsed.new_index[5], collapsed.new_index[4]);
+        for (new, &old) in collapsed.kept.iter().enumerate() {
+            assert_eq!(collapsed.new_index[old.0 as usize], new as u32);
+            assert_eq!(collapsed.mesh.positions()[VertexId(new as u32)], doubled_crease().positions()[old]);
+        }
+        assert_eq!(collapsed.kept[collapsed.new_index[4] as usize], VertexId(5));
+    }
+
+    #[test]
+    fn a_fixed_vertex_survives_and_a_clean_mesh_comes_back_unchanged() {
+        let mut fixed = [false; 6];
+        fixed[4] = true;
+        let collapsed = collapse_folded_needles(doubled_crease(), &fixed);
+        assert_eq!(collapsed.collapses, 1);
+        assert_eq!(collapsed.kept[collapsed.new_index[5] as usize], VertexId(4));
+        let triangles = collapsed.mesh.connectivity().triangles();
+        let again = collapse_folded_needles(collapsed.mesh, &[false; 5]);
+        assert_eq!((again.collapses, again.mesh.connectivity().triangles()), (0, triangles));
+        assert_eq!(again.new_index, (0..5).collect::<Vec<u32>>());
+    }
+}
