@@ -120,6 +120,15 @@ export interface RemeshOptions extends InputOptions {
    */
   retryCurvatureAlignment?: number;
   /**
+   * When a component's quads still miss a quality bound after the
+   * curvature retry, the parameterization and extraction run again on the
+   * same field and metric at 1.08, 1.16 and 0.92 times the quad count, until
+   * one meets every bound, and the result that misses fewer bounds is kept
+   * (CLI `--no-retry-densities` turns it off). What happened is in
+   * `report.components[i].density_retry`. Default true.
+   */
+  retryDensities?: boolean;
+  /**
    * What happens to those small components (CLI `--small-components`):
    * `"drop"` leaves them out, `"copy"` copies their triangles unchanged (the
    * output is then not all quads). Both are listed in
@@ -491,7 +500,7 @@ export interface StageTimings {
 export interface ComponentReport {
   /** Faces of the input component. */
   input_faces: number;
-  /** Folded needles (shortest edge under a quarter of the next, turned over against a neighbour) whose short edge was collapsed before feature detection: near-duplicate vertices on a crease would double it. */
+  /** Needles on a crease whose short edge was collapsed before feature detection (folded: shortest edge under a quarter of the next, over 150° against a neighbour; kinked: under a tenth, sharper than 35°): near-duplicate vertices on a crease would double it. */
   collapsed_needles: number;
   /** Cap triangles (a corner over 179°) whose long edge was flipped before feature detection: a cap on a crease would double it. */
   flipped_caps: number;
@@ -510,6 +519,8 @@ export interface ComponentReport {
   refinement: { refined_faces: number; max_factor: number; hausdorff_before: number; hausdorff_after: number | null; kept: boolean }[];
   /** The curvature-aligned retry (see `retryCurvatureAlignment`), null when the first result met every bound. `missed_before`/`missed_after`: quality bounds missed by the first result and by the retry (null if it failed, with `error` saying why). When `kept`, the stage reports from `cross_field` on describe the retry. */
   curvature_retry: { curvature_alignment: number; missed_before: number; missed_after: number | null; error: string | null; kept: boolean } | null;
+  /** The density retry (see `retryDensities`), null when the result after the curvature retry met every bound. `missed_before`: bounds missed before it; `tries`: each quad-count `factor` tried, with the bounds its result `missed` and its `hausdorff` distance (null when a stage failed, with `error` saying why); `kept`: the factor of the kept try, or null. When a try is kept, `param`, `quad` and `extraction` describe it. */
+  density_retry: { missed_before: number; tries: { factor: number; missed: number | null; hausdorff: number | null; error: string | null }[]; kept: number | null } | null;
   timings_ms: StageTimings;
 }
 

@@ -28,6 +28,7 @@ const OPTION_CHECKS = {
   smallComponents: oneOf(['drop', 'copy']),
   refineHausdorff: number({ min: 0, max: 1, exclusive: true, exclusiveMin: false, unit: 'of the bounding-box diagonal' }),
   retryCurvatureAlignment: number({ min: 0 }),
+  retryDensities: boolean(),
   validate: boolean(),
   compareCg: boolean(),
 };

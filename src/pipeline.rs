@@ -18,7 +18,7 @@ use crate::clock::Stopwatch;
 use crate::error::Error;
 use crate::features::{detect_features, FeatureOptions, Features};
 use crate::field::{compute_cross_field, CrossField, FieldOptions, FieldSummary};
-use crate::mesh::{collapse_folded_needles, flip_caps, topology, EdgeData, FaceData, SurfaceMesh, VertexId};
+use crate::mesh::{collapse_needles, flip_caps, topology, EdgeData, FaceData, SurfaceMesh, VertexId};
 use crate::param::sizing::refine;
 use crate::param::{parameterize_refined, ParamDiagnostics, ParamOptions, Parameterization};
 use crate::quad::{ExtractionDefects, 
@@ -78,7 +78,21 @@ pub struct RemeshOptions {
     /// gets its share of quads. `None`, or the weight the field already
     /// uses, never retries. Default `Some(0.1)`.
     pub retry_curvature_alignment: Option<f64>,
+    /// When a component's best quad mesh (after refinement and the
+    /// curvature retry) still misses a quality bound, stages 5–6 run again
+    /// on the same field and metric at the quad counts of
+    /// [`RETRY_DENSITIES`], until one meets every bound, and the result
+    /// that misses fewer bounds is kept ([`DensityRetry`]). Where the
+    /// integer grid lands on a feature-dense part (block.obj's ten hole
+    /// rims at about 30 quads each) decides which rims it follows; a grid 8%
+    /// finer lands differently. Default true.
+    pub retry_densities: bool,
 }
+
+/// Quad-count factors of [`RemeshOptions::retry_densities`], in the
+/// order they are tried: a few percent finer first (the quality report
+/// rarely suffers from more quads), then coarser.
+pub const RETRY_DENSITIES: [f64; 6] = [1.04, 1.08, 1.12, 1.16, 0.96, 0.92];
 
 impl RemeshOptions {
     /// The defaults of every stage.
@@ -92,6 +106,7 @@ impl RemeshOptions {
         validate_output: true,
         refine_hausdorff: Some(0.008),
         retry_curvature_alignment: Some(0.1),
+        retry_densities: true,
     };
 }
 
@@ -186,7 +201,7 @@ pub struct ComponentReport {
     /// Faces of the input component.
     pub input_faces: usize,
     /// Folded needles whose short edge was collapsed before the features
-    /// were detected ([`crate::mesh::collapse_folded_needles`]); the
+    /// were detected ([`crate::mesh::collapse_needles`]); the
     /// component's stage outputs are on the collapsed mesh
     /// ([`ComponentStages::original_vertices`] maps its vertices back).
     pub collapsed_needles: usize,
@@ -208,7 +223,35 @@ pub struct ComponentReport {
     /// kept, every stage report from `cross_field` on and `refinement`
     /// describe the retry.
     pub curvature_retry: Option<CurvatureRetry>,
+    /// The density retry, when the result after the curvature retry still
+    /// missed a quality bound ([`RemeshOptions::retry_densities`]). When a
+    /// try is kept, `param`, `quad` and `extraction` describe it.
+    pub density_retry: Option<DensityRetry>,
     pub timings_ms: StageTimings,
+}
+
+/// What the density retry of a component did.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct DensityRetry {
+    /// Quality bounds the result before the retry missed.
+    pub missed_before: usize,
+    /// One entry per quad count tried, in order.
+    pub tries: Vec<DensityTry>,
+    /// The factor of the kept try (`None`: the result before is kept).
+    pub kept: Option<f64>,
+}
+
+/// One quad count of the density retry.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct DensityTry {
+    /// The factor on the target quad count ([`RETRY_DENSITIES`]).
+    pub factor: f64,
+    /// Quality bounds its quad mesh missed (`None` when a stage failed).
+    pub missed: Option<usize>,
+    /// Its input-to-quad Hausdorff distance relative to the diagonal.
+    pub hausdorff: Option<f64>,
+    /// Why a stage failed, if one did.
+    pub error: Option<String>,
 }
 
 /// What the curvature-aligned retry of a component did.
@@ -435,6 +478,10 @@ fn remesh_component(
         }
         curvature_retry = Some(retry);
     }
+    let mut density_retry = None;
+    if options.retry_densities && !chosen.pass.is_acceptable() {
+        density_retry = Some(retry_densities(&mesh, &features, &mut chosen, options, param_options));
+    }
     report_stage("report", None);
     let FieldOnwards { field, metric, pass, refinement, timings: spent } = chosen;
     let QuadPass { param, extraction, motorcycle, quad, .. } = pass;
@@ -454,6 +501,7 @@ fn remesh_component(
         extraction: extraction.defects.clone(),
         refinement,
         curvature_retry,
+        density_retry,
         timings_ms: timings,
     };
     let stages = ComponentStages {
@@ -494,7 +542,7 @@ fn clean_triangulation(part: SurfaceMesh, original_vertices: Vec<VertexId>, feat
     for &v in in_part.user_edges.iter().flatten().flatten() {
         fixed[v as usize] = true;
     }
-    let collapse = collapse_folded_needles(part, &fixed);
+    let collapse = collapse_needles(part, &fixed);
     let feature_options = in_part.renumbered(|i| Some(collapse.new_index[i as usize]));
     let (mesh, flipped_caps) = flip_caps(collapse.mesh, feature_options.user_edges.as_deref().unwrap_or(&[]));
     CleanComponent {
@@ -577,6 +625,50 @@ fn field_onwards(
     }
     let timings = StageTimings { cross_field: field_ms, ricci: ricci_ms, ..pass.timings };
     Ok(FieldOnwards { field, metric, pass, refinement, timings })
+}
+
+/// The density retry ([`RemeshOptions::retry_densities`]): stages 5–6 on
+/// `chosen`'s field and metric at each of [`RETRY_DENSITIES`] times the
+/// target quad count (or the target edge length over its square root),
+/// stopping at the first result that meets every bound; a try replaces
+/// `chosen.pass` when it improves on it ([`QuadPass::improves_on`]).
+fn retry_densities(
+    mesh: &SurfaceMesh,
+    features: &Features,
+    chosen: &mut FieldOnwards,
+    options: &RemeshOptions,
+    param_options: &ParamOptions,
+) -> DensityRetry {
+    let mut retry = DensityRetry { missed_before: chosen.pass.missed_bounds(), tries: Vec::new(), kept: None };
+    let target = param_options.target_faces.unwrap_or(mesh.vertex_count());
+    for factor in RETRY_DENSITIES {
+        let scaled = match param_options.edge_length {
+            Some(length) => param_options.clone().with_edge_length(length / factor.sqrt()),
+            None => param_options.clone().with_target_faces(((target as f64 * factor).round() as usize).max(1)),
+        };
+        let mut silent = |_: &'static str, _: Option<f64>| {};
+        let diagonal = mesh.bbox_diagonal();
+        match quad_pass(mesh, features, &chosen.field, &chosen.metric, options, &scaled, None, &mut silent) {
+            Ok(pass) => {
+                retry.tries.push(DensityTry {
+                    factor,
+                    missed: Some(pass.missed_bounds()),
+                    hausdorff: Some(pass.quad.hausdorff.input_to_quad / diagonal),
+                    error: None,
+                });
+                chosen.timings.add(&pass.timings);
+                if pass.improves_on(&chosen.pass) {
+                    retry.kept = Some(factor);
+                    chosen.pass = pass;
+                }
+            }
+            Err(error) => retry.tries.push(DensityTry { factor, missed: None, hausdorff: None, error: Some(error.to_string()) }),
+        }
+        if chosen.pass.is_acceptable() {
+            break;
+        }
+    }
+    retry
 }
 
 /// Stages 5–6 of one component at one grid density: what a refinement

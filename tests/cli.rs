@@ -80,6 +80,12 @@ fn bad_inputs_exit_2_with_a_one_line_message() {
             assert_clean_failure(&["remesh", cube.to_str().unwrap(), "-o", out.to_str().unwrap(), "--retry-curvature-alignment", bad]);
         assert!(message.contains("retry-curvature-alignment"), "{message}");
     }
+    // The density retry's switch takes no value, and turns the retry off.
+    assert_clean_failure(&["remesh", cube.to_str().unwrap(), "-o", out.to_str().unwrap(), "--no-retry-densities", "yes"]);
+    let run = ricciquad(&["remesh", cube.to_str().unwrap(), "-o", out.to_str().unwrap(), "--no-retry-densities"]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let report: serde_json::Value = serde_json::from_slice(&run.stdout).expect("one JSON object");
+    assert!(report["components"][0]["density_retry"].is_null());
 }
 
 fn tempdir(name: &str) -> std::path::PathBuf {

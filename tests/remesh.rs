@@ -7,9 +7,8 @@
 //! Two levels: `valid` (all quads, manifold, oriented, the input's genus and
 //! boundary loops) holds on every shared mesh; `acceptable` adds the
 //! quality bounds of the issue (minimum scaled Jacobian, no flipped quads,
-//! Hausdorff distance, features kept) and
-//! holds on the cube, sphere.obj, torus.off, eight.off, rockerarm.obj,
-//! kitten.off and beetle.off today.
+//! Hausdorff distance, features kept) and holds on every shared mesh and
+//! the cube.
 
 mod common;
 
@@ -240,18 +239,23 @@ fn fandisk_remeshes_to_an_acceptable_quad_mesh() {
 }
 
 /// block.obj's box edges carry 205 cap triangles (a corner over 179°) and
-/// its hole rims pairs of folded needles between near-duplicate vertices;
-/// both doubled the creases they sit on. Flipped and collapsed, the rim of
-/// the hole in the face x = −8.2 is one closed feature curve, its features
-/// lie on quad edges and no quad folds or degenerates. Its Hausdorff
-/// distance (1.21%: a quad cutting a rim corner next to a cone) is the one
-/// bound it still misses, checked at 1.5%.
+/// its hole rims needles between near-duplicate vertices; both doubled the
+/// creases they sit on. Flipped and collapsed, the rim of the hole in the
+/// face x = −8.2 is one closed feature curve and no feature sector is
+/// opened. It meets every bound through the density retry: at the default
+/// quad count the grid cuts one rim corner (Hausdorff 1.31%), at 8% more
+/// quads it follows the rims (0.91%); without the retry it stays farther.
 #[test]
-fn block_caps_and_needles_are_removed_and_its_creases_stay_on_quad_edges() {
+fn block_remeshes_to_an_acceptable_quad_mesh_through_its_repairs_and_the_density_retry() {
+    acceptable_shared("block.obj");
     let Some(mesh) = common::load_shared("block.obj") else { return };
-    let &(_, _, _, genus, loops) = common::SHARED_MESHES.iter().find(|m| m.0 == "block.obj").unwrap();
-    within_bounds("block.obj", &mesh, genus, loops, 0.015);
-    let result = remesh(&mesh, &RemeshOptions::default(), &mut |_| {}).unwrap();
+    let run = |retry: bool| {
+        let mut options = RemeshOptions::default();
+        options.param = options.param.with_target_faces(mesh.vertex_count());
+        options.retry_densities = retry;
+        remesh(&mesh, &options, &mut |_| {}).expect("block remeshes")
+    };
+    let result = run(true);
     let component = &result.report.components[0];
     assert!(component.flipped_caps > 0 && component.collapsed_needles > 0);
     assert_eq!(component.stages.cross_field.opened_sectors, 0, "no doubled crease is left to open");
@@ -263,6 +267,14 @@ fn block_caps_and_needles_are_removed_and_its_creases_stay_on_quad_edges() {
     let rims: Vec<_> = stage.features.curves.iter().filter(|c| c.vertices.iter().all(on_rim)).collect();
     assert_eq!(rims.len(), 1, "one rim curve");
     assert!(rims[0].closed && rims[0].edges.len() >= 24, "{:?}", (rims[0].closed, rims[0].edges.len()));
+
+    let retry = component.density_retry.as_ref().expect("the result before misses a bound");
+    assert!(retry.missed_before > 0 && retry.kept.is_some(), "{retry:?}");
+    assert_eq!(retry.tries.last().and_then(|t| t.missed), Some(0), "{retry:?}");
+    let without = run(false);
+    let first = &without.report.components[0];
+    assert!(first.density_retry.is_none());
+    assert!(first.quad.hausdorff.relative > component.quad.hausdorff.relative, "the retry is closer");
 }
 
 /// spot meets the bounds only through the curvature-aligned retry: the
@@ -278,6 +290,8 @@ fn spot_remeshes_to_an_acceptable_quad_mesh_through_the_curvature_retry() {
         let mut options = RemeshOptions::default();
         options.param = options.param.with_target_faces(mesh.vertex_count());
         options.retry_curvature_alignment = retry;
+        // What the curvature retry does alone.
+        options.retry_densities = false;
         remesh(&mesh, &options, &mut |_| {}).expect("spot remeshes")
     };
     let retried = run(RemeshOptions::default().retry_curvature_alignment);
@@ -319,8 +333,9 @@ fn refinement_passes_bring_the_quads_closer_and_can_be_turned_off() {
     let run = |refine: Option<f64>| {
         let mut options = RemeshOptions::default();
         options.refine_hausdorff = refine;
-        // Unrefined, bunny misses a bound: keep the field's retry out of this.
+        // Unrefined, bunny misses a bound: keep the retries out of this.
         options.retry_curvature_alignment = None;
+        options.retry_densities = false;
         remesh(&mesh, &options, &mut |_| {}).expect("bunny remeshes")
     };
     let refined = run(RemeshOptions::default().refine_hausdorff);

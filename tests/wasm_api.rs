@@ -342,6 +342,7 @@ fn remesh_rejects_bad_options_and_bad_callbacks() {
         options(&[("retryCurvatureAlignment", (-0.1).into())]),
         options(&[("retryCurvatureAlignment", f64::INFINITY.into())]),
         options(&[("retryCurvatureAlignment", "0.1".into())]),
+        options(&[("retryDensities", 1.0.into())]),
     ];
     for case in cases {
         let thrown = remesh_js(JsValue::from_str(&obj), case.clone(), JsValue::UNDEFINED).err().expect("an error");

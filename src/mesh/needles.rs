@@ -1,15 +1,24 @@
-//! Folded needles: a triangle with one edge much shorter than the other
-//! two, turned over against a neighbour.
+//! Needles on a crease: a triangle with one edge much shorter than the
+//! other two, where two near-duplicate vertices make a crease run twice.
 //!
-//! Where a tessellator left two near-duplicate vertices on a crease, the
-//! crease can run twice between the same two vertices, once through each
-//! duplicate, with a pair of needles between the copies that is folded back
-//! onto one of the faces (block.obj: duplicates 0.02 apart on its hole rims,
-//! the needles at 170° to the planar face). Both ends of the doubled stretch
-//! then read as corners (three sharp edges meet there), the closed rim
-//! breaks into fragments shorter than
+//! A tessellator can leave two near-duplicate vertices on a crease, one on
+//! each face, joined by a short edge with a needle on either side of it
+//! (block.obj's hole rims: duplicates 0.02–0.05 apart). Two shapes double
+//! the crease:
+//!
+//! - *folded*: the needles lie between two copies of the crease, one
+//!   through each duplicate, folded back onto one face (170° against it).
+//!   Both ends of the doubled stretch read as corners (three sharp edges
+//!   meet there);
+//! - *kinked*: the crease runs through both duplicates and the short edge
+//!   between them, which points backwards along it (a dihedral angle of
+//!   50–60° between the two needles, which are too flat to be folded and
+//!   have corners of 170–178°, under [`super::CAP_ANGLE`]). Both ends turn
+//!   by nearly 180° and read as corners.
+//!
+//! Either way the closed rim breaks into fragments, those shorter than
 //! [`FeatureOptions::min_curve_edges`](crate::features::FeatureOptions::min_curve_edges)
-//! that feature detection drops, and the rim is no iso-line of the
+//! are dropped as noise, and the rim is no iso-line of the
 //! parameterization. Collapsing the needle's short edge removes the needle
 //! and its partner across that edge; the crease runs once, through the
 //! surviving vertex.
@@ -23,7 +32,17 @@ pub const FOLD_ANGLE: f64 = 150.0 * std::f64::consts::PI / 180.0;
 
 /// A folded triangle is a needle when its shortest edge is below this
 /// fraction of its second shortest.
-pub const NEEDLE_RATIO: f64 = 0.25;
+pub const FOLDED_NEEDLE_RATIO: f64 = 0.25;
+
+/// A triangle whose shortest edge is below this fraction of its second
+/// shortest is a kinked needle when that edge is sharper than
+/// [`KINK_ANGLE`]; stricter than [`FOLDED_NEEDLE_RATIO`] because a kink is
+/// also what a real crease looks like where it meets a short edge.
+pub const KINKED_NEEDLE_RATIO: f64 = 0.1;
+
+/// The dihedral angle across a kinked needle's short edge (the default
+/// feature angle: the short edge would be a sharp edge).
+pub const KINK_ANGLE: f64 = 35.0 * std::f64::consts::PI / 180.0;
 
 /// The faces around the removed vertex may turn by at most this much when
 /// it moves onto the survivor.
@@ -33,7 +52,7 @@ const MAX_NORMAL_TURN: f64 = 30.0 * std::f64::consts::PI / 180.0;
 /// rest of its pass).
 const MAX_PASSES: usize = 4;
 
-/// The result of [`collapse_folded_needles`].
+/// The result of [`collapse_needles`].
 #[derive(Clone, Debug)]
 pub struct NeedleCollapse {
     pub mesh: SurfaceMesh,
@@ -47,14 +66,15 @@ pub struct NeedleCollapse {
 }
 
 /// `mesh` with the short edge of every folded needle ([`FOLD_ANGLE`],
-/// [`NEEDLE_RATIO`]) collapsed onto one of its ends where that is safe: the
+/// [`FOLDED_NEEDLE_RATIO`]) and every kinked one ([`KINK_ANGLE`],
+/// [`KINKED_NEEDLE_RATIO`]) collapsed onto one of its ends where that is safe: the
 /// edge is interior and off the boundary, its ends share no neighbour but
 /// the two apexes beside it (the link condition, so the result stays
 /// manifold), and no face around the removed end turns by more than 30°.
 /// The survivor keeps its position; it is the end that turns its faces
 /// least, and a vertex with `fixed[v]` (the end of a user's feature edge) is
 /// never removed.
-pub fn collapse_folded_needles(mesh: SurfaceMesh, fixed: &[bool]) -> NeedleCollapse {
+pub fn collapse_needles(mesh: SurfaceMesh, fixed: &[bool]) -> NeedleCollapse {
     let unchanged = |mesh: SurfaceMesh| {
         let n = mesh.vertex_count() as u32;
         NeedleCollapse { mesh, collapses: 0, new_index: (0..n).collect(), kept: (0..n).map(VertexId).collect() }
@@ -81,19 +101,18 @@ pub fn collapse_folded_needles(mesh: SurfaceMesh, fixed: &[bool]) -> NeedleColla
 fn needle_merges(mesh: &SurfaceMesh, is_fixed: impl Fn(VertexId) -> bool) -> Vec<(VertexId, VertexId)> {
     let normals = mesh.face_normals();
     let lengths = mesh.edge_lengths();
-    let fold_cos = FOLD_ANGLE.cos();
     let mut locked = vec![false; mesh.vertex_count()];
     let mut merges = Vec::new();
     for f in mesh.faces() {
-        let sides = mesh.face_halfedges(f);
-        let folded = sides.iter().any(|&h| mesh.face(mesh.twin(h)).is_some_and(|g| normals[f].dot(&normals[g]) < fold_cos));
-        if !folded {
-            continue;
-        }
-        let mut by_length = sides;
+        // The angle between this face's normal and the one across side `h`.
+        let bend = |h: HalfedgeId| mesh.face(mesh.twin(h)).map_or(0.0, |g| normals[f].angle(&normals[g]));
+        let mut by_length = mesh.face_halfedges(f);
         by_length.sort_by(|&a, &b| lengths[mesh.edge(a)].total_cmp(&lengths[mesh.edge(b)]));
         let short = by_length[0];
-        if lengths[mesh.edge(short)] >= NEEDLE_RATIO * lengths[mesh.edge(by_length[1])] {
+        let ratio = lengths[mesh.edge(short)] / lengths[mesh.edge(by_length[1])];
+        let folded = ratio < FOLDED_NEEDLE_RATIO && by_length.iter().any(|&h| bend(h) > FOLD_ANGLE);
+        let kinked = ratio < KINKED_NEEDLE_RATIO && bend(short) > KINK_ANGLE;
+        if !(folded || kinked) {
             continue;
         }
         let (a, b) = (mesh.tail(short), mesh.head(short));
@@ -220,7 +239,7 @@ mod tests {
         let mesh = doubled_crease();
         assert_eq!(interior_sharp_edges(&mesh), 4);
         assert!(largest_dihedral(&mesh) > FOLD_ANGLE);
-        let collapsed = collapse_folded_needles(mesh, &[false; 6]);
+        let collapsed = collapse_needles(mesh, &[false; 6]);
         assert_eq!(collapsed.collapses, 1);
         assert_eq!((collapsed.mesh.vertex_count(), collapsed.mesh.face_count()), (5, 4));
         assert_eq!(interior_sharp_edges(&collapsed.mesh), 2);
@@ -236,15 +255,37 @@ mod tests {
         assert_eq!(collapsed.kept[collapsed.new_index[4] as usize], VertexId(5));
     }
 
+    /// A tent with its ridge L (4) – P (0) – Q (1) – R (5) along the x axis
+    /// (53° across it); P–Q is 0.03 long, between the needles P-Q-A and
+    /// Q-P-B. The short ridge edge collapses (a real crease through a short
+    /// edge loses nothing: the ridge stays straight) and a fan of four
+    /// faces around one vertex is left.
+    #[test]
+    fn a_kinked_needle_is_collapsed() {
+        let h = 0.5;
+        let mesh = SurfaceMesh::new(&IndexedMesh {
+            positions: vec![[0.985, 0.0, 0.0], [1.015, 0.0, 0.0], [1.0, 1.0, h], [1.0, -1.0, h], [0.0, 0.0, 0.0], [2.0, 0.0, 0.0]],
+            triangles: vec![[0, 1, 2], [1, 0, 3], [1, 5, 2], [0, 2, 4], [0, 4, 3], [1, 3, 5]],
+        })
+        .unwrap();
+        let ridge = crate::features::find_edge(&mesh, 0, 1).unwrap();
+        assert!(dihedral_angles(mesh.connectivity(), &mesh.face_normals())[ridge] > KINK_ANGLE);
+        assert!(largest_dihedral(&mesh) < FOLD_ANGLE, "kinked, not folded");
+        let collapsed = collapse_needles(mesh, &[false; 6]);
+        assert_eq!(collapsed.collapses, 1);
+        assert_eq!((collapsed.mesh.vertex_count(), collapsed.mesh.face_count()), (5, 4));
+        assert_eq!(collapsed.new_index[0], collapsed.new_index[1]);
+    }
+
     #[test]
     fn a_fixed_vertex_survives_and_a_clean_mesh_comes_back_unchanged() {
         let mut fixed = [false; 6];
         fixed[4] = true;
-        let collapsed = collapse_folded_needles(doubled_crease(), &fixed);
+        let collapsed = collapse_needles(doubled_crease(), &fixed);
         assert_eq!(collapsed.collapses, 1);
         assert_eq!(collapsed.kept[collapsed.new_index[5] as usize], VertexId(4));
         let triangles = collapsed.mesh.connectivity().triangles();
-        let again = collapse_folded_needles(collapsed.mesh, &[false; 5]);
+        let again = collapse_needles(collapsed.mesh, &[false; 5]);
         assert_eq!((again.collapses, again.mesh.connectivity().triangles()), (0, triangles));
         assert_eq!(again.new_index, (0..5).collect::<Vec<u32>>());
     }

@@ -21,6 +21,7 @@
 //! | `smallComponents` | "drop" \| "copy" | `--small-components` | "drop" |
 //! | `refineHausdorff` | number ≥ 0 | `--refine-hausdorff F` | 0.008 (0: never refine) |
 //! | `retryCurvatureAlignment` | number ≥ 0 | `--retry-curvature-alignment W` | 0.1 (0: never retry) |
+//! | `retryDensities` | boolean | `--no-retry-densities` (negated) | true |
 //! | `validate`     | boolean | `--no-validate` (negated) | true |
 //! | `compareCg`    | boolean | (none)            | false: no CG comparison (paper Fig. 9) |
 //!
@@ -45,7 +46,7 @@ const MESH_KEYS: [&str; 6] = [
 ];
 
 /// The keys `remesh` accepts on top of [`MESH_KEYS`].
-const REMESH_KEYS: [&str; 9] = [
+const REMESH_KEYS: [&str; 10] = [
     "faces",
     "edgeLength",
     "curvatureAlignment",
@@ -53,6 +54,7 @@ const REMESH_KEYS: [&str; 9] = [
     "smallComponents",
     "refineHausdorff",
     "retryCurvatureAlignment",
+    "retryDensities",
     "validate",
     "compareCg",
 ];
@@ -116,6 +118,8 @@ pub(super) struct RemeshJsOptions {
     pub refine_hausdorff: Option<Option<f64>>,
     /// `--retry-curvature-alignment W` (already checked; `Some(None)`: never retry).
     pub retry_curvature_alignment: Option<Option<f64>>,
+    /// `!--no-retry-densities`; `None`: retry (the default).
+    pub retry_densities: Option<bool>,
     /// `!--no-validate`; `None`: validate (the default).
     pub validate: Option<bool>,
     /// Run the CG comparison of paper Fig. 9 (no CLI flag). Default false.
@@ -186,6 +190,7 @@ impl RemeshJsOptions {
                         crate::pipeline::retry_weight(weight).map_err(|m| Error::invalid_option("retryCurvatureAlignment", m))?;
                     options.retry_curvature_alignment = Some(weight);
                 }
+                "retryDensities" => options.retry_densities = Some(expect_bool("retryDensities", field)?),
                 "validate" => options.validate = Some(expect_bool("validate", field)?),
                 "compareCg" => options.compare_cg = expect_bool("compareCg", field)?,
                 _ => return Ok(false),

@@ -47,10 +47,15 @@ impl Args {
         self.positional.get(i).map(String::as_str).ok_or_else(|| Error::invalid_option(what, "missing"))
     }
 
-    /// Fails on any option not in `known` (typos must not be silently ignored).
+    /// Fails on any option not in `known` and on a second positional
+    /// argument (every subcommand reads one MESH): typos and a value given
+    /// to a switch must not be silently ignored.
     pub fn reject_unknown(&self, known: &[&str]) -> Result<(), Error> {
-        match self.options.keys().find(|k| !known.contains(&k.as_str())) {
-            Some(k) => Err(Error::invalid_option(format!("--{k}"), "unknown option")),
+        if let Some(k) = self.options.keys().find(|k| !known.contains(&k.as_str())) {
+            return Err(Error::invalid_option(format!("--{k}"), "unknown option"));
+        }
+        match self.positional.get(1) {
+            Some(extra) => Err(Error::invalid_option("MESH", format!("unexpected second argument {extra:?}: one mesh is read"))),
             None => Ok(()),
         }
     }

@@ -32,7 +32,7 @@ commands:
 
   remesh MESH -o OUT.obj [--faces N | --edge-length L] [--report REPORT.json] [--stages DIR]
            [--curvature-alignment W] [--min-component-faces K] [--small-components drop|copy] [--refine-hausdorff F]
-           [--retry-curvature-alignment W] [--no-validate]
+           [--retry-curvature-alignment W] [--no-retry-densities] [--no-validate]
            [input options]
       the whole method: an all-quad mesh following the features; prints the report as JSON
 
