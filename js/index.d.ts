@@ -122,7 +122,8 @@ export interface RemeshOptions extends InputOptions {
   /**
    * When a component's quads still miss a quality bound after the
    * curvature retry, the parameterization and extraction run again on the
-   * same field and metric at 1.08, 1.16 and 0.92 times the quad count, until
+   * same field and metric at 1.04, 1.08, 1.12, 1.16, 0.96 and 0.92 times
+   * the quad count, until
    * one meets every bound, and the result that misses fewer bounds is kept
    * (CLI `--no-retry-densities` turns it off). What happened is in
    * `report.components[i].density_retry`. Default true.

@@ -200,8 +200,8 @@ pub struct StageReports {
 pub struct ComponentReport {
     /// Faces of the input component.
     pub input_faces: usize,
-    /// Folded needles whose short edge was collapsed before the features
-    /// were detected ([`crate::mesh::collapse_needles`]); the
+    /// Needles on a crease (folded or kinked) whose short edge was collapsed
+    /// before the features were detected ([`crate::mesh::collapse_needles`]); the
     /// component's stage outputs are on the collapsed mesh
     /// ([`ComponentStages::original_vertices`] maps its vertices back).
     pub collapsed_needles: usize,
@@ -530,9 +530,9 @@ struct CleanComponent {
 }
 
 /// `part` (vertex `i` is input vertex `original_vertices[i]`) with the two
-/// triangulation defects that double a crease removed: folded needles are
-/// collapsed ([`crate::mesh::needles`]), then caps flipped
-/// ([`crate::mesh::caps`]). The ends of a user's feature edge are never
+/// triangulation defects that double a crease removed: needles on a crease
+/// are collapsed ([`crate::mesh::collapse_needles`]), then caps flipped
+/// ([`crate::mesh::flip_caps`]). The ends of a user's feature edge are never
 /// removed and its edges never flipped, so every user edge of the component
 /// is still an edge afterwards.
 fn clean_triangulation(part: SurfaceMesh, original_vertices: Vec<VertexId>, features: &FeatureOptions) -> CleanComponent {
@@ -641,13 +641,14 @@ fn retry_densities(
 ) -> DensityRetry {
     let mut retry = DensityRetry { missed_before: chosen.pass.missed_bounds(), tries: Vec::new(), kept: None };
     let target = param_options.target_faces.unwrap_or(mesh.vertex_count());
+    let diagonal = mesh.bbox_diagonal();
+    // Like a refinement pass, a try reports no stage of its own.
+    let mut silent = |_: &'static str, _: Option<f64>| {};
     for factor in RETRY_DENSITIES {
         let scaled = match param_options.edge_length {
             Some(length) => param_options.clone().with_edge_length(length / factor.sqrt()),
             None => param_options.clone().with_target_faces(((target as f64 * factor).round() as usize).max(1)),
         };
-        let mut silent = |_: &'static str, _: Option<f64>| {};
-        let diagonal = mesh.bbox_diagonal();
         match quad_pass(mesh, features, &chosen.field, &chosen.metric, options, &scaled, None, &mut silent) {
             Ok(pass) => {
                 retry.tries.push(DensityTry {

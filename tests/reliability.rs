@@ -249,9 +249,6 @@ fn tiny_components_are_dropped_or_copied_and_reported() {
     }
 }
 
-// ---------------------------------------------------------------------------
-// Random meshes
-
 /// User feature edges are vertex pairs of the whole input; each component
 /// takes the ones among its own vertices, in its own numbering (two tori
 /// side by side, no detected crease: a component's features are exactly
@@ -285,6 +282,9 @@ fn user_feature_edges_reach_the_component_they_lie_on() {
     }
     assert_eq!(found, user.len());
 }
+
+// ---------------------------------------------------------------------------
+// Random meshes
 
 fn small_options(target_faces: usize) -> RemeshOptions {
     let mut options = RemeshOptions::default();

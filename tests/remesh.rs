@@ -120,12 +120,6 @@ fn check_valid(name: &str, polys: &Polygons, genus: i64, loops: usize) {
 
 /// The quality bounds on a valid output.
 fn acceptable(name: &str, mesh: &SurfaceMesh, genus: i64, loops: usize) {
-    within_bounds(name, mesh, genus, loops, 0.01);
-}
-
-/// The quality bounds, with the Hausdorff distance below
-/// `hausdorff_limit` of the diagonal instead of 1%.
-fn within_bounds(name: &str, mesh: &SurfaceMesh, genus: i64, loops: usize, hausdorff_limit: f64) {
     let (polys, param_flips) = valid(name, mesh, genus, loops);
     let options = RemeshOptions::default();
     let pos = |i: u32| Vec3::from(polys.positions[i as usize]);
@@ -151,7 +145,7 @@ fn within_bounds(name: &str, mesh: &SurfaceMesh, genus: i64, loops: usize, hausd
 
     let reread = QuadMesh { positions: polys.positions.clone(), quads, polygons: Vec::new() };
     let hausdorff = hausdorff_distance(&reread, mesh);
-    assert!(hausdorff.relative < hausdorff_limit, "{name}: Hausdorff {} of the diagonal", hausdorff.relative);
+    assert!(hausdorff.relative < 0.01, "{name}: Hausdorff {} of the diagonal", hausdorff.relative);
     let features = detect_features(mesh, &options.features).expect("features");
     let kept = feature_preservation(&reread, mesh, &features.edges, FEATURE_TOLERANCE * mesh.bbox_diagonal());
     assert!(kept.samples == 0 || kept.fraction >= 0.95, "{name}: feature fraction {}", kept.fraction);

@@ -31,7 +31,7 @@ export interface RemeshOptions extends MeshOptions {
   refineHausdorff?: number;
   /** When a component's quads still miss a quality bound after refinement, run the method once more from the cross field on with the field aligned to principal curvature at this weight, and keep the result that misses fewer bounds (CLI `--retry-curvature-alignment W`; result in `report.components[i].curvature_retry`). Default 0.1; 0 never retries. */
   retryCurvatureAlignment?: number;
-  /** When a component's quads still miss a quality bound after the curvature retry, rerun the parameterization and extraction at 1.08, 1.16 and 0.92 times the quad count until one meets every bound, and keep the result that misses fewer bounds (CLI: `--no-retry-densities` turns it off; result in `report.components[i].density_retry`). Default true. */
+  /** When a component's quads still miss a quality bound after the curvature retry, rerun the parameterization and extraction at 1.04, 1.08, 1.12, 1.16, 0.96 and 0.92 times the quad count until one meets every bound, and keep the result that misses fewer bounds (CLI: `--no-retry-densities` turns it off; result in `report.components[i].density_retry`). Default true. */
   retryDensities?: boolean;
   /** Check the output (all quads, manifold, genus, no T-junctions) and throw `code: "internal"` if it fails (CLI: `--no-validate` turns it off). Default true. */
   validate?: boolean;
@@ -118,7 +118,9 @@ fn pipeline_options(js: &RemeshJsOptions, input_vertices: usize) -> RemeshOption
     if let Some(weight) = js.retry_curvature_alignment {
         options.retry_curvature_alignment = weight;
     }
-    options.retry_densities = js.retry_densities.unwrap_or(true);
+    if let Some(retry) = js.retry_densities {
+        options.retry_densities = retry;
+    }
     options.validate_output = js.validate.unwrap_or(true);
     options
 }
