@@ -28,6 +28,7 @@ pub mod param;
 pub mod pipeline;
 pub mod quad;
 pub mod repair;
+pub mod retess;
 pub mod ricci;
 pub mod sparse;
 pub mod summary;

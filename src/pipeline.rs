@@ -18,7 +18,7 @@ use crate::clock::Stopwatch;
 use crate::error::Error;
 use crate::features::{detect_features, FeatureOptions, Features};
 use crate::field::{compute_cross_field, CrossField, FieldOptions, FieldSummary};
-use crate::mesh::{collapse_needles, flip_caps, topology, EdgeData, FaceData, SurfaceMesh, VertexId};
+use crate::mesh::{collapse_needles, flip_caps, topology, EdgeData, EdgeId, FaceData, SurfaceMesh, VertexId};
 use crate::param::sizing::refine;
 use crate::param::{parameterize_refined, ParamDiagnostics, ParamOptions, Parameterization};
 use crate::quad::{ExtractionDefects, 
@@ -26,6 +26,7 @@ use crate::quad::{ExtractionDefects,
     QuadMesh,
 };
 use crate::repair::RepairReport;
+use crate::retess::{retessellate, RetessOptions, RetessReport};
 use crate::ricci::{ricci_flow, ConformalMetric, CurvatureTargets, RicciDiagnostics, RicciOptions};
 use crate::summary::{mesh_info, MeshInfo};
 use serde::Serialize;
@@ -48,6 +49,12 @@ pub enum SmallComponents {
 pub struct RemeshOptions {
     /// Feature detection (stage 1).
     pub features: FeatureOptions,
+    /// Re-tessellate every component before the cross field (stage 0,
+    /// [`crate::retess`]): isotropic triangles of about the quad edge
+    /// length, features kept. `false` runs the method on the input's own
+    /// triangles. Default false while the later stages are tuned to it
+    /// (see docs/ARCHITECTURE.md, "Current limits").
+    pub retessellate: bool,
     /// Cross field (stage 2).
     pub field: FieldOptions,
     /// Ricci flow (stage 3).
@@ -98,6 +105,7 @@ impl RemeshOptions {
     /// The defaults of every stage.
     pub const DEFAULT: RemeshOptions = RemeshOptions {
         features: FeatureOptions::DEFAULT,
+        retessellate: false,
         field: FieldOptions::DEFAULT,
         ricci: RicciOptions::DEFAULT,
         param: ParamOptions::DEFAULT,
@@ -144,6 +152,7 @@ pub struct Progress {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct StageTimings {
     pub features: f64,
+    pub retessellation: f64,
     pub cross_field: f64,
     pub ricci: f64,
     pub cut: f64,
@@ -159,6 +168,7 @@ pub struct StageTimings {
 impl StageTimings {
     fn add(&mut self, other: &StageTimings) {
         self.features += other.features;
+        self.retessellation += other.retessellation;
         self.cross_field += other.cross_field;
         self.ricci += other.ricci;
         self.cut += other.cut;
@@ -209,6 +219,10 @@ pub struct ComponentReport {
     /// before the features were detected ([`crate::mesh::flip_caps`]), after
     /// the needles were collapsed.
     pub flipped_caps: usize,
+    /// What the re-tessellation (stage 0) did, when it ran
+    /// ([`RemeshOptions::retessellate`]); the stages from the cross field on
+    /// ran on its mesh.
+    pub retessellation: Option<RetessReport>,
     #[serde(flatten)]
     pub stages: StageReports,
     pub quad: QualityReport,
@@ -318,10 +332,18 @@ pub struct RemeshReport {
 /// Every stage's output for one component, for the viewer and for tests.
 #[derive(Clone, Debug)]
 pub struct ComponentStages {
-    /// The component as a mesh of its own.
-    pub mesh: SurfaceMesh,
-    /// Original vertex id of each of its vertices.
+    /// The component as read, a mesh of its own, after the needle
+    /// collapses and cap flips ([`ComponentReport::collapsed_needles`]).
+    pub input: SurfaceMesh,
+    /// Original vertex id of each vertex of `input`.
     pub original_vertices: Vec<VertexId>,
+    /// The features detected on `input` (the quality report measures
+    /// against these and `input`).
+    pub input_features: Features,
+    /// The mesh stages 2–6 ran on: `input` re-tessellated (stage 0), or
+    /// `input` itself when that is off.
+    pub mesh: SurfaceMesh,
+    /// The features on `mesh`.
     pub features: Features,
     pub field: CrossField,
     pub metric: ConformalMetric,
@@ -374,7 +396,10 @@ pub fn remesh(
     let mut timings = StageTimings::default();
     for (index, (part, original_vertices)) in large.into_iter().enumerate() {
         let mut param_options = options.param.clone();
-        if let (Some(target), None) = (param_options.target_faces, param_options.edge_length) {
+        if param_options.edge_length.is_none() {
+            // Resolved here, on the input: the default (a quad per input
+            // vertex) would otherwise count the re-tessellated vertices.
+            let target = param_options.target_faces.unwrap_or(mesh.vertex_count());
             let share = surface_area(&part) / total_area;
             // A small part next to a huge one would get a share of a few
             // quads and extract none: give every component a floor.
@@ -433,23 +458,35 @@ pub fn remesh(
     Ok(RemeshResult { quad_mesh: merged, report, stages })
 }
 
-/// Stages 1–6 on one connected component.
+/// Stages 0–6 on one connected component.
 fn remesh_component(
-    mesh: SurfaceMesh,
+    input: SurfaceMesh,
     original_vertices: Vec<VertexId>,
     options: &RemeshOptions,
     param_options: &ParamOptions,
     report_stage: &mut dyn FnMut(&'static str, Option<f64>),
 ) -> Result<(ComponentStages, ComponentReport), Error> {
     let clock = Stopwatch::start();
-    let input_faces = mesh.face_count();
-    let CleanComponent { mesh, original_vertices, feature_options, collapsed_needles, flipped_caps } =
-        clean_triangulation(mesh, original_vertices, &options.features);
-    let features = detect_features(&mesh, &feature_options)?;
+    let input_faces = input.face_count();
+    let CleanComponent { mesh: input, original_vertices, feature_options, collapsed_needles, flipped_caps } =
+        clean_triangulation(input, original_vertices, &options.features);
+    let input_features = detect_features(&input, &feature_options)?;
     let features_ms = clock.elapsed_ms();
-    report_stage("features", None);
 
-    let mut chosen = field_onwards(&mesh, &features, &options.field, options, param_options, report_stage)?;
+    let lap = Stopwatch::start();
+    let retessellation = match options.retessellate {
+        true => Some(retessellate(&input, &input_features, &RetessOptions::with_edge_length(quad_edge_length(&input, param_options)))?),
+        false => None,
+    };
+    let retessellation_ms = lap.elapsed_ms();
+    report_stage("features", None);
+    let (mesh, features, retess_report) = match retessellation {
+        Some(r) => (r.mesh, r.features, Some(r.report)),
+        None => (input.clone(), input_features.clone(), None),
+    };
+    let reference = Reference { mesh: &input, feature_edges: &input_features.edges };
+
+    let mut chosen = field_onwards(&mesh, &features, &options.field, options, param_options, &reference, report_stage)?;
     let mut curvature_retry = None;
     let retry_weight = options.retry_curvature_alignment.filter(|&w| w != options.field.curvature_alignment);
     if let (Some(weight), false) = (retry_weight, chosen.pass.is_acceptable()) {
@@ -463,7 +500,7 @@ fn remesh_component(
         // Like a refinement pass, the retry reports no stage of its own.
         let mut silent = |_: &'static str, _: Option<f64>| {};
         let field_options = options.field.clone().with_curvature_alignment(weight);
-        match field_onwards(&mesh, &features, &field_options, options, param_options, &mut silent) {
+        match field_onwards(&mesh, &features, &field_options, options, param_options, &reference, &mut silent) {
             Ok(second) => {
                 retry.missed_after = Some(second.pass.missed_bounds());
                 retry.kept = second.pass.improves_on(&chosen.pass);
@@ -480,17 +517,19 @@ fn remesh_component(
     }
     let mut density_retry = None;
     if options.retry_densities && !chosen.pass.is_acceptable() {
-        density_retry = Some(retry_densities(&mesh, &features, &mut chosen, options, param_options));
+        density_retry = Some(retry_densities(&mesh, &features, &mut chosen, options, param_options, &reference));
     }
     report_stage("report", None);
     let FieldOnwards { field, metric, pass, refinement, timings: spent } = chosen;
     let QuadPass { param, extraction, motorcycle, quad, .. } = pass;
-    let timings = StageTimings { features: features_ms, total: clock.elapsed_ms(), ..spent };
+    let timings =
+        StageTimings { features: features_ms, retessellation: retessellation_ms, total: clock.elapsed_ms(), ..spent };
 
     let report = ComponentReport {
         input_faces,
         collapsed_needles,
         flipped_caps,
+        retessellation: retess_report,
         stages: StageReports {
             features: FeatureSummary::of(&features),
             cross_field: field.summary(),
@@ -505,8 +544,10 @@ fn remesh_component(
         timings_ms: timings,
     };
     let stages = ComponentStages {
-        mesh,
+        input,
         original_vertices,
+        input_features,
+        mesh,
         features,
         field,
         metric,
@@ -554,6 +595,24 @@ fn clean_triangulation(part: SurfaceMesh, original_vertices: Vec<VertexId>, feat
     }
 }
 
+
+/// The quad edge length `options` ask for on `mesh`: the given one, or
+/// √(area / target quads) (the default target: a quad per vertex).
+fn quad_edge_length(mesh: &SurfaceMesh, options: &ParamOptions) -> f64 {
+    options.edge_length.unwrap_or_else(|| {
+        let quads = options.target_faces.unwrap_or(mesh.vertex_count()).max(1);
+        (surface_area(mesh) / quads as f64).sqrt()
+    })
+}
+
+/// What the quality report measures against: the component as the user
+/// gave it (after the needle collapses and cap flips) and its detected
+/// feature edges, never the re-tessellated mesh.
+struct Reference<'a> {
+    mesh: &'a SurfaceMesh,
+    feature_edges: &'a [EdgeId],
+}
+
 /// Stages 2–6 of one component with one field: what the curvature retry
 /// redoes.
 struct FieldOnwards {
@@ -575,6 +634,7 @@ fn field_onwards(
     field_options: &FieldOptions,
     options: &RemeshOptions,
     param_options: &ParamOptions,
+    reference: &Reference,
     report_stage: &mut dyn FnMut(&'static str, Option<f64>),
 ) -> Result<FieldOnwards, Error> {
     let mut lap = Stopwatch::start();
@@ -589,7 +649,7 @@ fn field_onwards(
     let ricci_ms = lap.elapsed_ms();
     report_stage("ricci", metric.diagnostics.residuals.last().copied());
 
-    let mut pass = quad_pass(mesh, features, &field, &metric, options, param_options, None, report_stage)?;
+    let mut pass = quad_pass(mesh, features, &field, &metric, options, param_options, None, reference, report_stage)?;
     // Where the quads cut across a thin or sharply bent part, more passes
     // with the grid refined there (param::sizing), each kept only if it
     // misses fewer quality bounds (QuadPass::improves_on).
@@ -610,7 +670,7 @@ fn field_onwards(
             // A refinement pass reports no stage of its own: progress stays
             // at "extraction" until the final report is chosen.
             let mut silent = |_: &'static str, _: Option<f64>| {};
-            if let Ok(next) = quad_pass(mesh, features, &field, &metric, options, param_options, Some(&factors), &mut silent) {
+            if let Ok(next) = quad_pass(mesh, features, &field, &metric, options, param_options, Some(&factors), reference, &mut silent) {
                 summary.hausdorff_after = Some(next.quad.hausdorff.input_to_quad / diagonal);
                 pass.timings.add(&next.timings);
                 summary.kept = next.improves_on(&pass);
@@ -638,6 +698,7 @@ fn retry_densities(
     chosen: &mut FieldOnwards,
     options: &RemeshOptions,
     param_options: &ParamOptions,
+    reference: &Reference,
 ) -> DensityRetry {
     let mut retry = DensityRetry { missed_before: chosen.pass.missed_bounds(), tries: Vec::new(), kept: None };
     let target = param_options.target_faces.unwrap_or(mesh.vertex_count());
@@ -649,7 +710,7 @@ fn retry_densities(
             Some(length) => param_options.clone().with_edge_length(length / factor.sqrt()),
             None => param_options.clone().with_target_faces(((target as f64 * factor).round() as usize).max(1)),
         };
-        match quad_pass(mesh, features, &chosen.field, &chosen.metric, options, &scaled, None, &mut silent) {
+        match quad_pass(mesh, features, &chosen.field, &chosen.metric, options, &scaled, None, reference, &mut silent) {
             Ok(pass) => {
                 retry.tries.push(DensityTry {
                     factor,
@@ -772,6 +833,7 @@ fn quad_pass(
     options: &RemeshOptions,
     param_options: &ParamOptions,
     refinement: Option<&FaceData<f64>>,
+    reference: &Reference,
     report_stage: &mut dyn FnMut(&'static str, Option<f64>),
 ) -> Result<QuadPass, Error> {
     let mut timings = StageTimings::default();
@@ -808,7 +870,7 @@ fn quad_pass(
 
     let feature_quad_edges = extraction.quad_edges_along(&features.is_feature);
     let motorcycle = motorcycle_graph(&extraction.mesh, &feature_quad_edges);
-    let quad = quality_report(&extraction.mesh, mesh, &features.edges);
+    let quad = quality_report(&extraction.mesh, reference.mesh, reference.feature_edges);
     let valid = validate_quads(&extraction.mesh, mesh, &quad).is_ok();
     timings.report = split();
     Ok(QuadPass { param, extraction, motorcycle, quad, valid, timings })

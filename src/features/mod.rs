@@ -221,12 +221,22 @@ pub fn find_edge(mesh: &SurfaceMesh, i: u32, j: u32) -> Option<EdgeId> {
     mesh.outgoing(vi).find(|&h| mesh.head(h) == vj).map(|h| mesh.edge(h))
 }
 
+/// The features of `mesh` given by its feature edges and corners (a mesh
+/// re-tessellated with its features kept carries both over; nothing is
+/// detected). Every vertex of feature valence other than 2 must be among
+/// the corners for the invariants of [`Features`] to hold.
+pub fn features_from_edges(mesh: &SurfaceMesh, is_feature: EdgeData<bool>, is_corner: &VertexData<bool>) -> Features {
+    let (corners, curves) = curves_between(mesh, &is_feature, is_corner);
+    let edges = mesh.edges().filter(|&e| is_feature[e]).collect();
+    Features { is_feature, edges, corners, curves }
+}
+
 /// Corners and curves of the feature graph given by `is_feature`.
 fn trace_curves(mesh: &SurfaceMesh, is_feature: &EdgeData<bool>, turn_threshold: f64) -> (Vec<VertexId>, Vec<FeatureCurve>) {
     let valence: VertexData<usize> =
         VertexData::from_vec(mesh.vertices().map(|v| mesh.outgoing(v).filter(|&h| is_feature[mesh.edge(h)]).count()).collect());
     let positions = mesh.positions();
-    let is_corner = VertexData::from_vec(
+    let is_corner: VertexData<bool> = VertexData::from_vec(
         mesh.vertices()
             .map(|v| match valence[v] {
                 0 => false,
@@ -241,6 +251,12 @@ fn trace_curves(mesh: &SurfaceMesh, is_feature: &EdgeData<bool>, turn_threshold:
             })
             .collect(),
     );
+    curves_between(mesh, is_feature, &is_corner)
+}
+
+/// The corners flagged in `is_corner`, and the feature curves running between
+/// them (plus the corner-free closed loops).
+fn curves_between(mesh: &SurfaceMesh, is_feature: &EdgeData<bool>, is_corner: &VertexData<bool>) -> (Vec<VertexId>, Vec<FeatureCurve>) {
     let corners: Vec<VertexId> = mesh.vertices().filter(|&v| is_corner[v]).collect();
 
     let mut visited = EdgeData::filled(mesh.edge_count(), false);
@@ -249,14 +265,14 @@ fn trace_curves(mesh: &SurfaceMesh, is_feature: &EdgeData<bool>, turn_threshold:
     for &start in &corners {
         for h in mesh.outgoing(start) {
             if is_feature[mesh.edge(h)] && !visited[mesh.edge(h)] {
-                curves.push(walk_curve(mesh, is_feature, &is_corner, &mut visited, h));
+                curves.push(walk_curve(mesh, is_feature, is_corner, &mut visited, h));
             }
         }
     }
     // Closed curves: what is left consists of corner-free loops.
     for e in mesh.edges() {
         if is_feature[e] && !visited[e] {
-            curves.push(walk_curve(mesh, is_feature, &is_corner, &mut visited, mesh.edge_halfedge(e)));
+            curves.push(walk_curve(mesh, is_feature, is_corner, &mut visited, mesh.edge_halfedge(e)));
         }
     }
     (corners, curves)

@@ -160,6 +160,14 @@ impl PrimitiveGrid {
     /// the cell of `p` (projected onto the grid box) and stops once the best
     /// distance found is within the distance to the unexplored cells.
     pub fn closest(&self, p: &Vec3) -> Option<ClosestPrimitive> {
+        self.closest_where(p, |_| true)
+    }
+
+    /// The nearest primitive to `p` among those whose index `accept`s;
+    /// `None` when there is none. The search of [`Self::closest`], skipping
+    /// the others (the re-tessellation projects a vertex onto the faces of
+    /// its own patch, or the segments of its own curve, this way).
+    pub fn closest_where(&self, p: &Vec3, accept: impl Fn(usize) -> bool) -> Option<ClosestPrimitive> {
         if self.is_empty() {
             return None;
         }
@@ -178,6 +186,9 @@ impl PrimitiveGrid {
                         }
                         let cell = self.cell_index([x, y, z]);
                         for &k in &self.items[self.cell_start[cell] as usize..self.cell_start[cell + 1] as usize] {
+                            if !accept(k as usize) {
+                                continue;
+                            }
                             let q = self.distance_to(k as usize, p);
                             let d = (q - p).norm();
                             if best.is_none_or(|b| d < b.distance) {

@@ -1,0 +1,541 @@
+//! Stage 0 — feature-preserving isotropic re-tessellation: the input's
+//! triangles rebuilt to well-shaped ones of about the quad edge length
+//! before any later stage sees them.
+//!
+//! CAD exports come with needles (angles down to 1e-4°), fans of valence
+//! 100+ on flat faces and caps on creases; every later stage (cross field,
+//! Ricci flow, seamless map, extraction) is better conditioned on isotropic
+//! triangles, which is how the robust quad remeshers make every file work
+//! (QuadWild, Pietroni et al. 2021). This is the incremental remeshing of
+//! Botsch & Kobbelt 2004 ("A remeshing approach to multiresolution
+//! modeling", §3), repeated [`RetessOptions::iterations`] times:
+//!
+//! ```text
+//! split edges longer than 4/3·h ─► collapse edges shorter than 4/5·h ─►
+//! flip toward valence 6 (4 on the boundary) ─► tangential smoothing + projection
+//! ```
+//!
+//! then Delaunay flips (each edge whose opposite angles sum over π) for the
+//! angles. h is a sizing field ([`sizing`]): the requested edge length,
+//! shortened where the surface or a feature curve bends (chords within the
+//! deviation budget) and where feature curves run close, graded.
+//!
+//! Feature curves and boundaries are constrained polylines, as in CGAL's
+//! `isotropic_remeshing` with protected constraints: their edges are never
+//! flipped, a curve vertex is only collapsed along its curve and moves
+//! only along it (projected onto the input curve's segments), corners never
+//! move. Every other vertex stays on the input surface *within its patch*
+//! (the region between feature curves it started in: projecting onto the
+//! nearest input face could jump across a crease).
+//!
+//! Guarantees of [`Retessellation`], checked in `tests/retess.rs`: the
+//! same topology (one component in, one out, the genus and boundary loops
+//! of the input: every collapse passes the link condition); every input
+//! corner a vertex and every input feature curve a chain of feature edges
+//! between the same corners; every vertex on the input surface. The
+//! report gives the triangle counts and smallest angles before and after
+//! and the two-sided Hausdorff distance to the input.
+
+mod dynamic;
+pub mod sizing;
+
+use crate::clock::Stopwatch;
+use crate::error::Error;
+use crate::features::{features_from_edges, Features};
+use crate::mesh::{EdgeData, FaceData, IndexedMesh, SurfaceMesh, Vec3, VertexData, VertexId};
+use crate::quad::{hausdorff_distance, PrimitiveGrid, QuadMesh};
+use dynamic::{edge_key, Constraint, DynamicMesh};
+use serde::Serialize;
+use std::collections::HashMap;
+
+/// How to re-tessellate.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct RetessOptions {
+    /// Target edge length where nothing asks for shorter ones (absolute).
+    pub edge_length: f64,
+    /// Largest distance the triangles may stray from the input, as a
+    /// fraction of the bounding-box diagonal. Default 0.001.
+    pub max_deviation: f64,
+    /// Rounds of split / collapse / flip / smooth. Default 6.
+    pub iterations: usize,
+}
+
+impl RetessOptions {
+    /// The defaults for a target edge length.
+    pub fn with_edge_length(edge_length: f64) -> Self {
+        RetessOptions { edge_length, max_deviation: 0.001, iterations: 6 }
+    }
+}
+
+/// What the re-tessellation did.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RetessReport {
+    pub triangles_before: usize,
+    pub triangles_after: usize,
+    /// Smallest triangle angle in degrees.
+    pub min_angle_before: f64,
+    pub min_angle_after: f64,
+    /// Triangles with an angle under [`SMALL_ANGLE_DEGREES`] afterwards,
+    /// not counting those whose small angle lies between two feature
+    /// curves meeting at a smaller angle.
+    pub small_angle_triangles: usize,
+    /// The target edge length it ran with.
+    pub edge_length: f64,
+    /// Two-sided Hausdorff distance to the input, relative to its diagonal.
+    pub hausdorff: f64,
+    pub ms: f64,
+}
+
+/// The smallest triangle angle the stage aims at.
+pub const SMALL_ANGLE_DEGREES: f64 = 20.0;
+
+/// The re-tessellated mesh and its features.
+#[derive(Clone, Debug)]
+pub struct Retessellation {
+    pub mesh: SurfaceMesh,
+    pub features: Features,
+    pub report: RetessReport,
+}
+
+/// Re-tessellates `mesh` (one connected component) keeping `features`; see
+/// the [module docs](self).
+///
+/// # Errors
+/// [`Error::InvalidOption`] for a non-positive or non-finite edge length;
+/// [`Error::Internal`] if the result is not a valid mesh (a bug).
+pub fn retessellate(mesh: &SurfaceMesh, features: &Features, options: &RetessOptions) -> Result<Retessellation, Error> {
+    let clock = Stopwatch::start();
+    if !(options.edge_length > 0.0 && options.edge_length.is_finite()) {
+        return Err(Error::invalid_option("edge_length", format!("must be positive, got {}", options.edge_length)));
+    }
+    let deviation = options.max_deviation * mesh.bbox_diagonal();
+    // Chords aim a little inside the budget: smoothing moves vertices after the sizes are read.
+    let sizes = sizing::input_sizes(mesh, features, options.edge_length, 0.8 * deviation);
+    let surface = InputSurface::new(mesh, features, sizes);
+    let mut dynamic = surface.dynamic_mesh(mesh, features);
+    for _ in 0..options.iterations {
+        split_long_edges(&mut dynamic, &surface);
+        collapse_short_edges(&mut dynamic, deviation);
+        equalize_valences(&mut dynamic, deviation);
+        smooth(&mut dynamic, &surface);
+    }
+    delaunay_flips(&mut dynamic, deviation);
+
+    let (positions, triangles, old_index) = dynamic.compact();
+    let indexed = IndexedMesh { positions: positions.iter().map(|p| [p.x, p.y, p.z]).collect(), triangles };
+    let out = SurfaceMesh::new(&indexed)
+        .map_err(|e| Error::Internal { stage: "retessellation", message: format!("the result is not a valid mesh: {e}") })?;
+    let is_feature = EdgeData::from_vec(
+        out.edges()
+            .map(|e| {
+                let [a, b] = out.edge_vertices(e).map(|v| old_index[v.idx()]);
+                dynamic.curve_edges.contains_key(&edge_key(a, b))
+            })
+            .collect(),
+    );
+    let is_corner = VertexData::from_vec(
+        out.vertices().map(|v| dynamic.constraint[old_index[v.idx()] as usize] == Constraint::Corner).collect(),
+    );
+    let out_features = features_from_edges(&out, is_feature, &is_corner);
+
+    let triangle_mesh = |m: &SurfaceMesh| QuadMesh {
+        positions: m.positions().as_slice().iter().map(|p| [p.x, p.y, p.z]).collect(),
+        quads: Vec::new(),
+        polygons: m.connectivity().triangles().iter().map(|t| t.to_vec()).collect(),
+    };
+    let hausdorff = hausdorff_distance(&triangle_mesh(&out), mesh).relative;
+    let report = RetessReport {
+        triangles_before: mesh.face_count(),
+        triangles_after: out.face_count(),
+        min_angle_before: min_angle_degrees(mesh),
+        min_angle_after: min_angle_degrees(&out),
+        small_angle_triangles: small_angle_triangles(&out, &out_features),
+        edge_length: options.edge_length,
+        hausdorff,
+        ms: clock.elapsed_ms(),
+    };
+    Ok(Retessellation { mesh: out, features: out_features, report })
+}
+
+/// The smallest corner angle of `mesh`, in degrees.
+pub fn min_angle_degrees(mesh: &SurfaceMesh) -> f64 {
+    mesh.faces().map(|f| triangle_min_angle(&mesh.face_vertices(f).map(|v| mesh.positions()[v]))).fold(180.0, f64::min)
+}
+
+/// Triangles of `mesh` with an angle under [`SMALL_ANGLE_DEGREES`], except
+/// where that angle lies at a corner between two feature edges of
+/// different curves (two curves meeting at a smaller angle leave no room).
+pub fn small_angle_triangles(mesh: &SurfaceMesh, features: &Features) -> usize {
+    let positions = mesh.positions();
+    let is_feature = |a: VertexId, b: VertexId| crate::features::find_edge(mesh, a.0, b.0).is_some_and(|e| features.is_feature[e]);
+    mesh.faces()
+        .filter(|&f| {
+            let v = mesh.face_vertices(f);
+            (0..3).any(|i| {
+                let (p, q, r) = (v[i], v[(i + 1) % 3], v[(i + 2) % 3]);
+                let angle = corner_angle(&positions[p], &positions[q], &positions[r]).to_degrees();
+                angle < SMALL_ANGLE_DEGREES && !(features.is_corner(p) && is_feature(p, q) && is_feature(p, r))
+            })
+        })
+        .count()
+}
+
+/// The angle at `p` of triangle `p q r`.
+fn corner_angle(p: &Vec3, q: &Vec3, r: &Vec3) -> f64 {
+    let (u, w) = (q - p, r - p);
+    u.cross(&w).norm().atan2(u.dot(&w))
+}
+
+fn triangle_min_angle(t: &[Vec3; 3]) -> f64 {
+    (0..3).map(|i| corner_angle(&t[i], &t[(i + 1) % 3], &t[(i + 2) % 3])).fold(f64::INFINITY, f64::min).to_degrees()
+}
+
+/// The input surface the vertices are projected onto: its faces by patch
+/// and its feature edges by curve, each in a bucket grid, and the sizing
+/// field on its vertices.
+struct InputSurface<'a> {
+    mesh: &'a SurfaceMesh,
+    faces: PrimitiveGrid,
+    face_patch: FaceData<u32>,
+    segments: PrimitiveGrid,
+    segment_curve: Vec<u32>,
+    segment_ends: Vec<[VertexId; 2]>,
+    size: VertexData<f64>,
+}
+
+impl<'a> InputSurface<'a> {
+    fn new(mesh: &'a SurfaceMesh, features: &Features, size: VertexData<f64>) -> Self {
+        let positions = mesh.positions();
+        let faces = PrimitiveGrid::triangles(mesh.faces().map(|f| mesh.face_vertices(f).map(|v| positions[v])).collect());
+        let face_patch = patches(mesh, &features.is_feature);
+        let mut segment_curve = Vec::new();
+        let mut segment_ends = Vec::new();
+        for (c, curve) in features.curves.iter().enumerate() {
+            for &e in &curve.edges {
+                segment_curve.push(c as u32);
+                segment_ends.push(mesh.edge_vertices(e));
+            }
+        }
+        let segments = PrimitiveGrid::segments(segment_ends.iter().map(|&[a, b]| [positions[a], positions[b]]).collect());
+        InputSurface { mesh, faces, face_patch, segments, segment_curve, segment_ends, size }
+    }
+
+    /// The input as a [`DynamicMesh`] with every vertex's constraint.
+    fn dynamic_mesh(&self, mesh: &SurfaceMesh, features: &Features) -> DynamicMesh {
+        let mut constraint = vec![Constraint::Free; mesh.vertex_count()];
+        let mut curve_edges = HashMap::new();
+        for (c, curve) in features.curves.iter().enumerate() {
+            for &v in &curve.vertices {
+                constraint[v.idx()] = Constraint::Curve(c as u32);
+            }
+            for &e in &curve.edges {
+                let [a, b] = mesh.edge_vertices(e);
+                curve_edges.insert(edge_key(a.0, b.0), c as u32);
+            }
+        }
+        for &v in &features.corners {
+            constraint[v.idx()] = Constraint::Corner;
+        }
+        DynamicMesh::new(
+            mesh.positions().as_slice().to_vec(),
+            constraint,
+            self.size.as_slice().to_vec(),
+            mesh.connectivity().triangles(),
+            self.face_patch.as_slice().to_vec(),
+            curve_edges,
+        )
+    }
+
+    /// The closest point to `p` on the input faces of `patch`, and the size there.
+    fn onto_patch(&self, p: &Vec3, patch: u32) -> (Vec3, f64) {
+        let hit = self.faces.closest_where(p, |k| self.face_patch.as_slice()[k] == patch);
+        let Some(hit) = hit else { return (*p, self.size.as_slice()[0]) };
+        let corners = self.mesh.face_vertices(crate::mesh::FaceId(hit.index as u32));
+        let positions = self.mesh.positions();
+        let w = sizing::barycentric(&hit.point, &corners.map(|v| positions[v]));
+        (hit.point, (0..3).map(|i| w[i] * self.size[corners[i]]).sum())
+    }
+
+    /// The closest point to `p` on the input segments of `curve`, and the size there.
+    fn onto_curve(&self, p: &Vec3, curve: u32) -> (Vec3, f64) {
+        let hit = self.segments.closest_where(p, |k| self.segment_curve[k] == curve);
+        let Some(hit) = hit else { return (*p, self.size.as_slice()[0]) };
+        let [a, b] = self.segment_ends[hit.index];
+        let positions = self.mesh.positions();
+        let length = (positions[b] - positions[a]).norm();
+        let t = if length > 0.0 { ((hit.point - positions[a]).norm() / length).clamp(0.0, 1.0) } else { 0.0 };
+        (hit.point, (1.0 - t) * self.size[a] + t * self.size[b])
+    }
+}
+
+/// Patch label of every face: faces joined across non-feature edges share one.
+fn patches(mesh: &SurfaceMesh, is_feature: &EdgeData<bool>) -> FaceData<u32> {
+    let mut label = FaceData::filled(mesh.face_count(), u32::MAX);
+    let mut next = 0;
+    for start in mesh.faces() {
+        if label[start] != u32::MAX {
+            continue;
+        }
+        label[start] = next;
+        let mut stack = vec![start];
+        while let Some(f) = stack.pop() {
+            for h in mesh.face_halfedges(f) {
+                if is_feature[mesh.edge(h)] {
+                    continue;
+                }
+                if let Some(g) = mesh.face(mesh.twin(h)) {
+                    if label[g] == u32::MAX {
+                        label[g] = next;
+                        stack.push(g);
+                    }
+                }
+            }
+        }
+        next += 1;
+    }
+    label
+}
+
+/// Longest edge over target: split (Botsch & Kobbelt's 4/3).
+const SPLIT_RATIO: f64 = 4.0 / 3.0;
+/// Shortest edge over target: collapse (their 4/5).
+const COLLAPSE_RATIO: f64 = 4.0 / 5.0;
+/// Largest turn of a face's normal that a collapse, flip or move may cause
+/// (cos 45°): more would fold the surface where it bends.
+const MIN_NORMAL_COSINE: f64 = std::f64::consts::FRAC_1_SQRT_2;
+/// Smallest twice-area relative to the longest edge squared a new face may have.
+const MIN_RELATIVE_AREA: f64 = 1e-8;
+/// Passes of splits per round: a very long edge needs several halvings.
+const MAX_SPLIT_SWEEPS: usize = 12;
+
+fn target_length(mesh: &DynamicMesh, a: u32, b: u32) -> f64 {
+    mesh.size[a as usize].min(mesh.size[b as usize])
+}
+
+fn length(mesh: &DynamicMesh, a: u32, b: u32) -> f64 {
+    (mesh.positions[a as usize] - mesh.positions[b as usize]).norm()
+}
+
+/// Splits every edge longer than [`SPLIT_RATIO`] times its target at its
+/// midpoint, projected onto the input (its curve, or its faces' patch).
+fn split_long_edges(mesh: &mut DynamicMesh, surface: &InputSurface) {
+    for _ in 0..MAX_SPLIT_SWEEPS {
+        let mut split = false;
+        for (a, b) in mesh.edges() {
+            if length(mesh, a, b) <= SPLIT_RATIO * target_length(mesh, a, b) {
+                continue;
+            }
+            let middle = 0.5 * (mesh.positions[a as usize] + mesh.positions[b as usize]);
+            let (p, size) = match mesh.curve_edges.get(&edge_key(a, b)) {
+                Some(&curve) => surface.onto_curve(&middle, curve),
+                None => {
+                    let face = mesh.edge_faces(a, b)[0];
+                    surface.onto_patch(&middle, mesh.patch[face as usize])
+                }
+            };
+            mesh.split(a, b, p, size);
+            split = true;
+        }
+        if !split {
+            break;
+        }
+    }
+}
+
+/// Collapses every edge shorter than [`COLLAPSE_RATIO`] times its target
+/// where the constraints, the topology and the geometry allow
+/// ([`collapse_keeps_geometry`]): the freer end goes onto the other.
+fn collapse_short_edges(mesh: &mut DynamicMesh, deviation: f64) {
+    let mut edges = mesh.edges();
+    edges.sort_by(|&(a, b), &(c, d)| length(mesh, a, b).total_cmp(&length(mesh, c, d)));
+    for (a, b) in edges {
+        if !mesh.vertex_alive[a as usize] || !mesh.vertex_alive[b as usize] || !mesh.has_edge(a, b) {
+            continue;
+        }
+        if length(mesh, a, b) >= COLLAPSE_RATIO * target_length(mesh, a, b) {
+            continue;
+        }
+        let freedom = |v: u32| match mesh.constraint[v as usize] {
+            Constraint::Free => 0,
+            Constraint::Curve(_) => 1,
+            Constraint::Corner => 2,
+        };
+        let order = if freedom(a) <= freedom(b) { [(a, b), (b, a)] } else { [(b, a), (a, b)] };
+        for (removed, kept) in order {
+            if mesh.can_collapse(removed, kept) && collapse_keeps_geometry(mesh, removed, kept, deviation) {
+                mesh.collapse(removed, kept);
+                break;
+            }
+        }
+    }
+}
+
+/// Whether moving `removed` onto `kept` leaves every changed face turned by
+/// less than 45°, not degenerate and with no edge over the split length, and
+/// the removed vertex (a point of the input) within `deviation` of the new
+/// faces (and of the new curve segment, for a curve vertex).
+fn collapse_keeps_geometry(mesh: &DynamicMesh, removed: u32, kept: u32, deviation: f64) -> bool {
+    let p = mesh.positions[kept as usize];
+    let old = mesh.positions[removed as usize];
+    let mut nearest = f64::INFINITY;
+    for &t in &mesh.incident[removed as usize] {
+        let tri = mesh.triangles[t as usize];
+        if tri.contains(&kept) {
+            continue;
+        }
+        let corners = tri.map(|v| if v == removed { p } else { mesh.positions[v as usize] });
+        let (normal, area2) = DynamicMesh::normal_of(&corners[0], &corners[1], &corners[2]);
+        let longest = (0..3).map(|i| (corners[i] - corners[(i + 1) % 3]).norm_squared()).fold(0.0, f64::max);
+        if area2 <= MIN_RELATIVE_AREA * longest || normal.dot(&mesh.face_normal(t)) < MIN_NORMAL_COSINE {
+            return false;
+        }
+        for &v in &tri {
+            if v != removed && length(mesh, kept, v) > SPLIT_RATIO * target_length(mesh, kept, v) {
+                return false;
+            }
+        }
+        nearest = nearest.min((crate::quad::closest_on_triangle(&old, &corners) - old).norm());
+    }
+    if nearest > deviation {
+        return false;
+    }
+    if let Constraint::Curve(curve) = mesh.constraint[removed as usize] {
+        let other = mesh
+            .neighbors(removed)
+            .into_iter()
+            .find(|&x| x != kept && mesh.curve_edges.get(&edge_key(removed, x)) == Some(&curve));
+        if let Some(x) = other {
+            let q = mesh.positions[x as usize];
+            if (crate::quad::closest_on_segment(&old, &p, &q) - old).norm() > deviation {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// Whether the flip of `a`–`b` into `c`–`d` keeps the surface: both new
+/// faces non-degenerate and facing like the old pair, bent against each
+/// other by under 45°, and the new edge within `deviation` of the old one
+/// (the flip moves the surface by the distance between the diagonals).
+fn flip_keeps_geometry(mesh: &DynamicMesh, a: u32, b: u32, c: u32, d: u32, deviation: f64) -> bool {
+    let [pa, pb, pc, pd] = [a, b, c, d].map(|v| mesh.positions[v as usize]);
+    let (n1, area1) = DynamicMesh::normal_of(&pa, &pd, &pc);
+    let (n2, area2) = DynamicMesh::normal_of(&pd, &pb, &pc);
+    let longest = (pc - pd).norm_squared().max((pa - pb).norm_squared());
+    if area1 <= MIN_RELATIVE_AREA * longest || area2 <= MIN_RELATIVE_AREA * longest || n1.dot(&n2) < MIN_NORMAL_COSINE {
+        return false;
+    }
+    let old = DynamicMesh::normal_of(&pa, &pb, &pc).0 + DynamicMesh::normal_of(&pb, &pa, &pd).0;
+    if n1.dot(&old) <= 0.0 || n2.dot(&old) <= 0.0 {
+        return false;
+    }
+    segment_distance(&pa, &pb, &pc, &pd) <= deviation
+}
+
+/// Distance between segments `p0 p1` and `q0 q1` (closest points by the
+/// clamped parameters; exact for the non-parallel case that matters here).
+fn segment_distance(p0: &Vec3, p1: &Vec3, q0: &Vec3, q1: &Vec3) -> f64 {
+    let (u, v, w) = (p1 - p0, q1 - q0, p0 - q0);
+    let (a, b, c, d, e) = (u.dot(&u), u.dot(&v), v.dot(&v), u.dot(&w), v.dot(&w));
+    let denominator = a * c - b * b;
+    let s = if denominator > 1e-300 { ((b * e - c * d) / denominator).clamp(0.0, 1.0) } else { 0.0 };
+    let t = if c > 0.0 { ((b * s + e) / c).clamp(0.0, 1.0) } else { 0.0 };
+    let s = if a > 0.0 { ((b * t - d) / a).clamp(0.0, 1.0) } else { 0.0 };
+    ((p0 + u * s) - (q0 + v * t)).norm()
+}
+
+/// Flips every edge whose flip brings its four vertices closer to valence
+/// 6 (4 on the boundary), where the geometry allows.
+fn equalize_valences(mesh: &mut DynamicMesh, deviation: f64) {
+    for (a, b) in mesh.edges() {
+        let Some(tips) = mesh.flip_tips(a, b) else { continue };
+        let (c, d) = (tips.2, tips.3);
+        let off = |v: u32, change: i64| {
+            let ideal = if mesh.is_boundary_vertex(v) { 4 } else { 6 };
+            (mesh.degree(v) as i64 + change - ideal).abs()
+        };
+        let before = off(a, 0) + off(b, 0) + off(c, 0) + off(d, 0);
+        let after = off(a, -1) + off(b, -1) + off(c, 1) + off(d, 1);
+        if after < before && flip_keeps_geometry(mesh, a, b, c, d, deviation) {
+            mesh.flip(a, b, tips);
+        }
+    }
+}
+
+/// Flips edges whose two opposite angles sum to more than π (the Delaunay
+/// criterion, which maximizes the smallest angle), until none is left or
+/// a sweep limit.
+fn delaunay_flips(mesh: &mut DynamicMesh, deviation: f64) {
+    for _ in 0..20 {
+        let mut flipped = false;
+        for (a, b) in mesh.edges() {
+            let Some(tips) = mesh.flip_tips(a, b) else { continue };
+            let (c, d) = (tips.2, tips.3);
+            let [pa, pb, pc, pd] = [a, b, c, d].map(|v| mesh.positions[v as usize]);
+            let opposite = corner_angle(&pc, &pa, &pb) + corner_angle(&pd, &pa, &pb);
+            if opposite > std::f64::consts::PI + 1e-9 && flip_keeps_geometry(mesh, a, b, c, d, deviation) {
+                mesh.flip(a, b, tips);
+                flipped = true;
+            }
+        }
+        if !flipped {
+            break;
+        }
+    }
+}
+
+/// Tangential smoothing (Botsch & Kobbelt §3, step 4): a free vertex moves
+/// toward the area-weighted centroid of its faces within its tangent plane,
+/// a curve vertex toward the middle of its two curve neighbours, and each
+/// is projected back onto the input (its patch or its curve); a move that
+/// would turn a face by 45° or more is not made.
+fn smooth(mesh: &mut DynamicMesh, surface: &InputSurface) {
+    for v in 0..mesh.positions.len() as u32 {
+        if !mesh.vertex_alive[v as usize] || mesh.incident[v as usize].is_empty() {
+            continue;
+        }
+        let p = mesh.positions[v as usize];
+        let (target, size) = match mesh.constraint[v as usize] {
+            Constraint::Corner => continue,
+            Constraint::Free => {
+                let (mut centroid, mut normal, mut total) = (Vec3::zeros(), Vec3::zeros(), 0.0);
+                for &t in &mesh.incident[v as usize] {
+                    let [a, b, c] = mesh.triangles[t as usize].map(|u| mesh.positions[u as usize]);
+                    let (n, area2) = DynamicMesh::normal_of(&a, &b, &c);
+                    centroid += (a + b + c) / 3.0 * area2;
+                    normal += n * area2;
+                    total += area2;
+                }
+                if total <= 0.0 {
+                    continue;
+                }
+                let n = normal.normalize();
+                let step = centroid / total - p;
+                let patch = mesh.patch[mesh.incident[v as usize][0] as usize];
+                surface.onto_patch(&(p + step - n * n.dot(&step)), patch)
+            }
+            Constraint::Curve(curve) => {
+                let ends: Vec<u32> = mesh
+                    .neighbors(v)
+                    .into_iter()
+                    .filter(|&x| mesh.curve_edges.get(&edge_key(v, x)) == Some(&curve))
+                    .collect();
+                let [a, b] = ends[..] else { continue };
+                let middle = 0.5 * (mesh.positions[a as usize] + mesh.positions[b as usize]);
+                surface.onto_curve(&middle, curve)
+            }
+        };
+        let keeps = mesh.incident[v as usize].iter().all(|&t| {
+            let corners = mesh.triangles[t as usize].map(|u| if u == v { target } else { mesh.positions[u as usize] });
+            let (n, area2) = DynamicMesh::normal_of(&corners[0], &corners[1], &corners[2]);
+            let longest = (0..3).map(|i| (corners[i] - corners[(i + 1) % 3]).norm_squared()).fold(0.0, f64::max);
+            area2 > MIN_RELATIVE_AREA * longest && n.dot(&mesh.face_normal(t)) >= MIN_NORMAL_COSINE
+        });
+        if keeps {
+            mesh.positions[v as usize] = target;
+            mesh.size[v as usize] = size;
+        }
+    }
+}
