@@ -1,11 +1,13 @@
 //! Cross field tests (issue 3): Poincaré–Hopf on every mesh, cube corners,
 //! feature alignment, rigid-motion invariance, torus with curvature alignment.
 
+mod common;
+
 use ricciquad::features::{detect_features, FeatureOptions, Features};
 use ricciquad::field::{compute_cross_field, cross_directions, face_frames, halfedge_angles, CrossField, FieldOptions};
 use ricciquad::mesh::shapes::{cube, sphere, torus};
 use ricciquad::mesh::{topology, IndexedMesh, SurfaceMesh, Vec3, VertexId};
-use std::f64::consts::PI;
+use std::f64::consts::{FRAC_PI_2, PI};
 
 // ----- generated meshes --------------------------------------------------------------------
 
@@ -300,4 +302,75 @@ fn bad_options_and_mismatched_features_are_rejected() {
     let other = surface(&cube(3));
     let e = compute_cross_field(&other, &features, &FieldOptions::default()).unwrap_err();
     assert_eq!(e.code(), "invalid_option");
+}
+
+/// Whether the cone angle 2π − q·π/2 (boundary: π − q·π/2) of `v` is positive.
+fn cone_angle_positive(mesh: &SurfaceMesh, v: VertexId, quarters: i32) -> bool {
+    quarters < if mesh.is_boundary_vertex(v) { 2 } else { 4 }
+}
+
+/// A circular face fanned from its centre (abc4.stl, abc9.stl): every cap
+/// triangle is fixed tangent to the rim, so the field winds once around
+/// the hub, index +1, a cone of angle 0. The hub (flat) keeps no cone and
+/// its four quarters go to four rim vertices a quarter turn apart, the
+/// corners of a square cap.
+#[test]
+fn a_fanned_disk_spreads_its_hub_onto_the_rim() {
+    let (around, rows) = (48, 4);
+    let mesh = surface(&common::fanned_cylinder(around, rows));
+    let (_, field) = field_of(&mesh, &FieldOptions::default());
+    assert_poincare_hopf("fanned cylinder", &mesh, &field);
+    assert!(mesh.vertices().all(|v| cone_angle_positive(&mesh, v, field.vertex_index[v])));
+    assert_eq!(field.spread_cones, 2);
+    let hubs = [VertexId((rows + 1) * around), VertexId((rows + 1) * around + 1)];
+    for (hub, ring) in hubs.into_iter().zip([0, rows]) {
+        assert_eq!(field.vertex_index[hub], 0, "the flat hub keeps no cone");
+        let cones: Vec<u32> = (0..around).filter(|&i| field.vertex_index[VertexId(ring * around + i)] != 0).collect();
+        assert_eq!(cones.len(), 4, "ring {ring}: {cones:?}");
+        assert!(cones.iter().all(|&i| field.vertex_index[VertexId(ring * around + i)] == 1), "ring {ring}: {cones:?}");
+        for pair in cones.windows(2) {
+            assert_eq!(pair[1] - pair[0], around / 4, "ring {ring}: cones {cones:?} not a quarter turn apart");
+        }
+    }
+}
+
+/// A flat disk, fanned from its centre into 72 spokes of 5° with 6 rings,
+/// and ten user creases from the centre to the rim leaving sectors of
+/// 10°–80° (five of them ≤ 30°): every sector maps to its surface angle
+/// rounded to quarter turns and at least one (Bommes et al. 2009 §4), so
+/// the centre's cone angle is the sum of those turns; every cone angle is
+/// positive and Σ q = 4χ.
+#[test]
+fn a_corner_of_many_narrow_sectors_opens_every_one() {
+    let (spokes, rings) = (72u32, 6u32);
+    let mut disk = IndexedMesh { positions: vec![[0.0, 0.0, 0.0]], triangles: Vec::new() };
+    for j in 1..=rings {
+        for i in 0..spokes {
+            let a = 2.0 * PI * i as f64 / spokes as f64;
+            disk.positions.push([j as f64 * a.cos(), j as f64 * a.sin(), 0.0]);
+        }
+    }
+    let id = |i: u32, j: u32| if j == 0 { 0 } else { 1 + (j - 1) * spokes + i % spokes };
+    for i in 0..spokes {
+        disk.triangles.push([0, id(i, 1), id(i + 1, 1)]);
+        for j in 1..rings {
+            disk.triangles.push([id(i, j), id(i, j + 1), id(i + 1, j + 1)]);
+            disk.triangles.push([id(i, j), id(i + 1, j + 1), id(i + 1, j)]);
+        }
+    }
+    let mesh = surface(&disk);
+    let sectors_in_spokes = [2, 4, 6, 3, 5, 12, 16, 8, 10, 6];
+    assert_eq!(sectors_in_spokes.iter().sum::<u32>(), spokes);
+    let crease_spokes: Vec<u32> = sectors_in_spokes.iter().scan(0, |at, &s| Some(std::mem::replace(at, *at + s))).collect();
+    let creases = crease_spokes.iter().flat_map(|&i| (0..rings).map(move |j| [id(i, j), id(i, j + 1)])).collect();
+    let features = detect_features(&mesh, &FeatureOptions::default().with_user_edges(creases, true)).unwrap();
+    let field = compute_cross_field(&mesh, &features, &FieldOptions::default()).unwrap();
+    assert_poincare_hopf("many-crease corner", &mesh, &field);
+    assert!(mesh.vertices().all(|v| cone_angle_positive(&mesh, v, field.vertex_index[v])));
+    let rounded_turns: i32 = sectors_in_spokes
+        .iter()
+        .map(|&s| ((s as f64 * 5f64.to_radians() / FRAC_PI_2).round() as i32).max(1))
+        .sum();
+    assert_eq!(field.vertex_index[VertexId(0)], 4 - rounded_turns, "cone angle at the corner, in quarters: 4 − q");
+    assert!(field.opened_sectors >= sectors_in_spokes.iter().filter(|&&s| s * 5 < 45).count());
 }

@@ -283,24 +283,37 @@ fn cone_angles_of_zero_are_a_typed_error_before_solving() {
 
 /// A fan-triangulated polar cap with the field following the latitudes has
 /// an index +1 singularity at the pole (the curvature-aligned field on
-/// sphere.obj): the flow must refuse it at once, naming such a vertex, not
-/// iterate towards a degenerate metric.
+/// sphere.obj): the field spreads it onto the pole's one-ring, so the flow
+/// gets only cones it can reach, and converges.
 #[test]
-fn field_cones_of_index_one_are_refused() {
+fn field_cones_of_index_one_are_spread_before_the_flow() {
     let Some(mesh) = common::load_shared("sphere.obj") else { return };
     let quarters = field_quarters(&mesh, &FieldOptions::DEFAULT.with_curvature_alignment(1.0));
-    let targets = CurvatureTargets::from_quarter_indices(&mesh, &quarters);
-    match ricci_flow(&mesh, &targets, &RicciOptions::DEFAULT) {
-        Err(Error::ImpossibleCone { vertex, boundary, .. }) => {
-            let v = VertexId(vertex);
-            assert!(impossible(&mesh, v, quarters[v]) && boundary == mesh.is_boundary_vertex(v));
+    assert!(mesh.vertices().all(|v| !impossible(&mesh, v, quarters[v])));
+    converge(&mesh, &CurvatureTargets::from_quarter_indices(&mesh, &quarters), &RicciOptions::DEFAULT);
+}
+
+/// Stages 1–3 on the CAD parts whose circular faces are fanned from a hub
+/// of valence 126–127 (the field put index +1 there, a cone of angle 0,
+/// `impossible_cone`), and on a generated fanned cylinder: the field's
+/// cones are all possible and the flow reaches them to its tolerance.
+#[test]
+fn fanned_circular_faces_get_possible_cones_and_converge() {
+    let mut meshes = vec![("fanned cylinder".to_string(), build(&common::fanned_cylinder(48, 4)))];
+    if let Some(dir) = common::shared_meshes() {
+        for name in ["wild/abc4.stl", "wild/abc9.stl"] {
+            if dir.join(name).exists() {
+                meshes.push((name.to_string(), common::load_shared(name).unwrap()));
+            } else {
+                eprintln!("note: {name} not found; skipping it");
+            }
         }
-        Ok(metric) => {
-            // The field may change to avoid such indices; then the flow must converge.
-            assert!(mesh.vertices().all(|v| !impossible(&mesh, v, quarters[v])));
-            metric.validate(1e-9).unwrap();
-        }
-        Err(other) => panic!("{other}"),
+    }
+    for (name, mesh) in meshes {
+        let quarters = field_quarters(&mesh, &FieldOptions::DEFAULT);
+        assert!(mesh.vertices().all(|v| !impossible(&mesh, v, quarters[v])), "{name}: the field asks for a cone angle ≤ 0");
+        let metric = converge(&mesh, &CurvatureTargets::from_quarter_indices(&mesh, &quarters), &RicciOptions::DEFAULT);
+        eprintln!("{name}: {} iterations, residual {:.1e}", metric.diagnostics.iterations, metric.diagnostics.residuals.last().unwrap());
     }
 }
 
@@ -337,12 +350,9 @@ fn cli_prints_the_documented_json_and_exits_3_without_convergence() {
     let farthest = ricciquad_cli(&["ricci", sphere.to_str().unwrap(), "--cones", "farthest"]);
     let farthest: serde_json::Value = serde_json::from_slice(&farthest.stdout).unwrap();
     assert_eq!((farthest["cone_source"].as_str(), farthest["cones"].as_u64()), (Some("farthest"), Some(8)));
-    // The field options are those of `ricciquad field`; an index +1 cone exits with 2.
+    // The field options are those of `ricciquad field`; its index +1 pole is spread, so the flow runs.
     let aligned = ricciquad_cli(&["ricci", sphere.to_str().unwrap(), "--curvature-alignment", "1"]);
-    if !aligned.status.success() {
-        assert_eq!(aligned.status.code(), Some(2));
-        assert!(String::from_utf8_lossy(&aligned.stderr).contains("impossible_cone"));
-    }
+    assert!(aligned.status.success(), "{}", String::from_utf8_lossy(&aligned.stderr));
     for key in ["flips", "ms"] {
         assert!(json[key].is_number(), "{key}");
     }

@@ -28,11 +28,14 @@
 //!   integer quarters, so that Σ q_v = 4χ holds exactly ([`index`] docs).
 //!   The matching is the rounded field rotation, except across one feature
 //!   edge of every sector that would otherwise collapse to an angle of zero
-//!   in the parameterization ([`sectors`]); the parameterization takes the
-//!   matchings from here.
+//!   in the parameterization ([`sectors`]), and across the spokes of a
+//!   vertex whose cone angle 2π − q_v·π/2 (boundary: π − q_v·π/2) would not
+//!   be positive, which spreads its index onto its one-ring ([`cones`]); the
+//!   parameterization takes the matchings from here.
 //!
 //! Invariants of [`CrossField`] (checked by [`CrossField::validate`]):
-//! p_e ∈ {0,1,2,3} and 0 on boundary edges; Σ_v q_v = 4χ; `singularities`
+//! p_e ∈ {0,1,2,3} and 0 on boundary edges; Σ_v q_v = 4χ; every cone angle
+//! positive (q_v ≤ 3 inside, q_v ≤ 1 on the boundary); `singularities`
 //! lists exactly the vertices with q_v ≠ 0, in id order; θ_f ∈ (−π/4, π/4].
 //!
 //! ```
@@ -52,6 +55,7 @@
 //! field.validate(&mesh).unwrap();
 //! ```
 
+mod cones;
 mod constraints;
 mod curvature;
 mod frames;
@@ -137,6 +141,9 @@ pub struct CrossField {
     /// Feature sectors narrower than 45° that the field crossed without
     /// turning, opened to a quarter turn by one matching each ([`sectors`]).
     pub opened_sectors: usize,
+    /// Vertices whose cone angle would not have been positive, their index
+    /// spread onto their one-ring ([`cones`]).
+    pub spread_cones: usize,
 }
 
 /// One singularity in the summary: index as a fraction (±0.25, …).
@@ -162,6 +169,8 @@ pub struct FieldSummary {
     pub energy: f64,
     /// Collapsed feature sectors opened ([`CrossField::opened_sectors`]).
     pub opened_sectors: usize,
+    /// Impossible cones spread onto their one-ring ([`CrossField::spread_cones`]).
+    pub spread_cones: usize,
 }
 
 /// Computes the feature-aligned smooth cross field of `mesh`; see the
@@ -226,7 +235,9 @@ pub fn compute_cross_field(
     let mut matching = index::matchings(mesh, &transport, &angle);
     let opened_sectors = sectors::open_collapsed_sectors(mesh, features, &angles, &transport, &angle, &mut matching).len();
     let defects = frames::angle_defects_from_positions(mesh);
-    let vertex_index = index::vertex_indices(mesh, &angles, &transport, &angle, &matching, &defects)?;
+    let mut vertex_index = index::vertex_indices(mesh, &angles, &transport, &angle, &matching, &defects)?;
+    let spread_input = cones::SpreadInput { mesh, features, transport: &transport, theta: &angle, defects: &defects };
+    let spread_cones = cones::spread_impossible_cones(&spread_input, &mut matching, &mut vertex_index).len();
     let period_jump = matching.map(|m| m.rem_euclid(4) as u8);
     let energy = unit_energy(mesh, &transport, &weights, &angle);
     let singularities = mesh
@@ -234,7 +245,7 @@ pub fn compute_cross_field(
         .filter(|&v| vertex_index[v] != 0)
         .map(|v| Singularity { vertex: v, index_quarters: vertex_index[v] })
         .collect();
-    let field = CrossField { angle, period_jump, vertex_index, singularities, energy, opened_sectors };
+    let field = CrossField { angle, period_jump, vertex_index, singularities, energy, opened_sectors, spread_cones };
     field.validate(mesh)?;
     Ok(field)
 }
@@ -281,6 +292,9 @@ impl CrossField {
         if sum != 4 * chi {
             return fail(format!("indices sum to {sum} quarters, not 4χ = {}", 4 * chi));
         }
+        if let Some(v) = mesh.vertices().find(|&v| self.vertex_index[v] > cones::max_possible_quarters(mesh, v)) {
+            return fail(format!("vertex {v} has index {} quarters, a cone angle ≤ 0", self.vertex_index[v]));
+        }
         let expected: Vec<Singularity> = mesh
             .vertices()
             .filter(|&v| self.vertex_index[v] != 0)
@@ -308,6 +322,7 @@ impl CrossField {
             other: self.singularities.len() - valence3 - valence5,
             energy: self.energy,
             opened_sectors: self.opened_sectors,
+            spread_cones: self.spread_cones,
         }
     }
 }

@@ -54,26 +54,79 @@ pub(crate) fn open_collapsed_sectors(
     matching: &mut EdgeData<i32>,
 ) -> Vec<EdgeId> {
     let mut changed = Vec::new();
-    let mut fan: Vec<HalfedgeId> = Vec::new();
     for v in mesh.vertices() {
         if mesh.is_boundary_vertex(v) {
             continue;
         }
-        fan.clear();
-        fan.extend(mesh.outgoing(v));
-        let sharp: Vec<usize> = (0..fan.len()).filter(|&i| features.is_feature[mesh.edge(fan[i])]).collect();
+        let fan: Vec<HalfedgeId> = mesh.outgoing(v).collect();
+        let sharp: Vec<HalfedgeId> = fan.iter().copied().filter(|&h| features.is_feature[mesh.edge(h)]).collect();
         if sharp.len() < 2 {
             continue;
         }
-        for (s, &start) in sharp.iter().enumerate() {
-            let end = sharp[(s + 1) % sharp.len()];
-            let faces: Vec<HalfedgeId> = (0..(end + fan.len() - start) % fan.len()).map(|d| fan[(start + d) % fan.len()]).collect();
-            if !faces.is_empty() && sector_quarters(mesh, transport, theta, matching, &faces) == 0 {
+        for &start in &sharp {
+            let faces = sector_starting_at(mesh, features, start);
+            if sector_quarters(mesh, transport, theta, matching, &faces) == 0 {
                 changed.push(open_sector(mesh, features, angles, theta, matching, &faces));
             }
         }
     }
     changed
+}
+
+/// The sector of an interior vertex that starts at its outgoing feature
+/// halfedge `start`: `start` and the outgoing halfedges CCW after it up to
+/// (not including) the next feature edge; their faces are the sector's.
+fn sector_starting_at(mesh: &SurfaceMesh, features: &Features, start: HalfedgeId) -> Vec<HalfedgeId> {
+    let mut sector = vec![start];
+    let mut h = turn_ccw(mesh, start);
+    while h != start && !features.is_feature[mesh.edge(h)] {
+        sector.push(h);
+        h = turn_ccw(mesh, h);
+    }
+    sector
+}
+
+/// k_s of the sector of `tail(h)` whose faces include `face(h)`, for an
+/// outgoing non-feature halfedge `h`; `None` when `tail(h)` is on the
+/// boundary or on no feature edge (it has no sectors).
+pub(super) fn quarters_of_sector_holding(
+    mesh: &SurfaceMesh,
+    features: &Features,
+    transport: &EdgeData<f64>,
+    theta: &FaceData<f64>,
+    matching: &EdgeData<i32>,
+    h: HalfedgeId,
+) -> Option<i32> {
+    if mesh.is_boundary_vertex(mesh.tail(h)) {
+        return None;
+    }
+    let mut start = h;
+    while !features.is_feature[mesh.edge(start)] {
+        start = turn_cw(mesh, start);
+        if start == h {
+            return None;
+        }
+    }
+    Some(sector_quarters(mesh, transport, theta, matching, &sector_starting_at(mesh, features, start)))
+}
+
+/// The next outgoing halfedge CCW around `tail(h)` (across `face(h)`).
+fn turn_ccw(mesh: &SurfaceMesh, h: HalfedgeId) -> HalfedgeId {
+    mesh.twin(mesh.prev(h))
+}
+
+/// The next outgoing halfedge CW around `tail(h)`.
+fn turn_cw(mesh: &SurfaceMesh, h: HalfedgeId) -> HalfedgeId {
+    mesh.next(mesh.twin(h))
+}
+
+/// Moves one quarter of index from `head(h)` to `tail(h)` by changing the
+/// matching of h's edge by one (q_v = 4n_v − Σ sign·m over v's crossings,
+/// [`super::index`]; an interior edge is a crossing at both ends, with
+/// opposite signs, so Σ q_v is unchanged).
+pub(super) fn move_quarter_towards_tail(mesh: &SurfaceMesh, matching: &mut EdgeData<i32>, h: HalfedgeId) {
+    let e = mesh.edge(h);
+    matching[e] += if mesh.edge_halfedge(e) == h { 1 } else { -1 };
 }
 
 /// k_s of the sector whose faces are `face(h)` for the outgoing halfedges
@@ -118,8 +171,7 @@ fn open_sector(mesh: &SurfaceMesh, features: &Features, angles: &HalfedgeData<f6
     let edge = mesh.edge(into_v);
     let onward = path_off_the_curves(mesh, features, into_v, into_v == closing);
     for h in std::iter::once(into_v).chain(onward) {
-        let e = mesh.edge(h);
-        matching[e] += if mesh.edge_halfedge(e) == h { 1 } else { -1 };
+        move_quarter_towards_tail(mesh, matching, h);
     }
     edge
 }
@@ -138,14 +190,12 @@ const MAX_CONE_PATH_EDGES: usize = 12;
 /// hence the shortest path and the cap (module docs for why the path).
 fn path_off_the_curves(mesh: &SurfaceMesh, features: &Features, into_v: HalfedgeId, ccw: bool) -> Vec<HalfedgeId> {
     let is_feature = |h: HalfedgeId| features.is_feature[mesh.edge(h)] || mesh.is_boundary_halfedge(h) || mesh.is_boundary_halfedge(mesh.twin(h));
-    let turn_ccw = |h: HalfedgeId| mesh.twin(mesh.prev(h));
-    let turn_cw = |h: HalfedgeId| mesh.next(mesh.twin(h));
     // The outgoing non-feature halfedges met turning from `from` (excluded) until a feature edge.
-    let sector_from = |from: HalfedgeId, turn: &dyn Fn(HalfedgeId) -> HalfedgeId, out: &mut Vec<HalfedgeId>| {
-        let mut h = turn(from);
+    let sector_from = |from: HalfedgeId, turn: fn(&SurfaceMesh, HalfedgeId) -> HalfedgeId, out: &mut Vec<HalfedgeId>| {
+        let mut h = turn(mesh, from);
         while !is_feature(h) && h != from {
             out.push(h);
-            h = turn(h);
+            h = turn(mesh, h);
         }
     };
     // `is_feature` counts boundary edges, so this excludes boundary vertices too.
@@ -154,7 +204,7 @@ fn path_off_the_curves(mesh: &SurfaceMesh, features: &Features, into_v: Halfedge
     let mut toward_w: VertexData<Option<HalfedgeId>> = VertexData::filled(mesh.vertex_count(), None);
     let w = mesh.tail(into_v);
     let mut layer = Vec::new();
-    sector_from(into_v, if ccw { &turn_ccw } else { &turn_cw }, &mut layer);
+    sector_from(into_v, if ccw { turn_ccw } else { turn_cw }, &mut layer);
     for _ in 0..MAX_CONE_PATH_EDGES {
         let mut next_layer = Vec::new();
         for &h in &layer {
@@ -173,8 +223,8 @@ fn path_off_the_curves(mesh: &SurfaceMesh, features: &Features, into_v: Halfedge
                 return path;
             }
             // x lies on a curve: stay in the sector the path came in by.
-            sector_from(mesh.twin(h), &turn_ccw, &mut next_layer);
-            sector_from(mesh.twin(h), &turn_cw, &mut next_layer);
+            sector_from(mesh.twin(h), turn_ccw, &mut next_layer);
+            sector_from(mesh.twin(h), turn_cw, &mut next_layer);
         }
         layer = next_layer;
     }

@@ -89,3 +89,31 @@ pub fn orient(
         }
     }
 }
+
+/// A closed cylinder of radius 1 and height 1 with `around` side columns
+/// and `rows` side rows, each end capped by a fan of `around` triangles
+/// from a hub (how CAD exporters tessellate a circular face): every cap
+/// triangle touches the 90° rim. Vertex ids: ring j (0 = bottom) position
+/// i is `j·around + i`; the hubs are the last two vertices (bottom, top).
+pub fn fanned_cylinder(around: u32, rows: u32) -> ricciquad::mesh::IndexedMesh {
+    let mut mesh = ricciquad::mesh::IndexedMesh::default();
+    for j in 0..=rows {
+        for i in 0..around {
+            let a = 2.0 * std::f64::consts::PI * i as f64 / around as f64;
+            mesh.positions.push([a.cos(), a.sin(), j as f64 / rows as f64]);
+        }
+    }
+    let (bottom, top) = ((rows + 1) * around, (rows + 1) * around + 1);
+    mesh.positions.push([0.0, 0.0, 0.0]);
+    mesh.positions.push([0.0, 0.0, 1.0]);
+    let id = |i: u32, j: u32| j * around + i % around;
+    for i in 0..around {
+        for j in 0..rows {
+            mesh.triangles.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+            mesh.triangles.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+        mesh.triangles.push([bottom, id(i + 1, 0), id(i, 0)]);
+        mesh.triangles.push([top, id(i, rows), id(i + 1, rows)]);
+    }
+    mesh
+}
