@@ -247,6 +247,8 @@ export interface FieldSummary {
   energy: number;
   /** Feature sectors narrower than 45° the field crossed without turning, opened to a quarter turn (one period jump each). */
   opened_sectors: number;
+  /** Vertices whose cone angle would have been ≤ 0 (e.g. the hub of a fanned circular face), their index spread onto their one-ring (one period jump per spoke). */
+  spread_cones: number;
 }
 
 /** How the dynamic discrete Ricci flow went (paper §3.2, Fig. 9). */
