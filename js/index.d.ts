@@ -130,6 +130,15 @@ export interface RemeshOptions extends InputOptions {
    */
   retryDensities?: boolean;
   /**
+   * Re-tessellate every component first (stage 0, CLI `--retessellate`):
+   * isotropic triangles of about the quad edge length, feature curves and
+   * boundaries kept as constrained polylines, every vertex on the input.
+   * The stages from the cross field on then run on those triangles; the
+   * quality report still measures against the input. What it did is in
+   * `report.components[i].retessellation`. Default false.
+   */
+  retessellate?: boolean;
+  /**
    * What happens to those small components (CLI `--small-components`):
    * `"drop"` leaves them out, `"copy"` copies their triangles unchanged (the
    * output is then not all quads). Both are listed in
@@ -486,6 +495,8 @@ export interface QualityReport {
 /** Milliseconds per stage (summed over components), and the total. */
 export interface StageTimings {
   features: number;
+  /** Stage 0, 0 when it did not run. */
+  retessellation: number;
   cross_field: number;
   ricci: number;
   cut: number;
@@ -524,6 +535,8 @@ export interface ComponentReport {
   curvature_retry: { curvature_alignment: number; missed_before: number; missed_after: number | null; error: string | null; kept: boolean } | null;
   /** The density retry (see `retryDensities`), null when the result after the curvature retry met every bound. `missed_before`: bounds missed before it; `tries`: each quad-count `factor` tried, with the bounds its result `missed` and its `hausdorff` distance (null when a stage failed, with `error` saying why); `kept`: the factor of the kept try, or null. When a try is kept, `param`, `quad` and `extraction` describe it. */
   density_retry: { missed_before: number; tries: { factor: number; missed: number | null; hausdorff: number | null; error: string | null }[]; kept: number | null } | null;
+  /** The re-tessellation (see `retessellate`), null when it did not run: triangle counts and smallest angle (degrees) before and after, `small_angle_triangles` (an angle under 20° not between two feature curves meeting at a corner), the target `edge_length`, its two-sided `hausdorff` distance to the input relative to the diagonal, and its time `ms`. */
+  retessellation: { triangles_before: number; triangles_after: number; min_angle_before: number; min_angle_after: number; small_angle_triangles: number; edge_length: number; hausdorff: number; ms: number } | null;
   timings_ms: StageTimings;
 }
 

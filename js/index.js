@@ -29,6 +29,7 @@ const OPTION_CHECKS = {
   refineHausdorff: number({ min: 0, max: 1, exclusive: true, exclusiveMin: false, unit: 'of the bounding-box diagonal' }),
   retryCurvatureAlignment: number({ min: 0 }),
   retryDensities: boolean(),
+  retessellate: boolean(),
   validate: boolean(),
   compareCg: boolean(),
 };

@@ -22,6 +22,7 @@
 //! | `refineHausdorff` | number ≥ 0 | `--refine-hausdorff F` | 0.008 (0: never refine) |
 //! | `retryCurvatureAlignment` | number ≥ 0 | `--retry-curvature-alignment W` | 0.1 (0: never retry) |
 //! | `retryDensities` | boolean | `--no-retry-densities` (negated) | true |
+//! | `retessellate` | boolean | `--retessellate` | false |
 //! | `validate`     | boolean | `--no-validate` (negated) | true |
 //! | `compareCg`    | boolean | (none)            | false: no CG comparison (paper Fig. 9) |
 //!
@@ -55,6 +56,7 @@ const REMESH_KEYS: [&str; 10] = [
     "refineHausdorff",
     "retryCurvatureAlignment",
     "retryDensities",
+    "retessellate",
     "validate",
     "compareCg",
 ];
@@ -120,6 +122,8 @@ pub(super) struct RemeshJsOptions {
     pub retry_curvature_alignment: Option<Option<f64>>,
     /// `!--no-retry-densities`; `None`: retry (the default).
     pub retry_densities: Option<bool>,
+    /// `--retessellate`; `None`: the pipeline's default.
+    pub retessellate: Option<bool>,
     /// `!--no-validate`; `None`: validate (the default).
     pub validate: Option<bool>,
     /// Run the CG comparison of paper Fig. 9 (no CLI flag). Default false.
@@ -191,6 +195,7 @@ impl RemeshJsOptions {
                     options.retry_curvature_alignment = Some(weight);
                 }
                 "retryDensities" => options.retry_densities = Some(expect_bool("retryDensities", field)?),
+                "retessellate" => options.retessellate = Some(expect_bool("retessellate", field)?),
                 "validate" => options.validate = Some(expect_bool("validate", field)?),
                 "compareCg" => options.compare_cg = expect_bool("compareCg", field)?,
                 _ => return Ok(false),

@@ -33,6 +33,7 @@ export interface RemeshOptions extends MeshOptions {
   retryCurvatureAlignment?: number;
   /** When a component's quads still miss a quality bound after the curvature retry, rerun the parameterization and extraction at 1.04, 1.08, 1.12, 1.16, 0.96 and 0.92 times the quad count until one meets every bound, and keep the result that misses fewer bounds (CLI: `--no-retry-densities` turns it off; result in `report.components[i].density_retry`). Default true. */
   retryDensities?: boolean;
+  retessellate?: boolean;
   /** Check the output (all quads, manifold, genus, no T-junctions) and throw `code: "internal"` if it fails (CLI: `--no-validate` turns it off). Default true. */
   validate?: boolean;
   /** Also run the conjugate-gradient comparison of paper Fig. 9 (Ricci start vs zero start): fills `cgRicciStart`/`cgZeroStart`. Default false. */
@@ -117,6 +118,9 @@ fn pipeline_options(js: &RemeshJsOptions, input_vertices: usize) -> RemeshOption
     }
     if let Some(weight) = js.retry_curvature_alignment {
         options.retry_curvature_alignment = weight;
+    }
+    if let Some(retess) = js.retessellate {
+        options.retessellate = retess;
     }
     if let Some(retry) = js.retry_densities {
         options.retry_densities = retry;

@@ -20,13 +20,14 @@ const REMESH_OPTIONS: &[&str] = &[
     "refine-hausdorff",
     "retry-curvature-alignment",
     "no-retry-densities",
+    "retessellate",
     "small-components",
     "no-validate",
 ];
 
 /// Runs the subcommand on the raw arguments after `remesh`.
 pub fn run(raw: &[String]) -> Result<serde_json::Value, Error> {
-    let switches: Vec<&str> = input::INPUT_SWITCHES.iter().copied().chain(["no-validate", "no-retry-densities"]).collect();
+    let switches: Vec<&str> = input::INPUT_SWITCHES.iter().copied().chain(["no-validate", "no-retry-densities", "retessellate"]).collect();
     let args = Args::parse(raw, &switches)?;
     let known: Vec<&str> = input::INPUT_OPTIONS.iter().chain(REMESH_OPTIONS).chain(field::FIELD_OPTIONS).copied().collect();
     args.reject_unknown(&known)?;
@@ -52,6 +53,7 @@ pub fn run(raw: &[String]) -> Result<serde_json::Value, Error> {
     };
     options.validate_output = !args.flag("no-validate");
     options.retry_densities = !args.flag("no-retry-densities");
+    options.retessellate = args.flag("retessellate");
     if let Some(limit) = args.value::<f64>("refine-hausdorff")? {
         options.refine_hausdorff = refine_limit(limit).map_err(|message| Error::invalid_option("--refine-hausdorff", message))?;
     }

@@ -1,0 +1,148 @@
+//! Stage 0, the re-tessellation: its guarantees checked on the result with
+//! this file's own measures (topology from the triangles, closest points by
+//! a grid over the input) on generated CAD-like meshes (fans, needles,
+//! creases) and on shared ones.
+
+mod common;
+
+use ricciquad::features::{detect_features, FeatureOptions, Features};
+use ricciquad::mesh::{face_components, shapes, topology, SurfaceMesh};
+use ricciquad::pipeline::{remesh, RemeshOptions};
+use ricciquad::quad::PrimitiveGrid;
+use ricciquad::retess::{min_angle_degrees, retessellate, RetessOptions, Retessellation};
+
+fn retessellated(mesh: &SurfaceMesh, edge_length: f64) -> (Features, Retessellation) {
+    let features = detect_features(mesh, &FeatureOptions::default()).unwrap();
+    let result = retessellate(mesh, &features, &RetessOptions::with_edge_length(edge_length)).expect("re-tessellates");
+    (features, result)
+}
+
+/// Every guarantee of the stage that holds on any input: the same topology,
+/// the same corners and curves, every vertex on the input surface and every
+/// feature vertex on an input feature edge, every boundary edge a feature.
+fn assert_keeps_the_input(input: &SurfaceMesh, input_features: &Features, r: &Retessellation) {
+    let (before, after) = (topology(input.connectivity()), topology(r.mesh.connectivity()));
+    assert_eq!(
+        (before.euler_characteristic, before.genus, before.boundary_loops),
+        (after.euler_characteristic, after.genus, after.boundary_loops)
+    );
+    assert_eq!(face_components(r.mesh.connectivity()).1, face_components(input.connectivity()).1);
+
+    let position = |m: &SurfaceMesh, v| m.positions()[v];
+    let mut corners_before: Vec<[u64; 3]> =
+        input_features.corners.iter().map(|&v| position(input, v).map(f64::to_bits).into()).collect();
+    let mut corners_after: Vec<[u64; 3]> =
+        r.features.corners.iter().map(|&v| position(&r.mesh, v).map(f64::to_bits).into()).collect();
+    corners_before.sort_unstable();
+    corners_after.sort_unstable();
+    assert_eq!(corners_before, corners_after, "every corner kept, in place");
+    assert_eq!(r.features.curves.len(), input_features.curves.len());
+    let closed = |f: &Features| f.curves.iter().filter(|c| c.closed).count();
+    assert_eq!(closed(&r.features), closed(input_features));
+
+    let diagonal = input.bbox_diagonal();
+    let p = input.positions();
+    let faces = PrimitiveGrid::triangles(input.faces().map(|f| input.face_vertices(f).map(|v| p[v])).collect());
+    let segments =
+        PrimitiveGrid::segments(input_features.edges.iter().map(|&e| input.edge_vertices(e).map(|v| p[v])).collect());
+    for v in r.mesh.vertices() {
+        let q = r.mesh.positions()[v];
+        let d = faces.closest(&q).unwrap().distance;
+        assert!(d <= 1e-9 * diagonal, "vertex {v} is {d} off the input");
+    }
+    for &e in &r.features.edges {
+        for v in r.mesh.edge_vertices(e) {
+            let d = segments.closest(&r.mesh.positions()[v]).unwrap().distance;
+            assert!(d <= 1e-9 * diagonal, "feature vertex {v} is {d} off the input's feature edges");
+        }
+    }
+    for e in r.mesh.edges() {
+        assert!(!r.mesh.is_boundary_edge(e) || r.features.is_feature[e]);
+    }
+    assert_eq!(r.report.triangles_after, r.mesh.face_count());
+}
+
+/// A CAD-style cylinder: two fans of valence 48 and side triangles of
+/// 7° (height 1, width 0.13), the two rims sharp. Afterwards no triangle
+/// has an angle under 20°, and the surface moved by under 0.1% of the
+/// diagonal.
+#[test]
+fn a_fanned_cylinder_gets_well_shaped_triangles_on_the_same_surface() {
+    let mesh = SurfaceMesh::new(&common::fanned_cylinder(48, 1)).unwrap();
+    assert!(min_angle_degrees(&mesh) < 8.0);
+    let (features, r) = retessellated(&mesh, 0.15);
+    assert_keeps_the_input(&mesh, &features, &r);
+    assert_eq!(r.report.small_angle_triangles, 0, "{:?}", r.report);
+    assert!(r.report.min_angle_after >= 20.0, "{:?}", r.report);
+    assert!(r.report.hausdorff <= 1e-3, "{:?}", r.report);
+    let degree = |m: &SurfaceMesh| m.vertices().map(|v| m.vertex_degree(v)).max().unwrap();
+    assert!(degree(&r.mesh) <= 12, "the fans are gone: valence {}", degree(&r.mesh));
+}
+
+/// A cube (eight corners, twelve straight creases) made coarser and finer:
+/// the creases and corners stay, and the triangle count follows the
+/// requested length.
+#[test]
+fn a_cube_keeps_its_corners_and_creases_at_any_length() {
+    let mesh = SurfaceMesh::new(&shapes::cube(4)).unwrap();
+    let mut counts = Vec::new();
+    for length in [0.5, 0.2, 0.1] {
+        let (features, r) = retessellated(&mesh, length);
+        assert_keeps_the_input(&mesh, &features, &r);
+        assert_eq!(r.features.corners.len(), 8);
+        assert!(r.report.min_angle_after >= 20.0, "at {length}: {:?}", r.report);
+        assert!(r.report.hausdorff <= 1e-9, "a cube's faces are flat: {:?}", r.report);
+        counts.push(r.mesh.face_count());
+    }
+    assert!(counts[0] < counts[1] && counts[1] < counts[2], "{counts:?}");
+}
+
+/// A smooth closed surface of genus one, no features.
+#[test]
+fn a_torus_keeps_its_genus_and_stays_close() {
+    let mesh = SurfaceMesh::new(&shapes::torus(48, 24, 2.0, 0.6)).unwrap();
+    let (features, r) = retessellated(&mesh, 0.2);
+    assert!(features.edges.is_empty());
+    assert_keeps_the_input(&mesh, &features, &r);
+    assert!(r.report.hausdorff <= 1e-3, "{:?}", r.report);
+    assert_eq!(r.report.small_angle_triangles, 0, "{:?}", r.report);
+}
+
+/// Shared CAD meshes at the quad edge length of their default density.
+#[test]
+fn shared_cad_meshes_keep_topology_features_and_surface() {
+    for name in ["fandisk.off", "joint.off"] {
+        let Some(mesh) = common::load_shared(name) else { return };
+        let area: f64 = ricciquad::mesh::face_areas(mesh.connectivity(), &mesh.edge_lengths()).as_slice().iter().sum();
+        let (features, r) = retessellated(&mesh, (area / mesh.vertex_count() as f64).sqrt());
+        assert_keeps_the_input(&mesh, &features, &r);
+        assert!(r.report.min_angle_after >= r.report.min_angle_before.min(10.0), "{name}: {:?}", r.report);
+        // Measured: fandisk 0.17%, joint 0.36%: the goal of 0.1% is not met on
+        // every input yet (docs/ARCHITECTURE.md, "Current limits").
+        assert!(r.report.hausdorff <= 4e-3, "{name}: {:?}", r.report);
+    }
+}
+
+/// The whole pipeline with the stage on: a valid all-quad mesh, the stage
+/// reported, and the quality report measured against the input (its
+/// sample of the input is the input's, not the re-tessellated mesh's).
+#[test]
+fn the_pipeline_runs_on_the_retessellated_mesh_and_reports_against_the_input() {
+    let mesh = SurfaceMesh::new(&common::fanned_cylinder(48, 4)).unwrap();
+    let mut options = RemeshOptions::default();
+    options.retessellate = true;
+    options.param = options.param.with_target_faces(400);
+    let result = remesh(&mesh, &options, &mut |_| {}).expect("remeshes");
+    let component = &result.report.components[0];
+    let stage = component.retessellation.as_ref().expect("stage 0 ran");
+    assert_eq!(stage.triangles_before, mesh.face_count());
+    assert_eq!(result.stages[0].input.face_count(), mesh.face_count());
+    assert_ne!(result.stages[0].mesh.face_count(), mesh.face_count());
+    assert!(result.quad_mesh.polygons.is_empty() && !result.quad_mesh.quads.is_empty());
+    assert!(result.report.quad.hausdorff.relative < 0.01, "{:?}", result.report.quad.hausdorff);
+    assert!(result.report.timings_ms.retessellation > 0.0);
+    options.retessellate = false;
+    let off = remesh(&mesh, &options, &mut |_| {}).unwrap();
+    assert!(off.report.components[0].retessellation.is_none());
+    assert_eq!(off.stages[0].mesh.face_count(), mesh.face_count());
+}
