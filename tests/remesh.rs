@@ -12,88 +12,9 @@
 
 mod common;
 
-use ricciquad::features::detect_features;
-use ricciquad::mesh::{shapes, SurfaceMesh, Vec3};
+use common::acceptance::{assert_acceptable, check_valid, parse_obj, quality, Polygons};
+use ricciquad::mesh::{shapes, SurfaceMesh};
 use ricciquad::pipeline::{remesh, RemeshOptions};
-use ricciquad::quad::{feature_preservation, hausdorff_distance, quad_normal, scaled_jacobian, PrimitiveGrid, QuadMesh, FEATURE_TOLERANCE};
-use std::collections::HashMap;
-
-/// Polygons read back from OBJ text by this test's own parser.
-struct Polygons {
-    positions: Vec<[f64; 3]>,
-    faces: Vec<Vec<u32>>,
-}
-
-fn parse_obj(text: &str) -> Polygons {
-    let mut positions = Vec::new();
-    let mut faces = Vec::new();
-    for line in text.lines() {
-        let mut words = line.split_whitespace();
-        match words.next() {
-            Some("v") => {
-                let p: Vec<f64> = words.take(3).map(|w| w.parse().expect("coordinate")).collect();
-                positions.push([p[0], p[1], p[2]]);
-            }
-            Some("f") => faces.push(
-                words.map(|w| w.split('/').next().unwrap().parse::<u32>().expect("index") - 1).collect(),
-            ),
-            _ => {}
-        }
-    }
-    Polygons { positions, faces }
-}
-
-/// Topology of the polygons: (non-manifold edges, misoriented edges, genus, boundary loops, components).
-fn topology(p: &Polygons) -> (usize, usize, i64, usize, usize) {
-    let mut directed: HashMap<(u32, u32), usize> = HashMap::new();
-    let mut undirected: HashMap<(u32, u32), usize> = HashMap::new();
-    for f in &p.faces {
-        for i in 0..f.len() {
-            let (a, b) = (f[i], f[(i + 1) % f.len()]);
-            *directed.entry((a, b)).or_default() += 1;
-            *undirected.entry((a.min(b), a.max(b))).or_default() += 1;
-        }
-    }
-    let non_manifold = undirected.values().filter(|&&n| n > 2).count();
-    let misoriented = directed.values().filter(|&&n| n > 1).count();
-    // Union-find over vertices through face edges: components; and over boundary edges: loops.
-    fn find(parent: &mut [usize], x: usize) -> usize {
-        let mut r = x;
-        while parent[r] != r {
-            r = parent[r];
-        }
-        let mut y = x;
-        while parent[y] != r {
-            let next = parent[y];
-            parent[y] = r;
-            y = next;
-        }
-        r
-    }
-    let n = p.positions.len();
-    let used: std::collections::HashSet<u32> = p.faces.iter().flatten().copied().collect();
-    let mut parent: Vec<usize> = (0..n).collect();
-    for &(a, b) in undirected.keys() {
-        let (ra, rb) = (find(&mut parent, a as usize), find(&mut parent, b as usize));
-        parent[ra] = rb;
-    }
-    let components = used.iter().map(|&v| find(&mut parent, v as usize)).collect::<std::collections::HashSet<_>>().len();
-    let boundary: Vec<(u32, u32)> = undirected.iter().filter(|(_, &c)| c == 1).map(|(&e, _)| e).collect();
-    let mut bparent: Vec<usize> = (0..n).collect();
-    for &(a, b) in &boundary {
-        let (ra, rb) = (find(&mut bparent, a as usize), find(&mut bparent, b as usize));
-        bparent[ra] = rb;
-    }
-    let loops = boundary.iter().map(|&(a, _)| find(&mut bparent, a as usize)).collect::<std::collections::HashSet<_>>().len();
-    let chi = used.len() as i64 - undirected.len() as i64 + p.faces.len() as i64;
-    let genus = (2 * components as i64 - loops as i64 - chi) / 2;
-    (non_manifold, misoriented, genus, loops, components)
-}
-
-/// The input's triangles as corner positions.
-fn input_triangles(mesh: &SurfaceMesh) -> Vec<[Vec3; 3]> {
-    mesh.faces().map(|f| mesh.face_vertices(f).map(|v| mesh.positions()[v])).collect()
-}
 
 /// Remeshes with the CLI's defaults and checks the output topology on the
 /// re-read OBJ; returns the re-read polygons and the run's parameterization flips.
@@ -106,54 +27,17 @@ fn valid(name: &str, mesh: &SurfaceMesh, genus: i64, loops: usize) -> (Polygons,
     (polys, result.report.stages.param.checks.flipped_triangles)
 }
 
-/// All quads, manifold, oriented, one component, the given genus and boundary loops.
-fn check_valid(name: &str, polys: &Polygons, genus: i64, loops: usize) {
-    assert!(!polys.faces.is_empty(), "{name}: no faces");
-    let non_quads = polys.faces.iter().filter(|f| f.len() != 4).count();
-    assert_eq!(non_quads, 0, "{name}: {non_quads} faces are not quads");
-    let (non_manifold, misoriented, out_genus, out_loops, components) = topology(&polys);
-    assert_eq!(non_manifold, 0, "{name}: non-manifold edges");
-    assert_eq!(misoriented, 0, "{name}: inconsistently oriented edges");
-    assert_eq!(components, 1, "{name}: components");
-    assert_eq!((out_genus, out_loops), (genus, loops), "{name}: genus and boundary loops");
-}
-
 /// The quality bounds on a valid output.
 fn acceptable(name: &str, mesh: &SurfaceMesh, genus: i64, loops: usize) {
     let (polys, param_flips) = valid(name, mesh, genus, loops);
-    let options = RemeshOptions::default();
-    let pos = |i: u32| Vec3::from(polys.positions[i as usize]);
-    let quads: Vec<[u32; 4]> = polys.faces.iter().map(|f| [f[0], f[1], f[2], f[3]]).collect();
-    let min_sj = quads.iter().map(|q| scaled_jacobian(&q.map(pos))).fold(f64::INFINITY, f64::min);
-    assert!(min_sj > 0.2, "{name}: min scaled Jacobian {min_sj}");
-
-    // Flipped quads: against the normal of the input triangle closest to the
-    // centroid (exact point–triangle distance; the triangle with the nearest
-    // centroid can sit across a thin part).
-    let triangles = input_triangles(mesh);
-    let grid = PrimitiveGrid::triangles(triangles.clone());
-    let flipped = quads
-        .iter()
-        .filter(|q| {
-            let p = q.map(pos);
-            let c = (p[0] + p[1] + p[2] + p[3]) / 4.0;
-            let [a, b, t] = triangles[grid.closest(&c).expect("input triangles").index];
-            quad_normal(&p).dot(&(b - a).cross(&(t - a))) <= 0.0
-        })
-        .count();
-    assert_eq!(flipped, 0, "{name}: flipped quads");
-
-    let reread = QuadMesh { positions: polys.positions.clone(), quads, polygons: Vec::new() };
-    let hausdorff = hausdorff_distance(&reread, mesh);
-    assert!(hausdorff.relative < 0.01, "{name}: Hausdorff {} of the diagonal", hausdorff.relative);
-    let features = detect_features(mesh, &options.features).expect("features");
-    let kept = feature_preservation(&reread, mesh, &features.edges, FEATURE_TOLERANCE * mesh.bbox_diagonal());
-    assert!(kept.samples == 0 || kept.fraction >= 0.95, "{name}: feature fraction {}", kept.fraction);
+    let q = quality(&polys, mesh, &RemeshOptions::default().features);
+    assert_acceptable(name, &q);
     eprintln!(
-        "{name}: {} quads, min SJ {min_sj:.3}, Hausdorff {:.4}, features {:.3}, param flips {}",
+        "{name}: {} quads, min SJ {:.3}, Hausdorff {:.4}, features {:.3}, param flips {}",
         polys.faces.len(),
-        hausdorff.relative,
-        kept.fraction,
+        q.min_scaled_jacobian,
+        q.hausdorff,
+        q.features,
         param_flips
     );
 }

@@ -306,8 +306,12 @@ const COLLAPSE_RATIO: f64 = 4.0 / 5.0;
 const MIN_NORMAL_COSINE: f64 = std::f64::consts::FRAC_1_SQRT_2;
 /// Smallest twice-area relative to the longest edge squared a new face may have.
 const MIN_RELATIVE_AREA: f64 = 1e-8;
-/// Passes of splits per round: a very long edge needs several halvings.
-const MAX_SPLIT_SWEEPS: usize = 12;
+/// A split's new edges are split again only when shorter than this share
+/// of the edge split (the halves are half as long, where the midpoint lands
+/// on the input near where it was).
+const SHRINK: f64 = 0.9;
+/// Delaunay flips per edge at most (see [`delaunay_flips`]).
+const MAX_DELAUNAY_FLIPS_PER_EDGE: usize = 4;
 
 fn target_length(mesh: &DynamicMesh, a: u32, b: u32) -> f64 {
     mesh.size[a as usize].min(mesh.size[b as usize])
@@ -318,28 +322,31 @@ fn length(mesh: &DynamicMesh, a: u32, b: u32) -> f64 {
 }
 
 /// Splits every edge longer than [`SPLIT_RATIO`] times its target at its
-/// midpoint, projected onto the input (its curve, or its faces' patch).
+/// midpoint, projected onto the input (its curve, or its faces' patch),
+/// until none is left: the halves and the new edges go back on the work
+/// list, since a very long edge needs several halvings.
 fn split_long_edges(mesh: &mut DynamicMesh, surface: &InputSurface) {
-    for _ in 0..MAX_SPLIT_SWEEPS {
-        let mut split = false;
-        for (a, b) in mesh.edges() {
-            if length(mesh, a, b) <= SPLIT_RATIO * target_length(mesh, a, b) {
-                continue;
-            }
-            let middle = 0.5 * (mesh.positions[a as usize] + mesh.positions[b as usize]);
-            let (p, size) = match mesh.curve_edges.get(&edge_key(a, b)) {
-                Some(&curve) => surface.onto_curve(&middle, curve),
-                None => {
-                    let face = mesh.edge_faces(a, b)[0];
-                    surface.onto_patch(&middle, mesh.patch[face as usize])
-                }
-            };
-            mesh.split(a, b, p, size);
-            split = true;
+    let mut work = mesh.edges();
+    while let Some((a, b)) = work.pop() {
+        if !mesh.has_edge(a, b) || length(mesh, a, b) <= SPLIT_RATIO * target_length(mesh, a, b) {
+            continue;
         }
-        if !split {
-            break;
-        }
+        let middle = 0.5 * (mesh.positions[a as usize] + mesh.positions[b as usize]);
+        let faces = mesh.edge_faces(a, b);
+        let (p, size) = match mesh.curve_edges.get(&edge_key(a, b)) {
+            Some(&curve) => surface.onto_curve(&middle, curve),
+            None => surface.onto_patch(&middle, mesh.patch[faces[0] as usize]),
+        };
+        let tips: Vec<u32> = faces.iter().map(|&t| mesh.rotated(t, a, b)[2]).collect();
+        let before = length(mesh, a, b);
+        let m = mesh.split(a, b, p, size);
+        // Only edges shorter than the split one go back: a projection that
+        // lands far from the midpoint (a curve bending back) cannot start
+        // an endless chain of splits.
+        let shorter = |mesh: &DynamicMesh, x: u32, y: u32| length(mesh, x, y) < SHRINK * before;
+        let next: Vec<(u32, u32)> =
+            [(a, m), (m, b)].into_iter().chain(tips.into_iter().map(|c| (m, c))).filter(|&(x, y)| shorter(mesh, x, y)).collect();
+        work.extend(next);
     }
 }
 
@@ -465,23 +472,25 @@ fn equalize_valences(mesh: &mut DynamicMesh, deviation: f64) {
 }
 
 /// Flips edges whose two opposite angles sum to more than π (the Delaunay
-/// criterion, which maximizes the smallest angle), until none is left or
-/// a sweep limit.
+/// criterion, which maximizes the smallest angle) until none is left: a
+/// flip puts the four edges around it back on the work list. On a surface
+/// the criterion can cycle between non-planar quads, hence a cap on the
+/// flips ([`MAX_DELAUNAY_FLIPS_PER_EDGE`] per edge).
 fn delaunay_flips(mesh: &mut DynamicMesh, deviation: f64) {
-    for _ in 0..20 {
-        let mut flipped = false;
-        for (a, b) in mesh.edges() {
-            let Some(tips) = mesh.flip_tips(a, b) else { continue };
-            let (c, d) = (tips.2, tips.3);
-            let [pa, pb, pc, pd] = [a, b, c, d].map(|v| mesh.positions[v as usize]);
-            let opposite = corner_angle(&pc, &pa, &pb) + corner_angle(&pd, &pa, &pb);
-            if opposite > std::f64::consts::PI + 1e-9 && flip_keeps_geometry(mesh, a, b, c, d, deviation) {
-                mesh.flip(a, b, tips);
-                flipped = true;
+    let mut work = mesh.edges();
+    let mut budget = MAX_DELAUNAY_FLIPS_PER_EDGE * work.len();
+    while let Some((a, b)) = work.pop() {
+        let Some(tips) = mesh.flip_tips(a, b) else { continue };
+        let (c, d) = (tips.2, tips.3);
+        let [pa, pb, pc, pd] = [a, b, c, d].map(|v| mesh.positions[v as usize]);
+        let opposite = corner_angle(&pc, &pa, &pb) + corner_angle(&pd, &pa, &pb);
+        if opposite > std::f64::consts::PI + 1e-9 && flip_keeps_geometry(mesh, a, b, c, d, deviation) {
+            mesh.flip(a, b, tips);
+            work.extend([(a, c), (c, b), (b, d), (d, a)]);
+            budget -= 1;
+            if budget == 0 {
+                break;
             }
-        }
-        if !flipped {
-            break;
         }
     }
 }

@@ -3,6 +3,8 @@
 
 use std::path::PathBuf;
 
+pub mod acceptance;
+
 /// The shared test meshes folder (`../shared/meshes` next to the repository),
 /// or `None` (with a note on stderr) when it is not there.
 pub fn shared_meshes() -> Option<PathBuf> {
