@@ -66,11 +66,20 @@ export interface InputOptions {
    */
   minCurveEdges?: number;
   /**
-   * Repair the input (weld duplicate vertices, drop degenerate, duplicate
-   * and non-manifold faces, orient consistently) instead of rejecting it
+   * Repair the input (drop degenerate, duplicate and non-manifold faces,
+   * orient consistently, split pinched vertices) instead of rejecting it
    * (CLI `--repair`); the report's `repair` says what changed. Default false.
    */
   repair?: boolean;
+  /**
+   * Vertices closer than this fraction of the bounding-box diagonal are
+   * merged on load, whatever the format (CAD exports write shared corners
+   * with rounding noise, which would leave cracks); faces this collapses are
+   * dropped. `input.weld` (`meshInfo`'s `weld`) says what changed (CLI
+   * `--weld-tolerance`). Default 1e-9; 0 merges exact duplicates only.
+   * Range: [0, 1).
+   */
+  weldTolerance?: number;
 }
 
 /** Options of {@link remesh}: the camelCase of `ricciquad remesh`'s flags. */
@@ -189,15 +198,29 @@ export interface MeshInfo {
   feature_corners: number;
   /** Length of the bounding box's diagonal, model units. */
   bbox_diagonal: number;
+  /** What the load's weld changed (see `weldTolerance`). */
+  weld: WeldReport;
   /** What repair changed, when `repair: true`. */
   repair?: RepairReport;
+}
+
+/** What the weld on load changed (see `weldTolerance`). */
+export interface WeldReport {
+  /** The tolerance used, a fraction of the bounding-box diagonal. */
+  tolerance: number;
+  /** Vertices used by a face that were merged into another one. */
+  merged_vertices: number;
+  /** Faces the weld collapsed (two corners merged into one), removed. */
+  dropped_faces: number;
+  /** Coincident vertices kept apart because merging them would pinch two fans of faces. */
+  kept_apart: number;
 }
 
 /** What `repair: true` changed; all zero when the input was already valid. */
 export interface RepairReport {
   /** Faces dropped for a NaN or infinite coordinate. */
   dropped_non_finite_faces: number;
-  /** Vertices merged into an earlier one at the same position. */
+  /** Vertices merged beyond the load's weld (0 at the same tolerance). */
   welded_vertices: number;
   /** Faces of zero area dropped. */
   dropped_degenerate_faces: number;

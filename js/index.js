@@ -21,6 +21,7 @@ const OPTION_CHECKS = {
   replaceFeatures: boolean(),
   minCurveEdges: integer({ min: 0 }),
   repair: boolean(),
+  weldTolerance: number({ min: 0, max: 1, exclusive: true, exclusiveMin: false, unit: 'of the bounding-box diagonal' }),
   faces: integer({ min: 1 }),
   edgeLength: number({ min: 0, exclusiveMin: true, unit: 'model units' }),
   curvatureAlignment: number({ min: 0 }),
@@ -34,7 +35,7 @@ const OPTION_CHECKS = {
 };
 
 /** The keys of `meshInfo` options (a subset of the remesh ones). */
-const INFO_KEYS = ['format', 'featureAngle', 'features', 'replaceFeatures', 'minCurveEdges', 'repair'];
+const INFO_KEYS = ['format', 'featureAngle', 'features', 'replaceFeatures', 'minCurveEdges', 'repair', 'weldTolerance'];
 
 /**
  * An `Error` of the same shape as the wasm's: `code` "invalid_option" and

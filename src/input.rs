@@ -5,10 +5,21 @@
 //! half-edge structure is built, so a huge (or maliciously large) file is a
 //! typed [`MeshError::TooLarge`] (code `limit_exceeded`) rather than an
 //! out-of-memory abort later in the pipeline.
+//!
+//! Every loader then welds vertices closer than a tolerance relative to the
+//! bounding-box diagonal ([`crate::repair::weld_vertices`], default
+//! [`DEFAULT_WELD_TOLERANCE`] = 1e-9), whatever the format: CAD exports
+//! write the corners of adjacent facets with coordinates that differ by
+//! rounding noise (1e-16), which an exact weld leaves as cracks and pinched
+//! vertices. Faces the weld collapses are dropped and counted in the
+//! [`WeldReport`].
 
 use crate::error::Error;
 use crate::io::{read_mesh, Format};
 use crate::mesh::{IndexedMesh, MeshError, SurfaceMesh};
+use crate::repair::{repair, weld_vertices, RepairOptions, RepairReport, WeldReport};
+
+pub use crate::repair::{weld_tolerance, DEFAULT_WELD_TOLERANCE};
 
 /// Size limits on an input mesh, checked right after parsing.
 ///
@@ -68,14 +79,95 @@ impl Default for InputLimits {
     }
 }
 
+/// How to load a mesh: limits, weld tolerance and whether to repair.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct LoadOptions {
+    /// Checked right after parsing. Default [`InputLimits::DEFAULT`].
+    pub limits: InputLimits,
+    /// Vertices closer than this fraction of the bounding-box diagonal are
+    /// welded (0: exactly coincident ones only). Default
+    /// [`DEFAULT_WELD_TOLERANCE`]; check a user's value with [`weld_tolerance`].
+    pub weld_tolerance: f64,
+    /// Repair what [`crate::repair::repair`] can fix (after the weld)
+    /// instead of rejecting it. Default `None`: invalid input is an error.
+    pub repair: Option<RepairOptions>,
+}
+
+impl LoadOptions {
+    /// The defaults: default limits, weld at 1e-9 of the diagonal, no repair.
+    pub const DEFAULT: LoadOptions =
+        LoadOptions { limits: InputLimits::DEFAULT, weld_tolerance: DEFAULT_WELD_TOLERANCE, repair: None };
+
+    /// Sets [`Self::limits`].
+    pub fn with_limits(mut self, limits: InputLimits) -> Self {
+        self.limits = limits;
+        self
+    }
+
+    /// Sets [`Self::weld_tolerance`].
+    pub fn with_weld_tolerance(mut self, tolerance: f64) -> Self {
+        self.weld_tolerance = tolerance;
+        self
+    }
+
+    /// Sets [`Self::repair`].
+    pub fn with_repair(mut self, repair: Option<RepairOptions>) -> Self {
+        self.repair = repair;
+        self
+    }
+}
+
+impl Default for LoadOptions {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+/// A loaded mesh and what loading changed.
+#[derive(Clone, Debug)]
+pub struct LoadedMesh {
+    pub mesh: SurfaceMesh,
+    /// What the weld merged and dropped.
+    pub weld: WeldReport,
+    /// What repair changed (`None` without [`LoadOptions::repair`]).
+    pub repair: Option<RepairReport>,
+}
+
 /// Parses `bytes` (in `format`, or sniffed from the content when `None`),
-/// drops vertices no face uses, and validates the result as a manifold,
-/// consistently oriented triangle mesh. Applies [`InputLimits::DEFAULT`].
+/// checks `options.limits`, welds, drops vertices no face uses, repairs when
+/// asked, and validates the result as a manifold, consistently oriented
+/// triangle mesh. The entry of every other loader.
 ///
 /// # Errors
 /// [`Error::Parse`] when the bytes are not a mesh file; [`Error::Mesh`] when
-/// the mesh is not a valid manifold surface (the message names the element)
-/// or is over the default limits.
+/// the mesh is not a valid manifold surface (the message names the element),
+/// is over the limits, or repair cannot fix it; [`Error::InvalidOption`] for
+/// a weld tolerance outside [0, 1).
+pub fn load_mesh_with_options(bytes: &[u8], format: Option<Format>, options: &LoadOptions) -> Result<LoadedMesh, Error> {
+    let tolerance = weld_tolerance(options.weld_tolerance).map_err(|m| Error::invalid_option("weld_tolerance", m))?;
+    let mut indexed = read_mesh(bytes, format)?;
+    options.limits.check(&indexed)?;
+    let weld = weld_vertices(&mut indexed, tolerance);
+    let repair = match &options.repair {
+        Some(repair_options) => {
+            let (repaired, report) = repair(&indexed, repair_options)?;
+            indexed = repaired;
+            Some(report)
+        }
+        None => {
+            indexed.remove_unreferenced_vertices();
+            None
+        }
+    };
+    Ok(LoadedMesh { mesh: SurfaceMesh::new(&indexed)?, weld, repair })
+}
+
+/// [`load_mesh_with_options`] with the defaults ([`LoadOptions::DEFAULT`]),
+/// returning the mesh alone.
+///
+/// # Errors
+/// As [`load_mesh_with_options`].
 pub fn load_mesh(bytes: &[u8], format: Option<Format>) -> Result<SurfaceMesh, Error> {
     load_mesh_with_limits(bytes, format, &InputLimits::DEFAULT)
 }
@@ -85,14 +177,12 @@ pub fn load_mesh(bytes: &[u8], format: Option<Format>) -> Result<SurfaceMesh, Er
 /// # Errors
 /// As [`load_mesh`]; [`MeshError::TooLarge`] when over `limits`.
 pub fn load_mesh_with_limits(bytes: &[u8], format: Option<Format>, limits: &InputLimits) -> Result<SurfaceMesh, Error> {
-    let mut indexed = read_mesh(bytes, format)?;
-    limits.check(&indexed)?;
-    indexed.remove_unreferenced_vertices();
-    Ok(SurfaceMesh::new(&indexed)?)
+    Ok(load_mesh_with_options(bytes, format, &LoadOptions::DEFAULT.with_limits(*limits))?.mesh)
 }
 
 /// Like [`load_mesh`], but repairs what [`crate::repair::repair`] can fix
-/// first, and reports what it changed. Applies [`InputLimits::DEFAULT`].
+/// first, and reports what it changed. Welds at `options.weld_tolerance`.
+/// Applies [`InputLimits::DEFAULT`].
 ///
 /// # Errors
 /// [`Error::Parse`] for a bad file; [`Error::Mesh`] for what repair cannot
@@ -100,8 +190,8 @@ pub fn load_mesh_with_limits(bytes: &[u8], format: Option<Format>, limits: &Inpu
 pub fn load_mesh_repaired(
     bytes: &[u8],
     format: Option<Format>,
-    options: &crate::repair::RepairOptions,
-) -> Result<(SurfaceMesh, crate::repair::RepairReport), Error> {
+    options: &RepairOptions,
+) -> Result<(SurfaceMesh, RepairReport), Error> {
     load_mesh_repaired_with_limits(bytes, format, options, &InputLimits::DEFAULT)
 }
 
@@ -112,13 +202,12 @@ pub fn load_mesh_repaired(
 pub fn load_mesh_repaired_with_limits(
     bytes: &[u8],
     format: Option<Format>,
-    options: &crate::repair::RepairOptions,
+    options: &RepairOptions,
     limits: &InputLimits,
-) -> Result<(SurfaceMesh, crate::repair::RepairReport), Error> {
-    let indexed = read_mesh(bytes, format)?;
-    limits.check(&indexed)?;
-    let (repaired, report) = crate::repair::repair(&indexed, options)?;
-    Ok((SurfaceMesh::new(&repaired)?, report))
+) -> Result<(SurfaceMesh, RepairReport), Error> {
+    let load = LoadOptions { limits: *limits, weld_tolerance: options.weld_tolerance, repair: Some(options.clone()) };
+    let loaded = load_mesh_with_options(bytes, format, &load)?;
+    Ok((loaded.mesh, loaded.repair.unwrap_or_default()))
 }
 
 #[cfg(test)]
@@ -148,5 +237,33 @@ mod tests {
         let err = load_mesh_repaired_with_limits(obj.as_bytes(), Some(Format::Obj), &repair, &tight).unwrap_err();
         assert_eq!(err.code(), "limit_exceeded");
         assert_eq!(load_mesh(obj.as_bytes(), Some(Format::Obj)).unwrap().face_count(), 48);
+    }
+
+    #[test]
+    fn every_format_welds_rounding_noise_and_reports_it() {
+        // A cube as a soup whose corners differ by 1e-16, written as OBJ.
+        let cube = shapes::cube(2);
+        let mut positions = Vec::new();
+        for (f, t) in cube.triangles.iter().enumerate() {
+            for (c, &i) in t.iter().enumerate() {
+                let noise = if (f + c) % 2 == 0 { 1e-16 } else { -1e-16 };
+                positions.push(cube.positions[i as usize].map(|x| x + noise));
+            }
+        }
+        let triangles: Vec<[u32; 3]> = (0..cube.triangles.len() as u32).map(|f| [3 * f, 3 * f + 1, 3 * f + 2]).collect();
+        let obj = crate::io::write_obj(&positions, &triangles);
+        let loaded = load_mesh_with_options(obj.as_bytes(), Some(Format::Obj), &LoadOptions::DEFAULT).unwrap();
+        assert_eq!(loaded.mesh.vertex_count(), 26);
+        assert_eq!(loaded.weld.merged_vertices, 3 * 48 - 26);
+        assert_eq!(loaded.weld.tolerance, DEFAULT_WELD_TOLERANCE);
+        let exact = LoadOptions::DEFAULT.with_weld_tolerance(0.0);
+        if let Ok(cracked) = load_mesh_with_options(obj.as_bytes(), Some(Format::Obj), &exact) {
+            let t = crate::mesh::topology(cracked.mesh.connectivity());
+            assert!(t.boundary_loops > 0 || t.components > 1, "an exact weld leaves cracks: {t:?}");
+        }
+        for bad in [-1.0, 1.0, f64::NAN] {
+            let err = load_mesh_with_options(obj.as_bytes(), None, &LoadOptions::DEFAULT.with_weld_tolerance(bad)).unwrap_err();
+            assert_eq!(err.code(), "invalid_option");
+        }
     }
 }

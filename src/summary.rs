@@ -3,6 +3,7 @@
 
 use crate::features::Features;
 use crate::mesh::{topology, SurfaceMesh};
+use crate::repair::WeldReport;
 use serde::Serialize;
 
 /// What `ricciquad info` prints: counts, topology and features of the input.
@@ -18,6 +19,18 @@ pub struct MeshInfo {
     pub feature_curves: usize,
     pub feature_corners: usize,
     pub bbox_diagonal: f64,
+    /// What the load's weld merged and dropped
+    /// ([`crate::input::LoadedMesh::weld`]); `None` for a mesh that was not
+    /// loaded from a file (set it with [`MeshInfo::with_weld`]).
+    pub weld: Option<WeldReport>,
+}
+
+impl MeshInfo {
+    /// Sets [`Self::weld`].
+    pub fn with_weld(mut self, weld: WeldReport) -> Self {
+        self.weld = Some(weld);
+        self
+    }
 }
 
 /// Summarizes `mesh` and its `features`.
@@ -34,5 +47,6 @@ pub fn mesh_info(mesh: &SurfaceMesh, features: &Features) -> MeshInfo {
         feature_curves: features.curves.len(),
         feature_corners: features.corners.len(),
         bbox_diagonal: mesh.bbox_diagonal(),
+        weld: None,
     }
 }

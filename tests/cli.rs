@@ -34,6 +34,48 @@ fn info_reports_documented_counts_for_every_shared_mesh() {
     }
 }
 
+/// The three raw CAD exports whose corners differ by rounding noise
+/// (~1e-16; wild/SOURCES.md): an exact weld leaves cracks and pinched
+/// vertices (`non_manifold_vertex`), the default tolerance weld gives the
+/// documented closed surface. (file, vertices, genus, vertices merged)
+const NOISY_WILD_MESHES: &[(&str, usize, i64, usize)] =
+    &[("angle_block.STL", 352, 1, 46), ("idler_riser.STL", 782, 3, 21), ("octagonal_pocket.ply", 1631, 1, 27)];
+
+#[test]
+fn rounding_noise_in_cad_exports_is_welded_on_load() {
+    let Some(dir) = common::shared_meshes() else { return };
+    for &(name, vertices, genus, merged) in NOISY_WILD_MESHES {
+        let path = dir.join("wild").join(name);
+        let json = info_json(&path);
+        assert_eq!((json["components"].as_u64(), json["genus"].as_i64()), (Some(1), Some(genus)), "{name}: {json}");
+        assert_eq!((json["boundary_loops"].as_u64(), json["vertices"].as_u64()), (Some(0), Some(vertices as u64)), "{name}");
+        assert_eq!(json["weld"]["merged_vertices"], merged, "{name}: {}", json["weld"]);
+        assert_eq!(json["weld"]["dropped_faces"], 0, "{name}");
+        assert_eq!(json["weld"]["tolerance"], 1e-9, "{name}");
+        // Exact welding only: the cracks stay.
+        let exact = ricciquad(&["info", path.to_str().unwrap(), "--weld-tolerance", "0"]);
+        let cracked = !exact.status.success() || {
+            let json: serde_json::Value = serde_json::from_slice(&exact.stdout).unwrap();
+            json["components"] != 1 || json["boundary_loops"] != 0
+        };
+        assert!(cracked, "{name}: an exact weld gives a closed surface too");
+    }
+}
+
+#[test]
+fn weld_tolerance_outside_zero_to_one_is_an_invalid_option() {
+    let dir = tempdir("cli-weld");
+    let cube = dir.join("cube.obj");
+    let mesh = ricciquad::mesh::shapes::cube(2);
+    std::fs::write(&cube, ricciquad::io::write_obj(&mesh.positions, &mesh.triangles)).unwrap();
+    for bad in ["-1e-9", "1", "NaN", "x"] {
+        let message = assert_clean_failure(&["info", cube.to_str().unwrap(), "--weld-tolerance", bad]);
+        assert!(message.contains("invalid_option") && message.contains("weld-tolerance"), "{message}");
+    }
+    let json = info_json(&cube);
+    assert_eq!(json["weld"]["merged_vertices"], 0);
+}
+
 /// Bad input exits with code 2 and one line on stderr, never a panic.
 fn assert_clean_failure(args: &[&str]) -> String {
     let out = ricciquad(args);

@@ -5,6 +5,7 @@
 mod common;
 
 use ricciquad::mesh::{shapes, topology, IndexedMesh, MeshError, SurfaceMesh};
+use ricciquad::input::LoadOptions;
 use ricciquad::repair::{repair, RepairOptions, RepairReport};
 
 fn repaired(input: &IndexedMesh) -> (SurfaceMesh, RepairReport) {
@@ -118,14 +119,15 @@ fn shared_meshes_need_no_repair_or_repair_to_their_documented_topology() {
     let Some(dir) = common::shared_meshes() else { return };
     for &(name, _, _, genus, loops) in common::SHARED_MESHES {
         let bytes = std::fs::read(dir.join(name)).unwrap();
-        let (mesh, report) = ricciquad::input::load_mesh_repaired(&bytes, None, &RepairOptions::default()).unwrap();
+        let options = LoadOptions::DEFAULT.with_repair(Some(RepairOptions::default()));
+        let loaded = ricciquad::input::load_mesh_with_options(&bytes, None, &options).unwrap();
+        let (mesh, report) = (loaded.mesh, loaded.repair.unwrap());
         let t = topology(mesh.connectivity());
-        if name == "beetle.off" {
-            // Its two coincident vertex pairs weld, then split again where they would pinch.
-            assert_eq!(report.welded_vertices, 2, "{report:?}");
-        } else {
-            assert!(report.is_clean(), "{name}: {report:?}");
-        }
+        assert!(report.is_clean(), "{name}: {report:?}");
+        // Beetle's two coincident vertex pairs would pinch two fans each if
+        // merged: the load's weld keeps them apart.
+        let kept_apart = if name == "beetle.off" { 2 } else { 0 };
+        assert_eq!((loaded.weld.merged_vertices, loaded.weld.kept_apart), (0, kept_apart), "{name}: {:?}", loaded.weld);
         assert_eq!((t.genus, t.boundary_loops), (genus, loops), "{name}");
     }
 }

@@ -5,7 +5,9 @@
 //! The steps, in order, each counted in the [`RepairReport`]:
 //! 1. drop faces touching a vertex with a NaN or infinite coordinate;
 //! 2. weld vertices closer than [`RepairOptions::weld_tolerance`] (relative to
-//!    the bounding-box diagonal; 0 welds exactly coincident positions only);
+//!    the bounding-box diagonal; 0 welds exactly coincident positions only)
+//!    with [`weld_vertices`], the weld every load runs (so after a load at
+//!    the same tolerance this step finds nothing left to merge);
 //! 3. drop degenerate faces (a repeated vertex, or collinear corners);
 //! 4. drop duplicate faces (the same three vertices), keeping the first;
 //! 5. drop the faces beyond the second on every non-manifold edge;
@@ -26,6 +28,10 @@
 //! assert_eq!((report.reoriented_faces, report.dropped_degenerate_faces), (1, 1));
 //! ```
 
+mod weld;
+
+pub use weld::{weld_tolerance, weld_vertices, WeldReport, DEFAULT_WELD_TOLERANCE};
+
 use crate::mesh::{IndexedMesh, MeshError};
 use serde::Serialize;
 use std::collections::HashMap;
@@ -35,13 +41,14 @@ use std::collections::HashMap;
 #[non_exhaustive]
 pub struct RepairOptions {
     /// Vertices closer than this fraction of the bounding-box diagonal are
-    /// welded into one. Default 1e-9; 0 welds exact duplicates only.
+    /// welded into one. Default [`DEFAULT_WELD_TOLERANCE`] (1e-9); 0 welds
+    /// exact duplicates only.
     pub weld_tolerance: f64,
 }
 
 impl RepairOptions {
     /// The defaults.
-    pub const DEFAULT: RepairOptions = RepairOptions { weld_tolerance: 1e-9 };
+    pub const DEFAULT: RepairOptions = RepairOptions { weld_tolerance: DEFAULT_WELD_TOLERANCE };
     /// Sets [`Self::weld_tolerance`].
     pub fn with_weld_tolerance(mut self, tolerance: f64) -> Self {
         self.weld_tolerance = tolerance;
@@ -90,18 +97,17 @@ pub fn repair(input: &IndexedMesh, options: &RepairOptions) -> Result<(IndexedMe
         }
     }
     let finite = |i: u32| input.positions[i as usize].iter().all(|c| c.is_finite());
-    let mut triangles: Vec<[u32; 3]> = input.triangles.iter().copied().filter(|t| t.iter().all(|&i| finite(i))).collect();
+    let triangles: Vec<[u32; 3]> = input.triangles.iter().copied().filter(|t| t.iter().all(|&i| finite(i))).collect();
     report.dropped_non_finite_faces = input.triangles.len() - triangles.len();
 
-    let representative = weld(&input.positions, options.weld_tolerance);
-    report.welded_vertices = representative.iter().enumerate().filter(|&(i, &r)| i != r as usize).count();
-    for t in &mut triangles {
-        *t = t.map(|i| representative[i as usize]);
-    }
+    let mut welded = IndexedMesh { positions: input.positions.clone(), triangles };
+    let weld = weld_vertices(&mut welded, options.weld_tolerance);
+    report.welded_vertices = weld.merged_vertices;
+    let IndexedMesh { mut positions, mut triangles } = welded;
 
     let before = triangles.len();
-    triangles.retain(|t| !is_degenerate(&input.positions, t));
-    report.dropped_degenerate_faces = before - triangles.len();
+    triangles.retain(|t| !is_degenerate(&positions, t));
+    report.dropped_degenerate_faces = weld.dropped_faces + before - triangles.len();
 
     let before = triangles.len();
     let mut seen = std::collections::HashSet::with_capacity(triangles.len());
@@ -115,8 +121,7 @@ pub fn repair(input: &IndexedMesh, options: &RepairOptions) -> Result<(IndexedMe
     report.dropped_non_manifold_faces = drop_non_manifold_edge_faces(&mut triangles);
     report.reoriented_faces = orient(&mut triangles)?;
 
-    let mut positions = input.positions.clone();
-    report.split_vertices = split_non_manifold_vertices(&mut positions, &mut triangles);
+    report.split_vertices = split_non_manifold_vertices(&mut positions, &mut triangles, |_| true);
 
     let mut mesh = IndexedMesh { positions, triangles };
     report.removed_unreferenced_vertices = mesh.remove_unreferenced_vertices();
@@ -124,62 +129,6 @@ pub fn repair(input: &IndexedMesh, options: &RepairOptions) -> Result<(IndexedMe
         return Err(MeshError::Empty);
     }
     Ok((mesh, report))
-}
-
-/// For every vertex, the vertex it is welded into (itself if none): the
-/// smallest index within `tolerance × diagonal` through a chain of close pairs.
-fn weld(positions: &[[f64; 3]], tolerance: f64) -> Vec<u32> {
-    let n = positions.len();
-    let mut parent: Vec<u32> = (0..n as u32).collect();
-    fn find(parent: &mut [u32], mut i: u32) -> u32 {
-        while parent[i as usize] != i {
-            parent[i as usize] = parent[parent[i as usize] as usize];
-            i = parent[i as usize];
-        }
-        i
-    }
-    let finite: Vec<usize> = (0..n).filter(|&i| positions[i].iter().all(|c| c.is_finite())).collect();
-    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
-    for &i in &finite {
-        for k in 0..3 {
-            lo[k] = lo[k].min(positions[i][k]);
-            hi[k] = hi[k].max(positions[i][k]);
-        }
-    }
-    let diagonal = (0..3).map(|k| (hi[k] - lo[k]).powi(2)).sum::<f64>().sqrt();
-    let radius = tolerance * diagonal;
-    // Hash grid with cells of the weld radius; close pairs lie in adjacent cells.
-    let cell_size = if radius > 0.0 { radius } else { 1.0 };
-    let cell = |p: &[f64; 3]| -> [i64; 3] {
-        if radius > 0.0 {
-            p.map(|c| (c / cell_size).floor() as i64)
-        } else {
-            p.map(|c| (if c == 0.0 { 0.0 } else { c }).to_bits() as i64)
-        }
-    };
-    let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::with_capacity(finite.len());
-    for &i in &finite {
-        grid.entry(cell(&positions[i])).or_default().push(i as u32);
-    }
-    let offsets: &[i64] = if radius > 0.0 { &[-1, 0, 1] } else { &[0] };
-    for &i in &finite {
-        let c = cell(&positions[i]);
-        for dx in offsets {
-            for dy in offsets {
-                for dz in offsets {
-                    let Some(bucket) = grid.get(&[c[0] + dx, c[1] + dy, c[2] + dz]) else { continue };
-                    for &j in bucket {
-                        let d2: f64 = (0..3).map(|k| (positions[i][k] - positions[j as usize][k]).powi(2)).sum();
-                        if j as usize != i && d2 <= radius * radius {
-                            let (a, b) = (find(&mut parent, i as u32), find(&mut parent, j));
-                            parent[a.max(b) as usize] = a.min(b);
-                        }
-                    }
-                }
-            }
-        }
-    }
-    (0..n as u32).map(|i| find(&mut parent, i)).collect()
 }
 
 /// A repeated vertex, or corners collinear to rounding (the test of
@@ -262,9 +211,13 @@ fn orient(triangles: &mut [[u32; 3]]) -> Result<usize, MeshError> {
     Ok(flipped)
 }
 
-/// Gives every fan of faces around a vertex after the first its own copy of
-/// the vertex; returns the number of copies made.
-fn split_non_manifold_vertices(positions: &mut Vec<[f64; 3]>, triangles: &mut [[u32; 3]]) -> usize {
+/// Gives every fan of faces around a vertex `v` with `selected(v)` after the
+/// first its own copy of the vertex; returns the number of copies made.
+fn split_non_manifold_vertices(
+    positions: &mut Vec<[f64; 3]>,
+    triangles: &mut [[u32; 3]],
+    selected: impl Fn(u32) -> bool,
+) -> usize {
     // Corners grouped by vertex: (vertex, face, corner).
     let mut corners: Vec<(u32, u32, u8)> = Vec::with_capacity(3 * triangles.len());
     for (f, t) in triangles.iter().enumerate() {
@@ -282,6 +235,10 @@ fn split_non_manifold_vertices(positions: &mut Vec<[f64; 3]>, triangles: &mut [[
             end += 1;
         }
         let group = &corners[start..end];
+        if !selected(v) {
+            start = end;
+            continue;
+        }
         // Two faces at v are in one fan when they share an edge v–w.
         let mut parent: Vec<usize> = (0..group.len()).collect();
         fn root(parent: &mut [usize], mut i: usize) -> usize {

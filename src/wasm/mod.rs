@@ -42,7 +42,8 @@ mod remesh;
 
 use crate::features::{detect_features, Features};
 use crate::mesh::SurfaceMesh;
-use crate::repair::{RepairOptions, RepairReport};
+use crate::input::{load_mesh_with_options, LoadOptions};
+use crate::repair::{RepairOptions, RepairReport, WeldReport};
 use crate::summary::mesh_info;
 use errors::{install_panic_hook, to_js_error};
 use js_sys::{ArrayBuffer, Uint8Array};
@@ -67,8 +68,22 @@ export interface MeshOptions {
   replaceFeatures?: boolean;
   /** Drop detected sharp curves with fewer edges than this (CLI `--min-curve-edges K`). Default 6; 0 keeps all. */
   minCurveEdges?: number;
-  /** Repair the input (weld duplicates, drop degenerate/duplicate/non-manifold faces, orient) instead of rejecting it (CLI `--repair`). Default false. */
+  /** Repair the input (drop degenerate/duplicate/non-manifold faces, orient, split pinched vertices) instead of rejecting it (CLI `--repair`). Default false. */
   repair?: boolean;
+  /** Weld vertices closer than this fraction of the bounding-box diagonal on load (CLI `--weld-tolerance F`). Default 1e-9; 0 welds exact duplicates only; range [0, 1). */
+  weldTolerance?: number;
+}
+
+/** What the load's weld changed. */
+export interface WeldReport {
+  /** The tolerance used, as a fraction of the bounding-box diagonal. */
+  tolerance: number;
+  /** Used vertices merged into another one. */
+  merged_vertices: number;
+  /** Faces the weld collapsed (two corners merged), removed. */
+  dropped_faces: number;
+  /** Vertex copies kept apart because merging them would have pinched two fans of faces. */
+  kept_apart: number;
 }
 
 /** Summary of a mesh; identical to the JSON that `ricciquad info` prints. */
@@ -83,6 +98,8 @@ export interface MeshInfo {
   feature_curves: number;
   feature_corners: number;
   bbox_diagonal: number;
+  /** What the load's weld changed. */
+  weld: WeldReport | null;
 }
 "#;
 
@@ -166,6 +183,8 @@ struct Loaded {
     mesh: SurfaceMesh,
     features: Features,
     info: serde_json::Value,
+    /// What the weld merged and dropped.
+    weld: WeldReport,
     /// What repair changed, when the `repair` option was set.
     repair: Option<RepairReport>,
 }
@@ -173,15 +192,18 @@ struct Loaded {
 /// The shared path of every export: bytes → mesh → features → summary.
 fn load(input: &JsValue, options: &MeshOptions) -> Result<Loaded, crate::Error> {
     let bytes = input_bytes(input)?;
-    let (mesh, repair) = if options.repair {
-        let (mesh, report) = crate::input::load_mesh_repaired(&bytes, options.format, &RepairOptions::default())?;
-        (mesh, Some(report))
-    } else {
-        (crate::input::load_mesh(&bytes, options.format)?, None)
-    };
+    let mut load_options = LoadOptions::DEFAULT;
+    if let Some(tolerance) = options.weld_tolerance {
+        load_options.weld_tolerance = tolerance;
+    }
+    if options.repair {
+        load_options.repair = Some(RepairOptions::default().with_weld_tolerance(load_options.weld_tolerance));
+    }
+    let loaded = load_mesh_with_options(&bytes, options.format, &load_options)?;
+    let (mesh, weld, repair) = (loaded.mesh, loaded.weld, loaded.repair);
     let features = detect_features(&mesh, &options.features)?;
-    let info = info_json(&mesh, &features, repair.clone())?;
-    Ok(Loaded { mesh, features, info, repair })
+    let info = info_json(&mesh, &features, &weld, repair.clone())?;
+    Ok(Loaded { mesh, features, info, weld, repair })
 }
 
 /// The file content as bytes, from a `Uint8Array`, an `ArrayBuffer` or a string.
@@ -232,18 +254,19 @@ fn mesh_view(loaded: Loaded) -> MeshView {
     }
 }
 
-/// The summary exactly as `ricciquad info` prints it: the mesh info, plus
-/// `repair` when the input was repaired.
+/// The summary exactly as `ricciquad info` prints it: the mesh info with its
+/// `weld`, plus `repair` when the input was repaired.
 fn info_json(
     mesh: &SurfaceMesh,
     features: &Features,
+    weld: &WeldReport,
     repair: Option<RepairReport>,
 ) -> Result<serde_json::Value, crate::Error> {
     let internal = |e: serde_json::Error| crate::Error::Internal {
         stage: "wasm",
         message: e.to_string(),
     };
-    let mut json = serde_json::to_value(mesh_info(mesh, features)).map_err(internal)?;
+    let mut json = serde_json::to_value(mesh_info(mesh, features).with_weld(weld.clone())).map_err(internal)?;
     if let Some(report) = repair {
         json["repair"] = serde_json::to_value(report).map_err(internal)?;
     }

@@ -8,6 +8,7 @@
 //! | `replaceFeatures` | boolean | `--replace-features` | false: user edges add to detected ones |
 //! | `minCurveEdges` | integer ≥ 0 | `--min-curve-edges K` | 6 (0: keep every curve) |
 //! | `repair`       | boolean | `--repair`        | false: invalid input is an error |
+//! | `weldTolerance` | number in [0, 1) | `--weld-tolerance F` | 1e-9 of the bounding-box diagonal (0: exact duplicates only) |
 //!
 //!
 //! `remesh` also takes (the CLI's `remesh` flags):
@@ -36,13 +37,14 @@ use js_sys::{Object, Reflect};
 use wasm_bindgen::{JsCast, JsValue};
 
 /// The keys `MeshOptions::from_js` accepts, for the "unknown option" message.
-const MESH_KEYS: [&str; 6] = [
+const MESH_KEYS: [&str; 7] = [
     "format",
     "featureAngle",
     "features",
     "replaceFeatures",
     "minCurveEdges",
     "repair",
+    "weldTolerance",
 ];
 
 /// The keys `remesh` accepts on top of [`MESH_KEYS`].
@@ -64,8 +66,10 @@ const REMESH_KEYS: [&str; 10] = [
 pub(super) struct MeshOptions {
     pub format: Option<Format>,
     pub features: FeatureOptions,
-    /// Repair the input (weld, drop bad faces, orient) instead of rejecting it.
+    /// Repair the input (drop bad faces, orient, split pinches) instead of rejecting it.
     pub repair: bool,
+    /// `--weld-tolerance F` (already checked); `None`: the default.
+    pub weld_tolerance: Option<f64>,
 }
 
 impl MeshOptions {
@@ -93,6 +97,12 @@ impl MeshOptions {
             }
             "replaceFeatures" => self.features.replace_detected = expect_bool("replaceFeatures", field)?,
             "repair" => self.repair = expect_bool("repair", field)?,
+            "weldTolerance" => {
+                let tolerance = expect_number("weldTolerance", field)?;
+                let tolerance =
+                    crate::repair::weld_tolerance(tolerance).map_err(|m| Error::invalid_option("weldTolerance", m))?;
+                self.weld_tolerance = Some(tolerance);
+            }
             "minCurveEdges" => self.features.min_curve_edges = parse_count("minCurveEdges", field)?,
             _ => return Ok(false),
         }

@@ -87,6 +87,7 @@ pub fn remesh_js(
     if let Some(e) = thrown {
         return Err(e);
     }
+    result.report.input.weld = Some(loaded.weld);
     result.report.repair = loaded.repair;
     let report = serde_json::to_value(&result.report).map_err(|e| to_js_error(internal(e)))?;
     let artefacts = Artefacts::of_remesh(&result.stages, &result.quad_mesh);

@@ -2,14 +2,14 @@
 
 use crate::args::Args;
 use ricciquad::features::{detect_features, parse_feature_edges, FeatureOptions, Features};
-use ricciquad::input::InputLimits;
+use ricciquad::input::{InputLimits, LoadOptions};
 use ricciquad::io::Format;
 use ricciquad::mesh::SurfaceMesh;
-use ricciquad::repair::{RepairOptions, RepairReport};
+use ricciquad::repair::{weld_tolerance, RepairOptions, RepairReport, WeldReport};
 use ricciquad::Error;
 
 /// Option names handled by [`load`].
-pub const INPUT_OPTIONS: &[&str] = &["format", "feature-angle", "features", "replace-features", "min-curve-edges", "repair", "max-faces", "max-vertices"];
+pub const INPUT_OPTIONS: &[&str] = &["format", "feature-angle", "features", "replace-features", "min-curve-edges", "repair", "max-faces", "max-vertices", "weld-tolerance"];
 /// Switches (options without a value) among [`INPUT_OPTIONS`].
 pub const INPUT_SWITCHES: &[&str] = &["replace-features", "repair"];
 
@@ -17,6 +17,8 @@ pub const INPUT_SWITCHES: &[&str] = &["replace-features", "repair"];
 pub struct Input {
     pub mesh: SurfaceMesh,
     pub features: Features,
+    /// What the weld (`--weld-tolerance`) merged and dropped.
+    pub weld: WeldReport,
     /// What `--repair` changed (`None` without it).
     pub repair: Option<RepairReport>,
     /// The feature options the features were detected with.
@@ -31,17 +33,18 @@ pub fn load(args: &Args) -> Result<Input, Error> {
         Some(name) => Some(Format::from_name(name).ok_or_else(|| Error::invalid_option("--format", format!("unknown format {name:?}")))?),
         None => Format::from_path(path),
     };
-    let limits = limits(args)?;
-    let (mesh, repair) = if args.flag("repair") {
-        let (mesh, report) =
-            ricciquad::input::load_mesh_repaired_with_limits(&bytes, format, &RepairOptions::default(), &limits)?;
-        (mesh, Some(report))
-    } else {
-        (ricciquad::input::load_mesh_with_limits(&bytes, format, &limits)?, None)
-    };
+    let mut options = LoadOptions::DEFAULT.with_limits(limits(args)?);
+    if let Some(tolerance) = args.value::<f64>("weld-tolerance")? {
+        options.weld_tolerance = weld_tolerance(tolerance).map_err(|m| Error::invalid_option("--weld-tolerance", m))?;
+    }
+    if args.flag("repair") {
+        options.repair = Some(RepairOptions::default().with_weld_tolerance(options.weld_tolerance));
+    }
+    let loaded = ricciquad::input::load_mesh_with_options(&bytes, format, &options)?;
+    let (mesh, weld, repair) = (loaded.mesh, loaded.weld, loaded.repair);
     let feature_options = feature_options(args)?;
     let features = detect_features(&mesh, &feature_options)?;
-    Ok(Input { mesh, features, repair, feature_options })
+    Ok(Input { mesh, features, weld, repair, feature_options })
 }
 
 /// `--max-faces N` and `--max-vertices N` over [`InputLimits::DEFAULT`].

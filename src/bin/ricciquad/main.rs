@@ -19,7 +19,7 @@ const USAGE: &str = "usage: ricciquad <command> MESH [options]
 
 commands:
   info MESH [--feature-angle DEG] [--features FILE [--replace-features]] [--min-curve-edges K] [--format F] [--repair]
-       [--max-faces N (default 5000000)] [--max-vertices N (default 15000000)]
+       [--weld-tolerance F (default 1e-9 of the diagonal; 0: exact)] [--max-faces N (default 5000000)] [--max-vertices N (default 15000000)]
       counts, topology and features of a mesh, as JSON
   field MESH [--curvature-alignment W] [input options as for info]
       the feature-aligned cross field: singularities with their indices, counts, energy, time
@@ -42,7 +42,8 @@ fn info(raw: &[String]) -> Result<serde_json::Value, Error> {
     let args = Args::parse(raw, input::INPUT_SWITCHES)?;
     args.reject_unknown(input::INPUT_OPTIONS)?;
     let input = input::load(&args)?;
-    let mut json = serde_json::to_value(ricciquad::summary::mesh_info(&input.mesh, &input.features)).expect("plain record");
+    let info = ricciquad::summary::mesh_info(&input.mesh, &input.features).with_weld(input.weld);
+    let mut json = serde_json::to_value(info).expect("plain record");
     if let Some(report) = input.repair {
         json["repair"] = serde_json::to_value(report).expect("plain record");
     }

@@ -61,6 +61,7 @@ pub fn run(raw: &[String]) -> Result<serde_json::Value, Error> {
     }
 
     let mut result = remesh(&input.mesh, &options, &mut |_| {})?;
+    result.report.input.weld = Some(input.weld);
     result.report.repair = input.repair;
     std::fs::write(output, result.quad_mesh.to_obj())
         .map_err(|e| Error::invalid_option("-o", format!("cannot write {output}: {e}")))?;
