@@ -816,6 +816,12 @@ fn quad_pass(
 
 /// The output invariants of the [module docs](self), checked on data the
 /// extraction did not build itself (a fresh topology pass over the faces).
+/// Checks the invariants of a returned quad mesh against its input
+/// component: all quads, finite, an oriented manifold, as many connected
+/// components as the input, the same genus and boundary loops, no T-junction.
+///
+/// # Errors
+/// [`Error::Internal`] (stage `extraction`) naming the first invariant broken.
 fn validate_quads(quad: &QuadMesh, input: &SurfaceMesh, quality: &QualityReport) -> Result<(), Error> {
     let fail = |message: String| Err(Error::Internal { stage: "extraction", message });
     if quad.quads.is_empty() {
@@ -836,6 +842,15 @@ fn validate_quads(quad: &QuadMesh, input: &SurfaceMesh, quality: &QualityReport)
         ));
     }
     let expected = topology(input.connectivity());
+    // An extra closed piece leaves the genus formula unchanged (a sphere adds
+    // 2 to both 2·components and χ), so the count is checked on its own:
+    // every remeshed component must give exactly one output component.
+    if t.components != expected.components {
+        return fail(format!(
+            "the quad mesh has {} connected components, the input {}",
+            t.components, expected.components
+        ));
+    }
     if (t.genus, t.boundary_loops) != (expected.genus, expected.boundary_loops) {
         return fail(format!(
             "the quad mesh has genus {} and {} boundary loops, the input {} and {}",
@@ -860,4 +875,29 @@ fn append(merged: &mut QuadMesh, part: &QuadMesh) -> usize {
 
 fn surface_area(mesh: &SurfaceMesh) -> f64 {
     crate::mesh::face_areas(mesh.connectivity(), &mesh.edge_lengths()).as_slice().iter().sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::shapes;
+
+    /// The six quads of the unit cube's surface, outward, shifted by `dx`.
+    fn quad_cube(dx: f64) -> QuadMesh {
+        let positions = (0..8).map(|i| [(i & 1) as f64 + dx, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64]).collect();
+        let quads = vec![[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
+        QuadMesh { positions, quads, polygons: Vec::new() }
+    }
+
+    #[test]
+    fn validation_rejects_an_extra_output_component() {
+        let input = SurfaceMesh::new(&shapes::tetrahedron()).unwrap();
+        let one = quad_cube(0.0);
+        validate_quads(&one, &input, &QualityReport::default()).expect("one closed genus-0 component is valid");
+        let mut two = quad_cube(0.0);
+        append(&mut two, &quad_cube(3.0));
+        let err = validate_quads(&two, &input, &QualityReport::default()).unwrap_err();
+        assert_eq!(err.code(), "internal");
+        assert!(err.to_string().contains("2 connected components"), "{err}");
+    }
 }
