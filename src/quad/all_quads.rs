@@ -118,6 +118,14 @@ pub fn make_all_quads(
         if faces[i].len() != 2 {
             continue;
         }
+        // Two 2-gons on the same pair (one dangling edge walked once each
+        // way): debris, as a duplicated face; dropping both changes no edge.
+        let same_pair = |f: &Vec<u32>| f.len() == 2 && (f[0], f[1]) == (faces[i][1], faces[i][0]) || *f == faces[i];
+        if (0..faces.len()).any(|j| j != i && same_pair(&faces[j])) {
+            dropped[i] = true;
+            stats.fragments += 1;
+            continue;
+        }
         let uses = |v: u32| faces.iter().filter(|f| f.contains(&v)).count();
         let (tip, base) = if uses(faces[i][1]) == 1 { (faces[i][1], faces[i][0]) } else { (faces[i][0], faces[i][1]) };
         let hosts = |min: usize| (0..faces.len()).find(|&j| j != i && faces[j].len() >= min && !centre.contains_key(&j) && faces[j].contains(&base));
@@ -249,9 +257,16 @@ fn open_pinches(positions: &[[f64; 3]], faces: &mut Vec<Vec<u32>>) -> usize {
         if fans_faces().any(|i| removed[i]) {
             continue;
         }
+        // Two fans are the ends of a collapsed tube only if both are rings
+        // of polygons: a fan of 2-gons (a dangling edge walked twice) has
+        // an empty rim, which no strip can join.
+        let polygons = |fan: &[usize]| fan.iter().all(|&i| faces[i].len() >= 3);
+        if !polygons(&fan_a) || !polygons(&fan_b) {
+            continue;
+        }
         let (a, b) = (rim_of(faces, v, &fan_a), rim_of(faces, v, &fan_b));
         let (long, short) = if a.len() >= b.len() { (a, b) } else { (b, a) };
-        if long.iter().any(|x| short.contains(x)) || (long.len() - short.len()) % 2 == 1 {
+        if short.len() < 3 || long.iter().any(|x| short.contains(x)) || (long.len() - short.len()) % 2 == 1 {
             continue;
         }
         for i in fans_faces() {
@@ -310,9 +325,11 @@ fn rim_of(faces: &[Vec<u32>], v: u32, fan: &[usize]) -> Vec<u32> {
 /// walk goes forward on one and backward on the other, so that every quad
 /// takes each loop edge reversed; `(long.len() − short.len())/2` of them
 /// take two edges of `long` and none of `short`, spread evenly. The short
-/// loop's start is the one with the shortest rungs.
+/// loop's start is the one with the shortest rungs. Both loops must be
+/// rings of at least three vertices ([`open_pinches`] checks).
 fn quad_strip(positions: &[[f64; 3]], long: &[u32], short: &[u32]) -> Vec<Vec<u32>> {
     let (m, n) = (long.len(), short.len());
+    debug_assert!(n >= 3 && m >= n, "quad_strip needs two rings, got {m} and {n} vertices");
     let extra = (m - n) / 2;
     let steps = n + extra;
     let double = |t: usize| (t + 1) * extra / steps > t * extra / steps;
@@ -609,6 +626,23 @@ mod tests {
         let positions = (0..(k + 1) * (k + 1)).map(|i| [(i % (k + 1)) as f64, (i / (k + 1)) as f64, 0.0]).collect();
         let faces = (0..k * k).map(|c| (c % k, c / k)).map(|(x, y)| vec![v(x, y), v(x + 1, y), v(x + 1, y + 1), v(x, y + 1)]).collect();
         (positions, faces)
+    }
+
+    #[test]
+    fn a_fan_of_two_gons_is_no_pinch_to_open() {
+        // The shape an extraction of kitten.off left (1226 quads): vertex 0
+        // inside two quads that close a fan around it, and a dangling edge
+        // 0–5 walked as two 2-gons, a second "fan" with an empty rim.
+        let positions = vec![[0.0, 0.0, 0.0], [1.0, 1.0, 0.0], [1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]];
+        let mut faces = vec![vec![1, 2, 0, 3], vec![0, 2, 4, 3], vec![0, 5], vec![0, 5]];
+        let before = faces.clone();
+        assert_eq!(open_pinches(&positions, &mut faces), 0);
+        assert_eq!(faces, before, "nothing to open, nothing changed");
+        // The whole repair drops the twin 2-gons and dissolves the valence-2 vertex.
+        let (mut positions, mut faces) = (positions, before);
+        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &HashSet::new(), |_, _, _| {});
+        assert!(faces.iter().all(|f| f.len() >= 3), "{faces:?}");
+        assert_eq!(stats.pinches, 0);
     }
 
     /// Vertex `(x, y)` of `grid(3)`.
