@@ -443,6 +443,11 @@ export interface Summary {
 }
 
 /** Two-sided Hausdorff distance between output and input, from point samples. */
+/**
+ * Two-sided Hausdorff distance, sampled both ways: every vertex of both
+ * surfaces and area-uniform points on both (20 per face, 100 000 to
+ * 400 000 per surface), each against the other surface.
+ */
 export interface HausdorffDistance {
   /** Max over output samples of the distance to the input, model units. */
   quad_to_input: number;
