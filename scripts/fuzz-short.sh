@@ -10,6 +10,13 @@
 # Without AddressSanitizer (--sanitizer none): our code is safe Rust, and
 # the run is several times faster.
 #
+# The reader targets (read_*) also start from the raw CAD and scan exports
+# in ../shared/meshes/wild/ when that folder exists: they are copied into
+# the target's scratch directory, not into fuzz/corpus, to keep the
+# repository small. libFuzzer reads at most FUZZ_MAX_LEN bytes of each seed
+# (it truncates longer ones), so the headers and first records of every
+# large file are seeds too.
+#
 # Usage: scripts/fuzz-short.sh [TARGET...]   (default: every target)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -34,11 +41,22 @@ fi
 # cargo-fuzz keeps its own build in fuzz/target.
 unset CARGO_TARGET_DIR
 
+wild="$PWD/../shared/meshes/wild"
+
 cd fuzz
 if [ "$#" -gt 0 ]; then targets=("$@"); else mapfile -t targets < <(cargo "${toolchain[@]}" fuzz list); fi
 for target in "${targets[@]}"; do
     work="target/work/$target"
     mkdir -p "$work" "corpus/$target"
+    if [[ "$target" == read_* ]] && [ -d "$wild" ]; then
+        seeds=0
+        for file in "$wild"/*; do
+            case "${file,,}" in
+                *.obj | *.off | *.stl | *.ply) install -m 0644 "$file" "$work/wild-$(basename "$file")"; seeds=$((seeds + 1)) ;;
+            esac
+        done
+        echo "fuzz $target: $seeds seeds from $wild"
+    fi
     start=$(date +%s)
     cargo "${toolchain[@]}" fuzz run --sanitizer none "$target" "$work" "corpus/$target" -- \
         -runs="$runs" -max_len="$max_len" -print_final_stats=1 2>&1 |
