@@ -121,7 +121,7 @@ pub fn repair(input: &IndexedMesh, options: &RepairOptions) -> Result<(IndexedMe
     report.dropped_non_manifold_faces = drop_non_manifold_edge_faces(&mut triangles);
     report.reoriented_faces = orient(&mut triangles)?;
 
-    report.split_vertices = split_non_manifold_vertices(&mut positions, &mut triangles, |_| true);
+    report.split_vertices = split_non_manifold_vertices(&mut positions, &mut triangles, |_| true, |_, _| None);
 
     let mut mesh = IndexedMesh { positions, triangles };
     report.removed_unreferenced_vertices = mesh.remove_unreferenced_vertices();
@@ -211,12 +211,15 @@ fn orient(triangles: &mut [[u32; 3]]) -> Result<usize, MeshError> {
     Ok(flipped)
 }
 
-/// Gives every fan of faces around a vertex `v` with `selected(v)` after the
-/// first its own copy of the vertex; returns the number of copies made.
+/// Gives every fan of faces around a vertex `v` with `selected(v)` a vertex
+/// of its own: `reuse(face, corner)` of the fan's first corner when that
+/// names one, else `v` for the first such fan and a new copy of `v` for the
+/// others. Returns the number of fans split off (all but one).
 fn split_non_manifold_vertices(
     positions: &mut Vec<[f64; 3]>,
     triangles: &mut [[u32; 3]],
     selected: impl Fn(u32) -> bool,
+    reuse: impl Fn(usize, usize) -> Option<u32>,
 ) -> usize {
     // Corners grouped by vertex: (vertex, face, corner).
     let mut corners: Vec<(u32, u32, u8)> = Vec::with_capacity(3 * triangles.len());
@@ -263,21 +266,27 @@ fn split_non_manifold_vertices(
                 }
             }
         }
-        let mut new_vertex_of_root: HashMap<usize, u32> = HashMap::new();
-        let first_root = root(&mut parent, 0);
+        // Each fan's vertex: `reuse` of its first corner if that names one;
+        // the first fan without keeps `v`, later ones get copies.
+        let mut vertex_of_root: HashMap<usize, u32> = HashMap::new();
+        let mut keeps_v = false;
         for k in 0..group.len() {
             let r = root(&mut parent, k);
-            if r == first_root {
-                continue;
-            }
-            let copy = *new_vertex_of_root.entry(r).or_insert_with(|| {
-                positions.push(positions[v as usize]);
-                copies += 1;
-                (positions.len() - 1) as u32
-            });
             let (_, f, c) = group[k];
-            triangles[f as usize][c as usize] = copy;
+            let vertex = *vertex_of_root.entry(r).or_insert_with(|| match reuse(f as usize, c as usize) {
+                Some(named) => named,
+                None if !keeps_v => {
+                    keeps_v = true;
+                    v
+                }
+                None => {
+                    positions.push(positions[v as usize]);
+                    (positions.len() - 1) as u32
+                }
+            });
+            triangles[f as usize][c as usize] = vertex;
         }
+        copies += vertex_of_root.len() - 1;
         start = end;
     }
     copies

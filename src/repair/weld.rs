@@ -63,14 +63,25 @@ pub fn weld_vertices(mesh: &mut IndexedMesh, tolerance: f64) -> WeldReport {
         }
     }
     let before = mesh.triangles.len();
+    // The faces kept, as they were: a merge that would pinch is undone by
+    // giving a fan back the vertex its faces named.
+    let mut original = Vec::with_capacity(before);
     mesh.triangles.retain_mut(|t| {
         let welded = t.map(|i| representative[i as usize]);
         let collapsed = has_repeated_vertex(&welded) && !has_repeated_vertex(t);
+        if !collapsed {
+            original.push(*t);
+        }
         *t = welded;
         !collapsed
     });
     let dropped_faces = before - mesh.triangles.len();
-    let kept_apart = super::split_non_manifold_vertices(&mut mesh.positions, &mut mesh.triangles, |v| targets[v as usize]);
+    let merged_away = |f: usize, c: usize| {
+        let named = original[f][c];
+        (representative[named as usize] != named).then_some(named)
+    };
+    let kept_apart =
+        super::split_non_manifold_vertices(&mut mesh.positions, &mut mesh.triangles, |v| targets[v as usize], merged_away);
     WeldReport {
         tolerance,
         merged_vertices: used_before.saturating_sub(used_vertex_count(mesh)),
@@ -238,8 +249,10 @@ mod tests {
             positions: vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [-1.0, -1.0, 0.0]],
             triangles: vec![[0, 1, 2], [3, 4, 5]],
         };
+        let original = bowtie.clone();
         let report = weld_vertices(&mut bowtie, DEFAULT_WELD_TOLERANCE);
         assert_eq!((report.merged_vertices, report.kept_apart), (0, 1));
+        assert_eq!(bowtie, original, "each fan keeps the vertex it named");
         bowtie.remove_unreferenced_vertices();
         assert!(SurfaceMesh::new(&bowtie).is_ok());
     }
