@@ -16,6 +16,8 @@ const DEFAULT_WASM = new URL('../dist/ricciquad_bg.wasm', import.meta.url);
 let compiled = null;
 let instantiated = null;
 let ready = false;
+/** The module `init()` instantiated, for `reinstantiate()`. */
+let module = null;
 
 /** The compiled module from any accepted source, cached once it succeeded. */
 function compile(source) {
@@ -52,7 +54,10 @@ async function compileFrom(source) {
 export function init(wasm) {
   if (!instantiated) {
     instantiated = compile(wasm)
-      .then((module) => initGlue({ module_or_path: module }))
+      .then((compiledModule) => {
+        module = compiledModule;
+        return initGlue({ module_or_path: compiledModule });
+      })
       .then(() => {
         ready = true;
       })
@@ -72,7 +77,16 @@ function ensure() {
   }
 }
 
-export const { remesh, meshInfo, version } = bindApi(glue, ensure);
+/**
+ * Replaces an instance that trapped with a fresh one of the compiled module
+ * (synchronous: instantiating an already compiled module needs no fetch).
+ */
+function reinstantiate() {
+  glue.__wbg_reset();
+  glue.initSync({ module });
+}
+
+export const { remesh, meshInfo, version, __testPanic } = bindApi(glue, ensure, reinstantiate);
 
 /**
  * `remesh` in a module worker: the page stays responsive, `onProgress`

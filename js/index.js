@@ -225,6 +225,9 @@ export function readOutput(raw) {
 /** `Symbol.dispose` where the runtime has it (Node ≥ 20, recent browsers). */
 const DISPOSE = typeof Symbol.dispose === 'symbol' ? Symbol.dispose : Symbol.for('Symbol.dispose');
 
+/** Module-private: drops a result's wasm object when its instance is replaced. */
+const DETACH = Symbol('ricciquad.detach');
+
 /**
  * The result of `remesh`. `positions`, `quads` and `report` are plain JS
  * copies, read once, so they stay valid after `free()`; `toOBJ()` asks the
@@ -271,6 +274,18 @@ export class RemeshResult {
   [DISPOSE]() {
     this.free();
   }
+
+  /**
+   * Forgets the wasm object without freeing it: its instance trapped and was
+   * replaced, so its memory is gone, and freeing the pointer (now or from
+   * wasm-bindgen's finalizer) would free memory of the new instance.
+   * `toOBJ()` then writes the text from the arrays.
+   */
+  [DETACH]() {
+    const raw = this.#raw;
+    this.#raw = null;
+    raw?.__destroy_into_raw?.();
+  }
 }
 
 /**
@@ -292,8 +307,46 @@ export function progressEvent(event) {
 /**
  * Binds the API to a wasm-bindgen glue module whose instance `ensure()`
  * makes ready (or throws a clear error when it is not).
+ *
+ * A Rust panic is a bug, and wasm32-unknown-unknown aborts on it: the
+ * instance traps (`WebAssembly.RuntimeError: unreachable`) mid-call, its
+ * memory and allocator state left as they were. Every export therefore runs
+ * through `guarded`: a trap becomes an `Error` with `code: "internal"`,
+ * `panic: true` and the message the panic hook recorded (src/wasm/errors.rs),
+ * results of the trapped instance are detached, and `reinstantiate()` (when
+ * given) replaces the instance, so the next call works.
  */
-export function bindApi(glue, ensure) {
+export function bindApi(glue, ensure, reinstantiate) {
+  /** WeakRefs to the results of the current instance, to detach on a trap. */
+  let results = new Set();
+
+  function track(result) {
+    if (results.size >= 256) results = new Set([...results].filter((ref) => ref.deref() !== undefined));
+    results.add(new WeakRef(result));
+    return result;
+  }
+
+  function guarded(call) {
+    try {
+      return call();
+    } catch (error) {
+      if (!(error instanceof WebAssembly.RuntimeError)) throw error;
+      let message = null;
+      try {
+        message = glue.takePanicMessage?.() ?? null;
+      } catch {
+        // A trapped instance may refuse even this.
+      }
+      for (const ref of results) ref.deref()?.[DETACH]();
+      results = new Set();
+      if (reinstantiate) reinstantiate();
+      const internal = new Error(message ?? `ricciquad: internal error: ${error.message}`, { cause: error });
+      internal.code = 'internal';
+      internal.panic = true;
+      throw internal;
+    }
+  }
+
   function remesh(input, options, onProgress) {
     if (onProgress !== undefined && typeof onProgress !== 'function') {
       throw optionError('onProgress', `expected a function, got ${typeName(onProgress)}`, TypeError);
@@ -306,25 +359,37 @@ export function bindApi(glue, ensure) {
       throw error;
     }
     const callback = onProgress ? (event) => onProgress(progressEvent(event)) : undefined;
-    const raw = glue.remesh(checked.data, checked.options, callback);
-    try {
-      return new RemeshResult(raw, readOutput(raw));
-    } catch (error) {
-      raw.free();
-      throw error;
-    }
+    return guarded(() => {
+      const raw = glue.remesh(checked.data, checked.options, callback);
+      try {
+        return track(new RemeshResult(raw, readOutput(raw)));
+      } catch (error) {
+        if (!(error instanceof WebAssembly.RuntimeError)) raw.free();
+        throw error;
+      }
+    });
   }
 
   function meshInfo(input, options) {
     const checked = normalizeInput(input, checkInfoOptions(options));
     ensure();
-    return glue.meshInfo(checked.data, checked.options);
+    return guarded(() => glue.meshInfo(checked.data, checked.options));
   }
 
   function version() {
     ensure();
-    return glue.version();
+    return guarded(() => glue.version());
   }
 
-  return { remesh, meshInfo, version };
+  /**
+   * Test only, not part of the API (not in index.d.ts): calls the wasm's
+   * `__testPanic`, which panics, so tests can check that a panic becomes
+   * an `internal` Error and that the next call works.
+   */
+  function __testPanic() {
+    ensure();
+    return guarded(() => glue.__testPanic());
+  }
+
+  return { remesh, meshInfo, version, __testPanic };
 }

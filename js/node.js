@@ -11,13 +11,22 @@ import { runInNodeWorker } from './node-worker-client.js';
 export { RemeshResult } from './index.js';
 
 const WASM = new URL('../dist/ricciquad_bg.wasm', import.meta.url);
+let compiled = null;
 let ready = false;
 
 /** Instantiates the module once; synchronous, as Node allows. */
 function ensure() {
   if (ready) return;
-  initSync({ module: readFileSync(WASM) });
+  compiled ??= new WebAssembly.Module(readFileSync(WASM));
+  initSync({ module: compiled });
   ready = true;
+}
+
+/** Replaces an instance that trapped with a fresh one of the same module. */
+function reinstantiate() {
+  glue.__wbg_reset();
+  ready = false;
+  ensure();
 }
 
 /**
@@ -30,7 +39,7 @@ export async function init(_wasm) {
   ensure();
 }
 
-export const { remesh, meshInfo, version } = bindApi(glue, ensure);
+export const { remesh, meshInfo, version, __testPanic } = bindApi(glue, ensure, reinstantiate);
 
 /**
  * `remesh` on a `worker_threads` worker, with the browser helper's contract.

@@ -39,7 +39,7 @@ export function describeError(error, glue) {
     return { name: 'Error', message: message ?? `internal error: ${error.message}`, code: 'internal', panic: true };
   }
   if (error instanceof Error) {
-    return { name: error.name, message: error.message, code: error.code ?? 'error', option: error.option, panic: false };
+    return { name: error.name, message: error.message, code: error.code ?? 'error', option: error.option, panic: error.panic === true };
   }
   return { name: 'Error', message: String(error), code: 'error', panic: false };
 }

@@ -30,6 +30,20 @@ header "package: dist/"
 rm -rf dist
 mkdir -p dist
 cp www/pkg/ricciquad.js www/pkg/ricciquad_bg.wasm dist/
+# js/node.js and js/browser.js replace an instance that trapped on a Rust
+# panic (js/index.js bindApi). The glue keeps its instance's exports in a
+# module-level `let … wasm;` and instantiates only while that is unset (its
+# finalize step then resets the cached memory views), so the package's copy
+# gets a function that unsets it.
+if ! grep -Eq '^let ([A-Za-z0-9_]+, )*wasm;$' dist/ricciquad.js; then
+  echo "build-package: the wasm-bindgen glue declares no module-level 'let … wasm;'; cannot add __wbg_reset" >&2
+  exit 1
+fi
+cat >>dist/ricciquad.js <<'EOF'
+
+/** Forgets the instance, so that the next initSync/init instantiates afresh (added by build-package.sh). */
+export function __wbg_reset() { wasm = undefined; }
+EOF
 # The raw glue's declarations, for reference while developing; js/index.d.ts is what ships.
 cp www/pkg/ricciquad.d.ts dist/ 2>/dev/null || true
 wasm_bytes=$(wc -c <dist/ricciquad_bg.wasm)

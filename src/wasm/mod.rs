@@ -18,6 +18,8 @@
 //!   [`StageOutput`]: the first two or three stages alone, their JSON
 //!   `summary` and the same arrays (later stages' empty).
 //! - `takePanicMessage()` → the message of the last Rust panic, if any.
+//! - `__testPanic()` panics (test only, undeclared): the npm package's test of
+//!   the recovery from a trap.
 //!
 //! `input` is the file's bytes (`Uint8Array` or `ArrayBuffer`) or its text
 //! (`string`). `options` is a plain object whose keys are the camelCase of
@@ -170,6 +172,17 @@ pub fn load_mesh_js(
     install_panic_hook();
     let loaded = MeshOptions::from_js(&options).and_then(|o| load(&input, &o)).map_err(to_js_error)?;
     Ok(mesh_view(loaded))
+}
+
+/// Test only, not part of the API (no TypeScript declaration): panics, so
+/// that the npm package's tests can check that a Rust panic reaches JS as an
+/// `Error` with `code: "internal"` and its message, and that the module
+/// works again on the next call (js/index.js `bindApi`).
+#[doc(hidden)]
+#[wasm_bindgen(js_name = __testPanic, skip_typescript)]
+pub fn test_panic() {
+    install_panic_hook();
+    panic!("__testPanic: a deliberate panic, for the tests");
 }
 
 /// The crate version, for the page's footer and bug reports.

@@ -311,6 +311,42 @@ void [positions, quads, nonQuads, hausdorff, residuals, skipped, obj, info, v];
   run(join(scratch, 'node_modules', '.bin', 'tsc'), ['--noEmit', '-p', 'tsconfig.json'], scratch);
 });
 
+test('(a) Node: a Rust panic is an Error with code internal, and the next call works', () => {
+  // __testPanic is a test-only export (not in index.d.ts) that panics in Rust.
+  const script = `
+import { readFileSync } from 'node:fs';
+import { remesh, meshInfo, __testPanic } from 'ricciquad';
+const file = readFileSync(${JSON.stringify(MESH.file)});
+const options = { format: ${JSON.stringify(MESH.format)}, faces: 500 };
+const before = remesh(file, options); // a result of the instance that will trap
+const out = { infoBefore: meshInfo(file, { format: options.format }).vertices };
+try { __testPanic(); } catch (e) { out.caught = { name: e.name, code: e.code, panic: e.panic, message: e.message, runtimeError: e instanceof WebAssembly.RuntimeError }; }
+const after = remesh(file, options);
+out.after = { quads: after.quads.length / 4, nonQuads: after.report.quad.non_quads };
+out.beforeQuads = before.quads.length / 4;
+out.beforeOBJFaces = before.toOBJ().split('\\n').filter((l) => l.startsWith('f ')).length;
+before.free(); // detached with its instance: harmless
+after.free();
+out.info = meshInfo(file, { format: options.format }).vertices;
+try { __testPanic(); } catch (e) { out.second = e.code; }
+out.third = remesh(file, options).quads.length / 4;
+console.log(JSON.stringify(out));
+`;
+  writeFileSync(join(scratch, 'panic.mjs'), script);
+  const out = JSON.parse(run('node', ['panic.mjs'], scratch).trim().split('\n').pop());
+  assert.equal(out.caught?.code, 'internal', JSON.stringify(out.caught));
+  assert.equal(out.caught.panic, true);
+  assert.equal(out.caught.name, 'Error');
+  assert.equal(out.caught.runtimeError, false, 'an Error, not the raw WebAssembly.RuntimeError');
+  assert.match(out.caught.message, /__testPanic: a deliberate panic/, 'the recorded panic message');
+  assert.ok(out.after.quads > 0 && out.after.nonQuads === 0, `remesh works after the panic: ${JSON.stringify(out.after)}`);
+  assert.equal(out.after.quads, out.beforeQuads, 'the fresh instance computes what the old one did');
+  assert.equal(out.beforeOBJFaces, out.beforeQuads, 'a result of the trapped instance still writes OBJ from its arrays');
+  assert.equal(out.info, out.infoBefore, 'meshInfo works after the panic');
+  assert.equal(out.second, 'internal', 'a second panic is caught the same way');
+  assert.equal(out.third, out.after.quads);
+});
+
 test('(c) browser: an esbuild bundle remeshes in headless Chromium', async () => {
   assert.ok(existsSync(CHROMIUM), `Chromium at ${CHROMIUM} (Debian package chromium, or set CHROMIUM)`);
   const web = join(scratch, 'web');
@@ -322,7 +358,7 @@ test('(c) browser: an esbuild bundle remeshes in headless Chromium', async () =>
   );
   writeFileSync(
     join(scratch, 'page.js'),
-    `import { init, remesh, remeshInWorker } from 'ricciquad';
+    `import { init, remesh, remeshInWorker, __testPanic } from 'ricciquad';
 // esbuild copies the module into out/ and gives its path relative to the
 // bundle (--loader:.wasm=file), hence the URL against import.meta.url.
 import wasmUrl from 'ricciquad/ricciquad_bg.wasm';
@@ -334,13 +370,19 @@ async function main() {
   const result = remesh(text, { format: MESH.format, faces: MESH.faces });
   const direct = { vertices: result.positions.length / 3, quads: result.quads.length / 4, nonQuads: result.report.quad.non_quads, maxIndex: result.quads.reduce((m, i) => Math.max(m, i), 0), objFaces: result.toOBJ().split('\\n').filter((l) => l.startsWith('f ')).length, positionsType: result.positions.constructor.name };
   result.free();
+  // A Rust panic (the test-only export) is an internal Error, and the module works afterwards.
+  let panicked = null;
+  try { __testPanic(); } catch (e) { panicked = { code: e.code, message: e.message }; }
+  const again = remesh(text, { format: MESH.format, faces: MESH.faces });
+  const afterPanic = { panicked, quads: again.quads.length / 4, nonQuads: again.report.quad.non_quads };
+  again.free();
   const events = [];
   // The worker script is out/worker.js, next to this bundle (the second entry point).
   const viaWorker = await remeshInWorker(text, { format: MESH.format, faces: MESH.faces }, { onProgress: (e) => events.push(e.fraction) });
   const worker = { quads: viaWorker.quads.length / 4, nonQuads: viaWorker.report.quad.non_quads, events };
   const controller = new AbortController();
   const aborted = await remeshInWorker(text, { format: MESH.format }, { signal: controller.signal, onProgress: () => controller.abort() }).then(() => 'resolved', (e) => e.name);
-  return { direct, worker, aborted };
+  return { direct, worker, aborted, afterPanic };
 }
 main().then((value) => { window.__outcome = { value }; }, (error) => { window.__outcome = { error: String(error?.stack ?? error), code: error?.code }; });
 `,
@@ -359,12 +401,17 @@ main().then((value) => { window.__outcome = { value }; }, (error) => { window.__
     const page = await browser.newPage();
     const problems = [];
     page.on('pageerror', (e) => problems.push(`pageerror: ${e.message}`));
-    page.on('console', (m) => m.type() === 'error' && problems.push(`console: ${m.text()}`));
+    // The panic hook logs the deliberate panic of __testPanic: expected.
+    page.on('console', (m) => m.type() === 'error' && !m.text().includes('__testPanic') && problems.push(`console: ${m.text()}`));
     await page.goto(url);
     await page.waitForFunction(() => window.__outcome !== undefined, null, { timeout: 300_000 });
     const outcome = await page.evaluate(() => window.__outcome);
     assert.equal(outcome.error, undefined, `the page failed: ${outcome.error} (${problems.join('; ')})`);
-    const { direct, worker, aborted } = outcome.value;
+    const { direct, worker, aborted, afterPanic } = outcome.value;
+    assert.equal(afterPanic.panicked?.code, 'internal', JSON.stringify(afterPanic.panicked));
+    assert.match(afterPanic.panicked.message, /__testPanic: a deliberate panic/);
+    assert.equal(afterPanic.quads, direct.quads, 'the re-instantiated module remeshes as before');
+    assert.equal(afterPanic.nonQuads, 0);
     assert.equal(direct.nonQuads, 0, 'all quads in the page');
     assert.ok(direct.quads > 0.5 * MESH.faces && direct.quads < 2 * MESH.faces, `${direct.quads} quads`);
     assert.ok(direct.maxIndex < direct.vertices);
