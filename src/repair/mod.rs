@@ -270,9 +270,8 @@ fn split_non_manifold_vertices(
         // the first fan without keeps `v`, later ones get copies.
         let mut vertex_of_root: HashMap<usize, u32> = HashMap::new();
         let mut keeps_v = false;
-        for k in 0..group.len() {
+        for (k, &(_, f, c)) in group.iter().enumerate() {
             let r = root(&mut parent, k);
-            let (_, f, c) = group[k];
             let vertex = *vertex_of_root.entry(r).or_insert_with(|| match reuse(f as usize, c as usize) {
                 Some(named) => named,
                 None if !keeps_v => {
