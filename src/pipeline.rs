@@ -475,7 +475,11 @@ fn remesh_component(
 
     let lap = Stopwatch::start();
     let retessellation = match options.retessellate {
-        true => Some(retessellate(&input, &input_features, &RetessOptions::with_edge_length(quad_edge_length(&input, param_options)))?),
+        true => {
+            let retess_options = RetessOptions::with_edge_length(quad_edge_length(&input, param_options))
+                .with_crease_degrees(feature_options.angle_degrees);
+            Some(retessellate(&input, &input_features, &retess_options)?)
+        }
         false => None,
     };
     let retessellation_ms = lap.elapsed_ms();

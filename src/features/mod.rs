@@ -231,6 +231,34 @@ pub fn features_from_edges(mesh: &SurfaceMesh, is_feature: EdgeData<bool>, is_co
     Features { is_feature, edges, corners, curves }
 }
 
+/// The sharp edges that are not feature edges: inside the surface, with a
+/// dihedral angle over `angle_degrees`, and left out of `features` (short
+/// curves dropped by [`FeatureOptions::min_curve_edges`], or detection
+/// replaced by user edges). They are still creases of the surface: a stage
+/// that moves vertices (the re-tessellation) must keep them as edges.
+pub fn unfeatured_creases(mesh: &SurfaceMesh, features: &Features, angle_degrees: f64) -> EdgeData<bool> {
+    let threshold = angle_degrees.to_radians();
+    let dihedral = dihedral_angles(mesh.connectivity(), &mesh.face_normals());
+    EdgeData::from_vec(
+        mesh.edges().map(|e| !features.is_feature[e] && !mesh.is_boundary_edge(e) && dihedral[e] > threshold).collect(),
+    )
+}
+
+/// Corners and curves of the graph of `is_feature` ∪ `creases`: the corners
+/// of `features`, plus every vertex where that graph has valence ≠ 2, so
+/// that each curve is all features or all creases. A crease does not get a
+/// corner where it turns: short creases are often noisy (scans), and a
+/// corner at each of their kinks would pin the input's vertices there.
+pub fn curves_with_creases(mesh: &SurfaceMesh, features: &Features, creases: &EdgeData<bool>) -> Features {
+    let is_sharp = EdgeData::from_vec(mesh.edges().map(|e| features.is_feature[e] || creases[e]).collect());
+    let (traced, _) = trace_curves(mesh, &is_sharp, std::f64::consts::PI);
+    let mut is_corner = VertexData::filled(mesh.vertex_count(), false);
+    for &v in features.corners.iter().chain(&traced) {
+        is_corner[v] = true;
+    }
+    features_from_edges(mesh, is_sharp, &is_corner)
+}
+
 /// Corners and curves of the feature graph given by `is_feature`.
 fn trace_curves(mesh: &SurfaceMesh, is_feature: &EdgeData<bool>, turn_threshold: f64) -> (Vec<VertexId>, Vec<FeatureCurve>) {
     let valence: VertexData<usize> =

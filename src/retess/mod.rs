@@ -41,7 +41,7 @@ pub mod sizing;
 
 use crate::clock::Stopwatch;
 use crate::error::Error;
-use crate::features::{features_from_edges, Features};
+use crate::features::{curves_with_creases, features_from_edges, unfeatured_creases, Features};
 use crate::mesh::{EdgeData, FaceData, IndexedMesh, SurfaceMesh, Vec3, VertexData, VertexId};
 use crate::quad::{hausdorff_distance, PrimitiveGrid, QuadMesh};
 use dynamic::{edge_key, Constraint, DynamicMesh};
@@ -59,12 +59,24 @@ pub struct RetessOptions {
     pub max_deviation: f64,
     /// Rounds of split / collapse / flip / smooth. Default 6.
     pub iterations: usize,
+    /// Dihedral angle (degrees) above which an input edge is a crease that
+    /// is kept like a feature curve even when it is not a feature edge
+    /// (see [`crate::features::unfeatured_creases`]). Default 35, the
+    /// feature detection's default; the pipeline passes the angle the
+    /// features were detected with.
+    pub crease_degrees: f64,
 }
 
 impl RetessOptions {
     /// The defaults for a target edge length.
     pub fn with_edge_length(edge_length: f64) -> Self {
-        RetessOptions { edge_length, max_deviation: 0.001, iterations: 6 }
+        RetessOptions { edge_length, max_deviation: 0.001, iterations: 6, crease_degrees: 35.0 }
+    }
+
+    /// Sets [`Self::crease_degrees`].
+    pub fn with_crease_degrees(mut self, degrees: f64) -> Self {
+        self.crease_degrees = degrees;
+        self
     }
 }
 
@@ -109,11 +121,20 @@ pub fn retessellate(mesh: &SurfaceMesh, features: &Features, options: &RetessOpt
     if !(options.edge_length > 0.0 && options.edge_length.is_finite()) {
         return Err(Error::invalid_option("edge_length", format!("must be positive, got {}", options.edge_length)));
     }
+    if !(options.crease_degrees > 0.0 && options.crease_degrees < 180.0) {
+        return Err(Error::invalid_option("crease_degrees", format!("must be between 0 and 180, got {}", options.crease_degrees)));
+    }
     let deviation = options.max_deviation * mesh.bbox_diagonal();
+    // Every crease is a constrained curve, features or not: a crease left
+    // free would be cut across by flips and by vertices sliding over it and
+    // come out as a zigzag of folded triangles with spurious curvature.
+    let creases = unfeatured_creases(mesh, features, options.crease_degrees);
+    let protected = curves_with_creases(mesh, features, &creases);
+    let is_feature_curve: Vec<bool> = protected.curves.iter().map(|c| c.edges.iter().all(|&e| features.is_feature[e])).collect();
     // Chords aim a little inside the budget: smoothing moves vertices after the sizes are read.
-    let sizes = sizing::input_sizes(mesh, features, options.edge_length, 0.8 * deviation);
-    let surface = InputSurface::new(mesh, features, sizes);
-    let mut dynamic = surface.dynamic_mesh(mesh, features);
+    let sizes = sizing::input_sizes(mesh, &protected, options.edge_length, 0.8 * deviation);
+    let surface = InputSurface::new(mesh, &protected, sizes);
+    let mut dynamic = surface.dynamic_mesh(mesh, &protected);
     for _ in 0..options.iterations {
         split_long_edges(&mut dynamic, &surface);
         collapse_short_edges(&mut dynamic, deviation);
@@ -130,12 +151,18 @@ pub fn retessellate(mesh: &SurfaceMesh, features: &Features, options: &RetessOpt
         out.edges()
             .map(|e| {
                 let [a, b] = out.edge_vertices(e).map(|v| old_index[v.idx()]);
-                dynamic.curve_edges.contains_key(&edge_key(a, b))
+                dynamic.curve_edges.get(&edge_key(a, b)).is_some_and(|&c| is_feature_curve[c as usize])
             })
             .collect(),
     );
     let is_corner = VertexData::from_vec(
-        out.vertices().map(|v| dynamic.constraint[old_index[v.idx()] as usize] == Constraint::Corner).collect(),
+        // Crease ends are fixed like corners but are no corners of the features.
+        out.vertices()
+            .map(|v| {
+                let old = old_index[v.idx()];
+                (old as usize) < mesh.vertex_count() && features.is_corner(VertexId(old))
+            })
+            .collect(),
     );
     let out_features = features_from_edges(&out, is_feature, &is_corner);
 
