@@ -333,10 +333,8 @@ const COLLAPSE_RATIO: f64 = 4.0 / 5.0;
 const MIN_NORMAL_COSINE: f64 = std::f64::consts::FRAC_1_SQRT_2;
 /// Smallest twice-area relative to the longest edge squared a new face may have.
 const MIN_RELATIVE_AREA: f64 = 1e-8;
-/// A split's new edges are split again only when shorter than this share
-/// of the edge split (the halves are half as long, where the midpoint lands
-/// on the input near where it was).
-const SHRINK: f64 = 0.9;
+/// Sweeps of splits per round at most (see [`split_long_edges`]).
+const MAX_SPLIT_SWEEPS: usize = 12;
 /// Delaunay flips per edge at most (see [`delaunay_flips`]).
 const MAX_DELAUNAY_FLIPS_PER_EDGE: usize = 4;
 
@@ -349,31 +347,29 @@ fn length(mesh: &DynamicMesh, a: u32, b: u32) -> f64 {
 }
 
 /// Splits every edge longer than [`SPLIT_RATIO`] times its target at its
-/// midpoint, projected onto the input (its curve, or its faces' patch),
-/// until none is left: the halves and the new edges go back on the work
-/// list, since a very long edge needs several halvings.
+/// midpoint, projected onto the input (its curve, or its faces' patch), in
+/// sweeps over all edges until none is left ([`MAX_SPLIT_SWEEPS`] at most:
+/// a very long edge needs several halvings). Sweeps, not a work list of
+/// the new edges: that would split around the newest vertex first and fan
+/// out slivers from it.
 fn split_long_edges(mesh: &mut DynamicMesh, surface: &InputSurface) {
-    let mut work = mesh.edges();
-    while let Some((a, b)) = work.pop() {
-        if !mesh.has_edge(a, b) || length(mesh, a, b) <= SPLIT_RATIO * target_length(mesh, a, b) {
-            continue;
+    for _ in 0..MAX_SPLIT_SWEEPS {
+        let mut split = false;
+        for (a, b) in mesh.edges() {
+            if length(mesh, a, b) <= SPLIT_RATIO * target_length(mesh, a, b) {
+                continue;
+            }
+            let middle = 0.5 * (mesh.positions[a as usize] + mesh.positions[b as usize]);
+            let (p, size) = match mesh.curve_edges.get(&edge_key(a, b)) {
+                Some(&curve) => surface.onto_curve(&middle, curve),
+                None => surface.onto_patch(&middle, mesh.patch[mesh.edge_faces(a, b)[0] as usize]),
+            };
+            mesh.split(a, b, p, size);
+            split = true;
         }
-        let middle = 0.5 * (mesh.positions[a as usize] + mesh.positions[b as usize]);
-        let faces = mesh.edge_faces(a, b);
-        let (p, size) = match mesh.curve_edges.get(&edge_key(a, b)) {
-            Some(&curve) => surface.onto_curve(&middle, curve),
-            None => surface.onto_patch(&middle, mesh.patch[faces[0] as usize]),
-        };
-        let tips: Vec<u32> = faces.iter().map(|&t| mesh.rotated(t, a, b)[2]).collect();
-        let before = length(mesh, a, b);
-        let m = mesh.split(a, b, p, size);
-        // Only edges shorter than the split one go back: a projection that
-        // lands far from the midpoint (a curve bending back) cannot start
-        // an endless chain of splits.
-        let shorter = |mesh: &DynamicMesh, x: u32, y: u32| length(mesh, x, y) < SHRINK * before;
-        let next: Vec<(u32, u32)> =
-            [(a, m), (m, b)].into_iter().chain(tips.into_iter().map(|c| (m, c))).filter(|&(x, y)| shorter(mesh, x, y)).collect();
-        work.extend(next);
+        if !split {
+            break;
+        }
     }
 }
 
@@ -492,17 +488,30 @@ fn equalize_valences(mesh: &mut DynamicMesh, deviation: f64) {
         };
         let before = off(a, 0) + off(b, 0) + off(c, 0) + off(d, 0);
         let after = off(a, -1) + off(b, -1) + off(c, 1) + off(d, 1);
-        if after < before && flip_keeps_geometry(mesh, a, b, c, d, deviation) {
+        // A valence flip may not make a small angle (the Delaunay flips
+        // could only undo it, and on a bent pair not always).
+        let (old, new) = flip_min_angles(mesh, a, b, c, d);
+        if after < before && new >= old.min(SMALL_ANGLE_DEGREES) && flip_keeps_geometry(mesh, a, b, c, d, deviation) {
             mesh.flip(a, b, tips);
         }
     }
 }
 
+/// The smallest angle (degrees) of the faces `[a, b, c]`, `[b, a, d]` of
+/// edge `a`–`b`, and of the pair `[a, d, c]`, `[d, b, c]` its flip makes.
+fn flip_min_angles(mesh: &DynamicMesh, a: u32, b: u32, c: u32, d: u32) -> (f64, f64) {
+    let [pa, pb, pc, pd] = [a, b, c, d].map(|v| mesh.positions[v as usize]);
+    let old = triangle_min_angle(&[pa, pb, pc]).min(triangle_min_angle(&[pb, pa, pd]));
+    let new = triangle_min_angle(&[pa, pd, pc]).min(triangle_min_angle(&[pd, pb, pc]));
+    (old, new)
+}
+
 /// Flips edges whose two opposite angles sum to more than π (the Delaunay
-/// criterion, which maximizes the smallest angle) until none is left: a
-/// flip puts the four edges around it back on the work list. On a surface
-/// the criterion can cycle between non-planar quads, hence a cap on the
-/// flips ([`MAX_DELAUNAY_FLIPS_PER_EDGE`] per edge).
+/// criterion) where the flip raises the pair's smallest angle, until none
+/// is left: a flip puts the four edges around it back on the work list. On
+/// a bent pair the criterion alone can lower the smallest angle, hence the
+/// second test, which also rules out cycles; the cap
+/// ([`MAX_DELAUNAY_FLIPS_PER_EDGE`] per edge) bounds the time.
 fn delaunay_flips(mesh: &mut DynamicMesh, deviation: f64) {
     let mut work = mesh.edges();
     let mut budget = MAX_DELAUNAY_FLIPS_PER_EDGE * work.len();
@@ -511,7 +520,8 @@ fn delaunay_flips(mesh: &mut DynamicMesh, deviation: f64) {
         let (c, d) = (tips.2, tips.3);
         let [pa, pb, pc, pd] = [a, b, c, d].map(|v| mesh.positions[v as usize]);
         let opposite = corner_angle(&pc, &pa, &pb) + corner_angle(&pd, &pa, &pb);
-        if opposite > std::f64::consts::PI + 1e-9 && flip_keeps_geometry(mesh, a, b, c, d, deviation) {
+        let (old, new) = flip_min_angles(mesh, a, b, c, d);
+        if opposite > std::f64::consts::PI + 1e-9 && new > old && flip_keeps_geometry(mesh, a, b, c, d, deviation) {
             mesh.flip(a, b, tips);
             work.extend([(a, c), (c, b), (b, d), (d, a)]);
             budget -= 1;
