@@ -34,6 +34,26 @@
 //! bent sector gets its quarter back, and the cone lands at the path's end,
 //! an ordinary vertex of valence 3 off every curve (in a narrow wedge: a
 //! zigzag across it to where it is wide enough to hold such a vertex).
+//!
+//! The path cannot be sent out of the opened sector instead. Which sector
+//! at the far end bends is not chosen here: the parameterization reads a
+//! feature edge's iso coordinate on the side whose cross is better aligned
+//! with it (`param::iso_assignment`), which for the edge chosen above is
+//! the side away from the sector, so the sector that bends at the far end
+//! is the one on the opened side. A quarter put into the other sector there
+//! would leave that one bent and bend a second one; a path that crosses to
+//! the other side of a crease at a curve vertex would bend the sectors it
+//! leaves and enters. Nor can the other bounding edge be taken to send the
+//! path elsewhere: the sector's face is aligned with that edge, as the face
+//! across it is, so which side the iso coordinate is read on would be a tie
+//! and the sector might not open at all. So the cone always lands in the
+//! patch of the opened sector, near its tip where the wedge is narrowest.
+//! Asking for more room there (the end's whole one-ring off the curves, or
+//! one to two edge lengths to every curve) was tried on fandisk's 21.6°
+//! wedge and moved its quads both ways (min scaled Jacobian 0.315 with the
+//! shortest path, 0.109, −0.254 and 0.329 with those rules; the
+//! re-tessellated fandisk kept its folds under every rule, which come from
+//! the rounding elsewhere), so the shortest path is kept.
 
 use super::frames::{corner_angle, directed_transport, wrap_quarter};
 use crate::features::Features;
