@@ -1,4 +1,4 @@
-//! `bench_stages [--runs N] [--warmup W] [--scaling] [MESH ...]`: the median
+//! `bench_stages [--runs N] [--warmup W] [--retessellate] [--scaling] [MESH ...]`: the median
 //! time of every pipeline stage and the peak memory, per mesh (default: all
 //! shared meshes in `../shared/meshes`), as a table on stderr and one JSON
 //! object on stdout. See `bench/README.md`.
@@ -6,8 +6,8 @@
 //! Every run is one [`remesh`] call; the stage times are the ones its report
 //! gives (`RemeshReport::timings_ms`), so the stage sequence lives only in
 //! the pipeline, and a stage added there shows up here as a new column.
-//! Options are the CLI's defaults (target faces = input vertex count), except
-//! that the output is not validated: a mesh whose output is not yet a valid
+//! Options are the CLI's defaults (target faces = input vertex count; stage 0
+//! with `--retessellate`, as the CLI's), except that the output is not validated: a mesh whose output is not yet a valid
 //! quad mesh is still timed, and the "valid" column says which ones are.
 //!
 //! Peak memory is process-wide (Linux `VmHWM`; under WASI the size of the
@@ -34,6 +34,8 @@ use serde_json::{json, Map, Value};
 struct MeshSpec {
     path: String,
     subdivide: usize,
+    /// `--retessellate`: stage 0 on ([`RemeshOptions::retessellate`]).
+    retessellate: bool,
 }
 
 impl MeshSpec {
@@ -165,6 +167,7 @@ fn measure(spec: &MeshSpec, runs: usize, warmup: usize) -> Value {
     // As the CLI: about as many quads as the input has vertices.
     options.param = options.param.with_target_faces(mesh.vertex_count());
     options.validate_output = false;
+    options.retessellate = spec.retessellate;
 
     let mut samples: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
     let mut last = None;
@@ -233,6 +236,7 @@ fn measure_isolated(spec: &MeshSpec, runs: usize, warmup: usize) -> Value {
         };
         let output = std::process::Command::new(exe)
             .args(["--one", &spec.path, "--subdivide", &spec.subdivide.to_string()])
+            .args(spec.retessellate.then_some("--retessellate"))
             .args(["--runs", &runs.to_string(), "--warmup", &warmup.to_string()])
             .stderr(std::process::Stdio::inherit())
             .output();
@@ -345,7 +349,7 @@ fn default_meshes() -> Vec<MeshSpec> {
         eprintln!("note: no meshes given and {dir} has none");
     }
     names.sort();
-    names.into_iter().map(|path| MeshSpec { path, subdivide: 1 }).collect()
+    names.into_iter().map(|path| MeshSpec { path, subdivide: 1, retessellate: false }).collect()
 }
 
 fn parse_args() -> Result<Settings, Error> {
@@ -354,6 +358,7 @@ fn parse_args() -> Result<Settings, Error> {
     let mut scaling_mesh = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/meshes/fandisk.off").to_string();
     let mut levels = vec![1, 2, 3, 5];
     let mut subdivide = 1;
+    let mut retessellate = false;
     let mut args = std::env::args().skip(1);
     let count = |name: &str, text: Option<String>| -> Result<usize, Error> {
         text.ok_or_else(|| Error::invalid_option(name, "expects a value"))?
@@ -383,14 +388,12 @@ fn parse_args() -> Result<Settings, Error> {
             "--one" => {
                 settings.one = true;
                 let path = args.next().ok_or_else(|| Error::invalid_option("--one", "expects a mesh path"))?;
-                settings.meshes.push(MeshSpec { path, subdivide: 1 });
+                settings.meshes.push(MeshSpec { path, subdivide: 1, retessellate: false });
             }
+            "--retessellate" => retessellate = true,
             flag if flag.starts_with("--") => return Err(Error::invalid_option(flag, "unknown option")),
-            _ => settings.meshes.push(MeshSpec { path: arg, subdivide: 1 }),
+            _ => settings.meshes.push(MeshSpec { path: arg, subdivide: 1, retessellate: false }),
         }
-    }
-    for spec in &mut settings.meshes {
-        spec.subdivide = subdivide;
     }
     if settings.one && settings.meshes.len() != 1 {
         return Err(Error::invalid_option("--one", "takes exactly one mesh"));
@@ -398,8 +401,12 @@ fn parse_args() -> Result<Settings, Error> {
     if settings.meshes.is_empty() && !scaling {
         settings.meshes = default_meshes();
     }
+    for spec in &mut settings.meshes {
+        spec.subdivide = subdivide;
+        spec.retessellate = retessellate;
+    }
     if scaling {
-        settings.scaling = levels.into_iter().map(|k| MeshSpec { path: scaling_mesh.clone(), subdivide: k.max(1) }).collect();
+        settings.scaling = levels.into_iter().map(|k| MeshSpec { path: scaling_mesh.clone(), subdivide: k.max(1), retessellate }).collect();
     }
     Ok(settings)
 }
