@@ -49,7 +49,7 @@ const MESH_KEYS: [&str; 7] = [
 ];
 
 /// The keys `remesh` accepts on top of [`MESH_KEYS`].
-const REMESH_KEYS: [&str; 10] = [
+const REMESH_KEYS: [&str; 11] = [
     "faces",
     "edgeLength",
     "curvatureAlignment",
