@@ -133,6 +133,7 @@ fn mesh_info_is_a_plain_object_with_exactly_the_cli_keys() {
         "feature_curves",
         "feature_corners",
         "bbox_diagonal",
+        "weld",
     ];
     // The CLI's JSON object order is serde_json's; compare as sets.
     keys.sort();
