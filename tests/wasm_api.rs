@@ -305,6 +305,26 @@ fn remesh_gives_all_quads_and_artefacts_of_consistent_lengths() {
     assert!(out.quad_irregular_valence().iter().all(|&k| k != 4));
 }
 
+/// `retessellate: true` runs stage 0: reported per component, timed, and
+/// the quads are still all quads.
+#[wasm_bindgen_test]
+fn remesh_with_the_retessellation_reports_the_stage() {
+    let obj = sphere_obj();
+    let opts = options(&[("faces", 200.0.into()), ("retessellate", true.into())]);
+    let out = remesh_js(JsValue::from_str(&obj), opts, JsValue::UNDEFINED).unwrap();
+    assert!(out.polygons().is_empty() && !out.quads().is_empty());
+    let report = out.report().unwrap();
+    let component = Reflect::get(&get(&report, "components"), &JsValue::from_f64(0.0)).unwrap();
+    let stage = get(&component, "retessellation");
+    assert!(stage.is_object(), "stage 0 is reported");
+    assert!(number(&stage, "triangles_after") > 0.0 && number(&stage, "min_angle_after") > 0.0);
+    assert!(number(&get(&report, "timings_ms"), "retessellation") > 0.0);
+    let off = remesh_js(JsValue::from_str(&obj), options(&[("faces", 200.0.into())]), JsValue::UNDEFINED).unwrap();
+    let report = off.report().unwrap();
+    let component = Reflect::get(&get(&report, "components"), &JsValue::from_f64(0.0)).unwrap();
+    assert!(get(&component, "retessellation").is_null(), "off by default");
+}
+
 #[wasm_bindgen_test]
 fn remesh_reports_progress_per_stage_in_order() {
     let events = Array::new();
@@ -344,6 +364,7 @@ fn remesh_rejects_bad_options_and_bad_callbacks() {
         options(&[("retryCurvatureAlignment", f64::INFINITY.into())]),
         options(&[("retryCurvatureAlignment", "0.1".into())]),
         options(&[("retryDensities", 1.0.into())]),
+        options(&[("retessellate", "yes".into())]),
     ];
     for case in cases {
         let thrown = remesh_js(JsValue::from_str(&obj), case.clone(), JsValue::UNDEFINED).err().expect("an error");

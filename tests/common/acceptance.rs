@@ -91,7 +91,7 @@ pub fn check_valid(name: &str, polys: &Polygons, genus: i64, loops: usize) {
     assert!(!polys.faces.is_empty(), "{name}: no faces");
     let non_quads = polys.faces.iter().filter(|f| f.len() != 4).count();
     assert_eq!(non_quads, 0, "{name}: {non_quads} faces are not quads");
-    let (non_manifold, misoriented, out_genus, out_loops, components) = topology(&polys);
+    let (non_manifold, misoriented, out_genus, out_loops, components) = topology(polys);
     assert_eq!(non_manifold, 0, "{name}: non-manifold edges");
     assert_eq!(misoriented, 0, "{name}: inconsistently oriented edges");
     assert_eq!(components, 1, "{name}: components");
