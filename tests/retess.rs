@@ -146,3 +146,38 @@ fn the_pipeline_runs_on_the_retessellated_mesh_and_reports_against_the_input() {
     assert!(off.report.components[0].retessellation.is_none());
     assert_eq!(off.stages[0].mesh.face_count(), mesh.face_count());
 }
+
+/// An open square (one boundary loop, four corners where the boundary
+/// turns): the boundary stays one loop of feature edges through the same
+/// corners, with no vertex off the plane.
+#[test]
+fn an_open_square_keeps_its_boundary_and_corners() {
+    let mesh = SurfaceMesh::new(&shapes::square_grid(6)).unwrap();
+    for length in [0.4, 0.1] {
+        let (features, r) = retessellated(&mesh, length);
+        assert_keeps_the_input(&mesh, &features, &r);
+        assert_eq!(topology(r.mesh.connectivity()).boundary_loops, 1);
+        assert!(r.report.min_angle_after >= 20.0, "at {length}: {:?}", r.report);
+    }
+}
+
+/// Two components (a torus and a cube beside it) through the pipeline with
+/// stage 0 on: each is re-tessellated on its own and comes out valid.
+#[test]
+fn every_component_is_retessellated_on_its_own() {
+    let identity = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    let torus = shapes::torus(32, 16, 2.0, 0.6);
+    let cube = shapes::transformed(&shapes::cube(4), identity, [6.0, 0.0, 0.0]);
+    let mesh = SurfaceMesh::new(&shapes::concatenate(&[torus, cube])).unwrap();
+    let mut options = RemeshOptions::default();
+    options.retessellate = true;
+    options.param = options.param.with_target_faces(800);
+    let result = remesh(&mesh, &options, &mut |_| {}).expect("remeshes");
+    assert_eq!(result.report.components.len(), 2);
+    assert!(result.report.components.iter().all(|c| c.retessellation.is_some()));
+    assert!(result.quad_mesh.polygons.is_empty());
+    for stage in &result.stages {
+        let (before, after) = (topology(stage.input.connectivity()), topology(stage.mesh.connectivity()));
+        assert_eq!((before.genus, before.boundary_loops), (after.genus, after.boundary_loops));
+    }
+}
