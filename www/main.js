@@ -68,6 +68,7 @@ const ui = {
   facesRange: $('faces-range'),
   featureAngle: $('feature-angle'),
   repair: $('repair'),
+  retessellate: $('retessellate'),
   validate: $('validate'),
   remesh: $('remesh'),
   cancel: $('cancel'),
@@ -282,6 +283,7 @@ function currentOptions(name) {
   const extension = name.split('.').pop().toLowerCase();
   if (['obj', 'off', 'stl', 'ply'].includes(extension)) options.format = extension;
   if (ui.repair.checked) options.repair = true;
+  if (ui.retessellate.checked) options.retessellate = true;
   return options;
 }
 
@@ -522,6 +524,7 @@ function readHash() {
   if (params.has('faces')) ui.faces.value = params.get('faces');
   if (params.has('angle')) ui.featureAngle.value = params.get('angle');
   if (params.get('strict') === '1') ui.validate.checked = true;
+  if (params.get('retess') === '1') ui.retessellate.checked = true;
   if (STAGES.includes(params.get('stage'))) state.tab = params.get('stage');
   return params.get('model') ?? DEFAULT_MODEL;
 }
@@ -532,6 +535,7 @@ function writeHash() {
   if (ui.faces.value) params.set('faces', ui.faces.value);
   if (ui.featureAngle.value !== '35') params.set('angle', ui.featureAngle.value);
   if (ui.validate.checked) params.set('strict', '1');
+  if (ui.retessellate.checked) params.set('retess', '1');
   params.set('stage', state.tab);
   // replaceState costs milliseconds (it goes through the browser process): only on a change.
   const hash = `#${params}`;
@@ -591,6 +595,7 @@ for (const control of [ui.faces, ui.featureAngle]) {
   });
 }
 ui.validate.addEventListener('change', writeHash);
+ui.retessellate.addEventListener('change', writeHash);
 // Repair changes what is read at all: re-run at once, as the error message suggests.
 ui.repair.addEventListener('change', () => {
   if (state.input) run(state.input.name, state.input.bytes);

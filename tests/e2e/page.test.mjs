@@ -338,6 +338,19 @@ test('settings live in the URL hash', async () => {
   await page.close();
 });
 
+test('the re-tessellation checkbox runs stage 0 and lives in the hash', async () => {
+  const { page, problems } = await openPage({ hash: '#model=torus.obj&faces=400&retess=1&stage=quad' });
+  await waitForRun(page, { runs: 1 });
+  assert.equal(await page.isChecked('#retessellate'), true);
+  const quads = Number((await reportCell(page, 'quads')).replace(/,/g, ''));
+  assert.ok(quads > 200 && quads < 800, `about 400 quads asked, ${quads} made`);
+  assert.match(page.url(), /retess=1/);
+  await page.uncheck('#retessellate');
+  assert.doesNotMatch(page.url(), /retess=1/, 'unticked, it leaves the hash');
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
 test('a narrow screen still shows the view and the panel', async () => {
   const { page } = await openPage({ viewport: { width: 390, height: 844 } });
   await waitForRun(page, { runs: 1 });
