@@ -309,7 +309,10 @@ fn remesh_gives_all_quads_and_artefacts_of_consistent_lengths() {
 /// the quads are still all quads.
 #[wasm_bindgen_test]
 fn remesh_with_the_retessellation_reports_the_stage() {
-    let obj = sphere_obj();
+    // A cube: flat faces need no curvature refinement, so the run stays
+    // short (a browser test runs on the page's thread).
+    let cube = ricciquad::mesh::shapes::cube(4);
+    let obj = ricciquad::io::write_obj(&cube.positions, &cube.triangles);
     let opts = options(&[("faces", 200.0.into()), ("retessellate", true.into())]);
     let out = remesh_js(JsValue::from_str(&obj), opts, JsValue::UNDEFINED).unwrap();
     assert!(out.polygons().is_empty() && !out.quads().is_empty());
