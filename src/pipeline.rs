@@ -429,9 +429,7 @@ pub fn remesh(
     let mut skipped = Vec::new();
     for (part, _) in small {
         if options.small_components == SmallComponents::Copy {
-            let triangles: Vec<Vec<u32>> = part.connectivity().triangles().iter().map(|t| t.to_vec()).collect();
-            let positions = part.positions().as_slice().iter().map(|p| [p.x, p.y, p.z]).collect();
-            append(&mut merged, &QuadMesh { positions, quads: Vec::new(), polygons: triangles });
+            append(&mut merged, &QuadMesh::from_triangles(&part));
         }
         skipped.push(SkippedComponent { faces: part.face_count(), action: options.small_components });
     }
@@ -598,7 +596,6 @@ fn clean_triangulation(part: SurfaceMesh, original_vertices: Vec<VertexId>, feat
         flipped_caps,
     }
 }
-
 
 /// The quad edge length `options` ask for on `mesh`: the given one, or
 /// √(area / target quads) (the default target: a quad per vertex).

@@ -7,8 +7,10 @@
 //! intrinsic triangulation with its conformally scaled lengths.
 
 use super::halfedge::HalfedgeMesh;
-use super::ids::{EdgeData, FaceData, HalfedgeData, HalfedgeId, VertexData};
+use super::ids::{EdgeData, FaceData, HalfedgeData, HalfedgeId, VertexData, VertexId};
 use nalgebra::Vector3;
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
 use std::f64::consts::PI;
 
 /// A point or vector in 3D.
@@ -204,4 +206,46 @@ pub fn bounding_box(positions: &[Vec3]) -> (Vec3, Vec3) {
         hi = hi.sup(p);
     }
     (lo, hi)
+}
+
+/// Lowers `values` along the edges by Dijkstra's algorithm from `sources`
+/// (each starting at its current value): afterwards
+/// `values[w] ≤ values[v] + weights[e]` across every edge `e = vw`.
+/// One source at 0 and the edge lengths give geodesic distances along
+/// edges; every vertex a source and scaled lengths grade a sizing field.
+/// O((V + E) log V).
+pub fn lower_along_edges(
+    mesh: &HalfedgeMesh,
+    weights: &EdgeData<f64>,
+    sources: impl IntoIterator<Item = VertexId>,
+    values: &mut VertexData<f64>,
+) {
+    #[derive(PartialEq)]
+    struct Candidate(f64, VertexId);
+    impl Eq for Candidate {}
+    impl PartialOrd for Candidate {
+        fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+            Some(self.cmp(other))
+        }
+    }
+    impl Ord for Candidate {
+        // Reversed: BinaryHeap is a max-heap and Dijkstra pops the smallest.
+        fn cmp(&self, other: &Self) -> Ordering {
+            other.0.total_cmp(&self.0).then(other.1.cmp(&self.1))
+        }
+    }
+    let mut heap: BinaryHeap<Candidate> = sources.into_iter().map(|v| Candidate(values[v], v)).collect();
+    while let Some(Candidate(d, v)) = heap.pop() {
+        if d > values[v] {
+            continue;
+        }
+        for h in mesh.outgoing(v) {
+            let w = mesh.head(h);
+            let dw = d + weights[mesh.edge(h)];
+            if dw < values[w] {
+                values[w] = dw;
+                heap.push(Candidate(dw, w));
+            }
+        }
+    }
 }

@@ -95,6 +95,16 @@ pub struct QuadMesh {
 }
 
 impl QuadMesh {
+    /// A triangle mesh as polygons with no quad: what is measured against
+    /// a quad mesh's input (the re-tessellation's Hausdorff distance), or
+    /// copied into the output unchanged (small components).
+    pub fn from_triangles(mesh: &crate::mesh::SurfaceMesh) -> Self {
+        QuadMesh {
+            positions: mesh.positions().as_slice().iter().map(|p| [p.x, p.y, p.z]).collect(),
+            quads: Vec::new(),
+            polygons: mesh.connectivity().triangles().iter().map(|t| t.to_vec()).collect(),
+        }
+    }
     /// Every face as a vertex slice: the quads, then the other polygons.
     pub fn faces(&self) -> impl Iterator<Item = &[u32]> + '_ {
         self.quads.iter().map(|q| &q[..]).chain(self.polygons.iter().map(|p| &p[..]))

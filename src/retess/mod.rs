@@ -166,12 +166,7 @@ pub fn retessellate(mesh: &SurfaceMesh, features: &Features, options: &RetessOpt
     );
     let out_features = features_from_edges(&out, is_feature, &is_corner);
 
-    let triangle_mesh = |m: &SurfaceMesh| QuadMesh {
-        positions: m.positions().as_slice().iter().map(|p| [p.x, p.y, p.z]).collect(),
-        quads: Vec::new(),
-        polygons: m.connectivity().triangles().iter().map(|t| t.to_vec()).collect(),
-    };
-    let hausdorff = hausdorff_distance(&triangle_mesh(&out), mesh).relative;
+    let hausdorff = hausdorff_distance(&QuadMesh::from_triangles(&out), mesh).relative;
     let report = RetessReport {
         triangles_before: mesh.face_count(),
         triangles_after: out.face_count(),
@@ -415,9 +410,7 @@ fn collapse_keeps_geometry(mesh: &DynamicMesh, removed: u32, kept: u32, deviatio
             continue;
         }
         let corners = tri.map(|v| if v == removed { p } else { mesh.positions[v as usize] });
-        let (normal, area2) = DynamicMesh::normal_of(&corners[0], &corners[1], &corners[2]);
-        let longest = (0..3).map(|i| (corners[i] - corners[(i + 1) % 3]).norm_squared()).fold(0.0, f64::max);
-        if area2 <= MIN_RELATIVE_AREA * longest || normal.dot(&mesh.face_normal(t)) < MIN_NORMAL_COSINE {
+        if !keeps_face(mesh, t, &corners) {
             return false;
         }
         for &v in &tri {
@@ -443,6 +436,14 @@ fn collapse_keeps_geometry(mesh: &DynamicMesh, removed: u32, kept: u32, deviatio
         }
     }
     true
+}
+
+/// Whether face `t` with its corners moved to `corners` (a collapse or a
+/// smoothing move) is not degenerate and turned by less than 45°.
+fn keeps_face(mesh: &DynamicMesh, t: u32, corners: &[Vec3; 3]) -> bool {
+    let (normal, area2) = DynamicMesh::normal_of(&corners[0], &corners[1], &corners[2]);
+    let longest = (0..3).map(|i| (corners[i] - corners[(i + 1) % 3]).norm_squared()).fold(0.0, f64::max);
+    area2 > MIN_RELATIVE_AREA * longest && normal.dot(&mesh.face_normal(t)) >= MIN_NORMAL_COSINE
 }
 
 /// Whether the flip of `a`–`b` into `c`–`d` keeps the surface: both new
@@ -575,9 +576,7 @@ fn smooth(mesh: &mut DynamicMesh, surface: &InputSurface) {
         };
         let keeps = mesh.incident[v as usize].iter().all(|&t| {
             let corners = mesh.triangles[t as usize].map(|u| if u == v { target } else { mesh.positions[u as usize] });
-            let (n, area2) = DynamicMesh::normal_of(&corners[0], &corners[1], &corners[2]);
-            let longest = (0..3).map(|i| (corners[i] - corners[(i + 1) % 3]).norm_squared()).fold(0.0, f64::max);
-            area2 > MIN_RELATIVE_AREA * longest && n.dot(&mesh.face_normal(t)) >= MIN_NORMAL_COSINE
+            keeps_face(mesh, t, &corners)
         });
         if keeps {
             mesh.positions[v as usize] = target;

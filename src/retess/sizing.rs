@@ -6,10 +6,9 @@
 //! sizes differ by at most [`GRADATION`] times their distance.
 
 use crate::features::Features;
-use crate::mesh::{dihedral_angles, SurfaceMesh, Vec3, VertexData, VertexId};
+use crate::mesh::{dihedral_angles, lower_along_edges, SurfaceMesh, Vec3, VertexData, VertexId};
 use crate::quad::PrimitiveGrid;
-use std::cmp::Ordering;
-use std::collections::{BinaryHeap, HashMap};
+use std::collections::HashMap;
 
 /// Largest growth of the target length per unit distance: h(y) ≤ h(x) + g·|x − y|.
 pub const GRADATION: f64 = 0.4;
@@ -168,36 +167,11 @@ fn feature_spacing(mesh: &SurfaceMesh, features: &Features, edge_length: f64, si
     }
 }
 
-/// Grades the sizes along the mesh edges (Dijkstra from the smallest):
+/// Grades the sizes along the mesh edges (Dijkstra from every vertex):
 /// afterwards h(v) ≤ h(u) + [`GRADATION`]·|uv| for every edge.
 fn grade(mesh: &SurfaceMesh, size: &mut VertexData<f64>) {
-    #[derive(PartialEq)]
-    struct Item(f64, VertexId);
-    impl Eq for Item {}
-    impl PartialOrd for Item {
-        fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-            Some(self.cmp(other))
-        }
-    }
-    impl Ord for Item {
-        fn cmp(&self, other: &Self) -> Ordering {
-            other.0.total_cmp(&self.0).then(other.1.cmp(&self.1))
-        }
-    }
-    let positions = mesh.positions();
-    let mut heap: BinaryHeap<Item> = mesh.vertices().map(|v| Item(size[v], v)).collect();
-    while let Some(Item(h, v)) = heap.pop() {
-        if h > size[v] {
-            continue;
-        }
-        for u in mesh.vertex_neighbors(v) {
-            let limit = h + GRADATION * (positions[u] - positions[v]).norm();
-            if limit < size[u] {
-                size[u] = limit;
-                heap.push(Item(limit, u));
-            }
-        }
-    }
+    let weights = mesh.edge_lengths().map(|&l| GRADATION * l);
+    lower_along_edges(mesh.connectivity(), &weights, mesh.vertices(), size);
 }
 
 /// Barycentric weights of `p` (on or near triangle `t`).

@@ -7,9 +7,7 @@
 //! [`CurvatureTargets::check`] before any solve.
 
 use crate::error::Error;
-use crate::mesh::{topology, EdgeData, HalfedgeMesh, VertexData, VertexId};
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
+use crate::mesh::{lower_along_edges, topology, EdgeData, HalfedgeMesh, VertexData, VertexId};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 /// Target curvature per vertex; see the [module docs](self).
@@ -177,39 +175,10 @@ pub fn farthest_quarter_cones(mesh: &HalfedgeMesh, lengths: &EdgeData<f64>) -> V
     quarters
 }
 
-#[derive(PartialEq)]
-struct Candidate(f64, VertexId);
-impl Eq for Candidate {}
-impl PartialOrd for Candidate {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-impl Ord for Candidate {
-    // Reversed: BinaryHeap is a max-heap and Dijkstra pops the nearest.
-    fn cmp(&self, other: &Self) -> Ordering {
-        other.0.total_cmp(&self.0).then(other.1.cmp(&self.1))
-    }
-}
-
 /// Lowers `distance` by Dijkstra from `source` along edges.
 fn relax_from(mesh: &HalfedgeMesh, lengths: &EdgeData<f64>, source: VertexId, distance: &mut VertexData<f64>) {
-    let mut heap = BinaryHeap::new();
     distance[source] = 0.0;
-    heap.push(Candidate(0.0, source));
-    while let Some(Candidate(d, v)) = heap.pop() {
-        if d > distance[v] {
-            continue;
-        }
-        for h in mesh.outgoing(v) {
-            let w = mesh.head(h);
-            let dw = d + lengths[mesh.edge(h)];
-            if dw < distance[w] {
-                distance[w] = dw;
-                heap.push(Candidate(dw, w));
-            }
-        }
-    }
+    lower_along_edges(mesh, lengths, [source], distance);
 }
 
 /// Up to `count` distinct vertices among those `eligible`, each the farthest
