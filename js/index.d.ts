@@ -139,12 +139,13 @@ export interface RemeshOptions extends InputOptions {
    */
   retryDensities?: boolean;
   /**
-   * Re-tessellate every component first (stage 0, CLI `--retessellate`):
-   * isotropic triangles of about the quad edge length, feature curves and
-   * boundaries kept as constrained polylines, every vertex on the input.
-   * The stages from the cross field on then run on those triangles; the
-   * quality report still measures against the input. What it did is in
-   * `report.components[i].retessellation`. Default false.
+   * Re-tessellate every component first (stage 0): isotropic triangles of
+   * about the quad edge length, feature curves and boundaries kept as
+   * constrained polylines, every vertex on the input. The stages from the
+   * cross field on then run on those triangles; the quality report still
+   * measures against the input. What it did is in
+   * `report.components[i].retessellation`. `false` runs the paper's method
+   * on the input's own triangles (CLI `--keep-triangulation`). Default true.
    */
   retessellate?: boolean;
   /**

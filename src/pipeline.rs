@@ -51,9 +51,10 @@ pub struct RemeshOptions {
     pub features: FeatureOptions,
     /// Re-tessellate every component before the cross field (stage 0,
     /// [`crate::retess`]): isotropic triangles of about the quad edge
-    /// length, features kept. `false` runs the method on the input's own
-    /// triangles. Default false while the later stages are tuned to it
-    /// (see docs/ARCHITECTURE.md, "Current limits").
+    /// length, features kept, so that raw exports (needles, fans of
+    /// valence 100+) give the later stages good triangles. `false` (CLI
+    /// `--keep-triangulation`) runs the paper's method on the input's own
+    /// triangles. Default true.
     pub retessellate: bool,
     /// Cross field (stage 2).
     pub field: FieldOptions,
@@ -105,7 +106,7 @@ impl RemeshOptions {
     /// The defaults of every stage.
     pub const DEFAULT: RemeshOptions = RemeshOptions {
         features: FeatureOptions::DEFAULT,
-        retessellate: false,
+        retessellate: true,
         field: FieldOptions::DEFAULT,
         ricci: RicciOptions::DEFAULT,
         param: ParamOptions::DEFAULT,
@@ -651,10 +652,11 @@ fn field_onwards(
     report_stage("ricci", metric.diagnostics.residuals.last().copied());
 
     let mut pass = quad_pass(mesh, features, &field, &metric, options, param_options, None, reference, report_stage)?;
+    // Distances are relative to the input's diagonal, as in the quality report.
+    let diagonal = reference.mesh.bbox_diagonal();
     // Where the quads cut across a thin or sharply bent part, more passes
     // with the grid refined there (param::sizing), each kept only if it
     // misses fewer quality bounds (QuadPass::improves_on).
-    let diagonal = mesh.bbox_diagonal();
     let mut refinement = Vec::new();
     if let Some(limit) = options.refine_hausdorff {
         let mut factors = FaceData::from_vec(vec![1.0; mesh.face_count()]);
@@ -703,7 +705,7 @@ fn retry_densities(
 ) -> DensityRetry {
     let mut retry = DensityRetry { missed_before: chosen.pass.missed_bounds(), tries: Vec::new(), kept: None };
     let target = param_options.target_faces.unwrap_or(mesh.vertex_count());
-    let diagonal = mesh.bbox_diagonal();
+    let diagonal = reference.mesh.bbox_diagonal();
     // Like a refinement pass, a try reports no stage of its own.
     let mut silent = |_: &'static str, _: Option<f64>| {};
     for factor in RETRY_DENSITIES {

@@ -105,6 +105,7 @@ const ui = {
   downloadPng: $('download-png'),
   toggles: { wireframe: $('show-wireframe'), highlight: $('show-highlight'), points: $('show-points') },
   jacobian: $('show-jacobian'),
+  original: $('show-original'),
   resetView: $('reset-view'),
 };
 
@@ -283,7 +284,7 @@ function currentOptions(name) {
   const extension = name.split('.').pop().toLowerCase();
   if (['obj', 'off', 'stl', 'ply'].includes(extension)) options.format = extension;
   if (ui.repair.checked) options.repair = true;
-  if (ui.retessellate.checked) options.retessellate = true;
+  options.retessellate = ui.retessellate.checked;
   return options;
 }
 
@@ -360,7 +361,13 @@ function fillReport(report) {
   const q = report.quad;
   const irregular = (map) => Object.entries(map ?? {}).map(([k, n]) => `${n}×${k}`).join(', ') || 'none';
   const t = report.timings_ms;
+  // Stage 0 of the largest component (null when it was turned off).
+  const r = report.components[0]?.retessellation;
+  const stage0 = r
+    ? `${grouped(r.triangles_before)} → ${grouped(r.triangles_after)} triangles, min angle ${formatReal(r.min_angle_before)}° → ${formatReal(r.min_angle_after)}°`
+    : 'off (input triangles kept)';
   const rows = [
+    ['Re-tessellation', 'retessellation', stage0],
     ['Quads', 'quads', grouped(q.quads)],
     ['Non-quad faces', 'non_quads', String(q.non_quads), q.non_quads > 0],
     ['Vertices', 'vertices', grouped(q.vertices)],
@@ -453,7 +460,7 @@ function drawStage(stage, frame) {
   if (waiting) return;
   requestAnimationFrame(() =>
     setTimeout(() => {
-      renderer.post({ type: 'show', ...state.show, jacobian: ui.jacobian.checked });
+      renderer.post({ type: 'show', ...state.show, jacobian: ui.jacobian.checked, original: ui.original.checked });
       state.show = null;
     }),
   );
@@ -524,7 +531,7 @@ function readHash() {
   if (params.has('faces')) ui.faces.value = params.get('faces');
   if (params.has('angle')) ui.featureAngle.value = params.get('angle');
   if (params.get('strict') === '1') ui.validate.checked = true;
-  if (params.get('retess') === '1') ui.retessellate.checked = true;
+  if (params.has('retess')) ui.retessellate.checked = params.get('retess') !== '0';
   if (STAGES.includes(params.get('stage'))) state.tab = params.get('stage');
   return params.get('model') ?? DEFAULT_MODEL;
 }
@@ -535,7 +542,7 @@ function writeHash() {
   if (ui.faces.value) params.set('faces', ui.faces.value);
   if (ui.featureAngle.value !== '35') params.set('angle', ui.featureAngle.value);
   if (ui.validate.checked) params.set('strict', '1');
-  if (ui.retessellate.checked) params.set('retess', '1');
+  if (!ui.retessellate.checked) params.set('retess', '0');
   params.set('stage', state.tab);
   // replaceState costs milliseconds (it goes through the browser process): only on a change.
   const hash = `#${params}`;
@@ -595,7 +602,11 @@ for (const control of [ui.faces, ui.featureAngle]) {
   });
 }
 ui.validate.addEventListener('change', writeHash);
-ui.retessellate.addEventListener('change', writeHash);
+// Stage 0 changes every later stage: run again, as for the repair.
+ui.retessellate.addEventListener('change', () => {
+  if (state.input) run(state.input.name, state.input.bytes);
+  else writeHash();
+});
 // Repair changes what is read at all: re-run at once, as the error message suggests.
 ui.repair.addEventListener('change', () => {
   if (state.input) run(state.input.name, state.input.bytes);
@@ -606,6 +617,10 @@ for (const [option, box] of Object.entries(ui.toggles)) {
 // The quad scene is rebuilt with the other colouring when it is shown next.
 ui.jacobian.addEventListener('change', () => {
   if (state.tab === 'quad') showTab('quad');
+});
+// Stage 1 toggles between the file's triangles and the re-tessellated ones.
+ui.original.addEventListener('change', () => {
+  if (state.tab === 'input') showTab('input');
 });
 ui.resetView.addEventListener('click', () => {
   for (const view of ['view', 'view2d']) renderer.post({ type: 'camera', view, op: 'frame', args: [] });

@@ -13,8 +13,10 @@
 //                                   (the old ones stay on screen until the next show)
 //   { type: 'result', result }      the method's output for it ({ arrays,
 //                                   patchCount, conformalRange })
-//   { type: 'show', seq, stage, frame, jacobian }
-//                                   draw `stage` (fitting the camera with `frame`)
+//   { type: 'show', seq, stage, frame, jacobian, original }
+//                                   draw `stage` (fitting the camera with `frame`);
+//                                   `original`: stage 1 shows the mesh as read,
+//                                   not the re-tessellated one the method ran on
 //   { type: 'resize', view, size }  view: 'view' (3D) or 'view2d' (flat);
 //                                   size: { width, height, dpr } in CSS pixels
 //   { type: 'camera', view, op, args }   op: 'orbit', 'pan', 'zoom', 'frame'
@@ -88,8 +90,9 @@ export class Renderer {
     }
   }
 
-  #show({ seq, stage, frame, jacobian }) {
+  #show({ seq, stage, frame, jacobian, original }) {
     const { view, view2d } = this.viewers;
+    if (stage === 'input' && original) stage = 'original';
     // The quad scene is coloured by the scaled Jacobian or not: rebuild it when that changed.
     const quad = this.scenes.get('quad');
     if (quad && quad.jacobian !== jacobian) {

@@ -79,8 +79,9 @@ function quadSurface(a) {
  */
 export function buildScene(v, stage, { mesh, result }, { jacobian = false } = {}) {
   const a = result?.arrays;
-  if (stage === 'input') {
-    const m = a ? stageMesh(a) : mesh;
+  // 'original': stage 1 as read from the file, before the re-tessellation.
+  if (stage === 'input' || stage === 'original') {
+    const m = a && stage === 'input' ? stageMesh(a) : mesh;
     if (!m) return null;
     const flags = edgeFlags(m.positions.length / 3, m.triangles, m.featureEdges);
     return {

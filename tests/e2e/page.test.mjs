@@ -338,15 +338,24 @@ test('settings live in the URL hash', async () => {
   await page.close();
 });
 
-test('the re-tessellation checkbox runs stage 0 and lives in the hash', async () => {
-  const { page, problems } = await openPage({ hash: '#model=torus.obj&faces=400&retess=1&stage=quad' });
+test('stage 0 runs by default, the input view toggles to the file as read, and turning it off lives in the hash', async () => {
+  const { page, problems } = await openPage({ hash: '#model=torus.obj&faces=400&stage=input' });
   await waitForRun(page, { runs: 1 });
-  assert.equal(await page.isChecked('#retessellate'), true);
+  assert.equal(await page.isChecked('#retessellate'), true, 'on by default');
+  assert.doesNotMatch(page.url(), /retess=/, 'the default is not written to the hash');
+  assert.match(await reportCell(page, 'retessellation'), /triangles, min angle/);
+  // Stage 1: the re-tessellated triangles, then the file's own, each drawn.
+  await waitForDrawn(page);
+  assert.ok((await coverage(page)) > 0.05, 'the re-tessellated input is drawn');
+  await page.check('#show-original');
+  await waitForDrawn(page);
+  assert.ok((await coverage(page)) > 0.05, 'the input as read is drawn');
+  await page.uncheck('#retessellate');
+  assert.match(page.url(), /retess=0/, 'turned off, it is in the hash');
+  await waitForRun(page, { runs: 2 });
+  assert.equal(await reportCell(page, 'retessellation'), 'off (input triangles kept)');
   const quads = Number((await reportCell(page, 'quads')).replace(/,/g, ''));
   assert.ok(quads > 200 && quads < 800, `about 400 quads asked, ${quads} made`);
-  assert.match(page.url(), /retess=1/);
-  await page.uncheck('#retessellate');
-  assert.doesNotMatch(page.url(), /retess=1/, 'unticked, it leaves the hash');
   assert.deepEqual(problems, []);
   await page.close();
 });
