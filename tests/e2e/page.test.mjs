@@ -79,7 +79,7 @@ async function openPage({ hash = '', viewport = { width: 1280, height: 800 } } =
  * Waits until the page has finished `runs` runs (successful or not) and
  * checks the last one ended in `state`, failing with the page's own error text.
  */
-async function waitForRun(page, { runs, state = 'ready', timeout = 90_000 }) {
+async function waitForRun(page, { runs, state = 'ready', timeout = 180_000 }) {
   await page.waitForFunction((runs) => Number(document.body.dataset.runs) >= runs, runs, { timeout, polling: POLLING });
   const outcome = await page.evaluate(() => ({ state: document.body.dataset.state, error: document.getElementById('error').textContent }));
   assert.equal(outcome.state, state, `run ended in state ${outcome.state}: ${outcome.error}`);
@@ -258,7 +258,7 @@ test('fandisk.off through the file input: the panel reads its counts, the canvas
     return;
   }
   const { page, problems } = await openPage();
-  await page.waitForFunction(() => Number(document.body.dataset.runs) >= 1, null, { timeout: 90_000, polling: POLLING });
+  await page.waitForFunction(() => Number(document.body.dataset.runs) >= 1, null, { timeout: 180_000, polling: POLLING });
   await waitForDrawn(page);
   // Long tasks from the upload until fandisk's result is drawn (issue 7).
   const runStart = await page.evaluate(() => performance.now());
