@@ -8,7 +8,7 @@ mod common;
 use ricciquad::features::{detect_features, FeatureOptions, Features};
 use ricciquad::mesh::{face_components, shapes, topology, SurfaceMesh};
 use ricciquad::pipeline::{remesh, RemeshOptions};
-use ricciquad::quad::PrimitiveGrid;
+use ricciquad::quad::{hausdorff_distance, PrimitiveGrid, QuadMesh};
 use ricciquad::retess::{min_angle_degrees, retessellate, RetessOptions, Retessellation};
 
 fn retessellated(mesh: &SurfaceMesh, edge_length: f64) -> (Features, Retessellation) {
@@ -120,6 +120,10 @@ fn shared_cad_meshes_keep_topology_features_and_surface() {
         // Measured: fandisk 0.17%, joint 0.36%: the goal of 0.1% is not met on
         // every input yet (docs/ARCHITECTURE.md, "Current limits").
         assert!(r.report.hausdorff <= 4e-3, "{name}: {:?}", r.report);
+        // The stage's own measure (early-break sampling) is the quality
+        // report's dense two-sided distance, not an estimate of it.
+        let dense = hausdorff_distance(&QuadMesh::from_triangles(&r.mesh), &mesh).relative;
+        assert!((dense - r.report.hausdorff).abs() <= 1e-12, "{name}: {dense} vs {}", r.report.hausdorff);
     }
 }
 

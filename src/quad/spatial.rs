@@ -168,6 +168,32 @@ impl PrimitiveGrid {
     /// the others (the re-tessellation projects a vertex onto the faces of
     /// its own patch, or the segments of its own curve, this way).
     pub fn closest_where(&self, p: &Vec3, accept: impl Fn(usize) -> bool) -> Option<ClosestPrimitive> {
+        self.search(p, accept, -1.0)
+    }
+
+    /// A primitive within `radius` of `p` (the first one found, not
+    /// necessarily the nearest), or the nearest one when none is that
+    /// close: what a directed Hausdorff maximum needs to know of a sample
+    /// once `radius` is the largest distance found so far.
+    pub fn closest_unless_within(&self, p: &Vec3, radius: f64) -> Option<ClosestPrimitive> {
+        self.closest_where_unless_within(p, |_| true, radius)
+    }
+
+    /// [`Self::closest_unless_within`] among the primitives `accept`ed (a
+    /// point already on a primitive, within a rounding `radius`, needs no
+    /// further search for its projection).
+    pub fn closest_where_unless_within(
+        &self,
+        p: &Vec3,
+        accept: impl Fn(usize) -> bool,
+        radius: f64,
+    ) -> Option<ClosestPrimitive> {
+        self.search(p, accept, radius)
+    }
+
+    /// The search of [`Self::closest_where`], stopping early at a primitive
+    /// within `enough` of `p`.
+    fn search(&self, p: &Vec3, accept: impl Fn(usize) -> bool, enough: f64) -> Option<ClosestPrimitive> {
         if self.is_empty() {
             return None;
         }
@@ -193,6 +219,9 @@ impl PrimitiveGrid {
                             let d = (q - p).norm();
                             if best.is_none_or(|b| d < b.distance) {
                                 best = Some(ClosestPrimitive { index: k as usize, point: q, distance: d });
+                                if d <= enough {
+                                    return best;
+                                }
                             }
                         }
                     }
@@ -207,6 +236,13 @@ impl PrimitiveGrid {
 }
 
 impl PrimitiveGrid {
+    /// Distance from `p` to primitive `k` (an index into the list the grid
+    /// was built from): a cheap upper bound on the distance to the nearest
+    /// one, for early breaks in Hausdorff loops.
+    pub fn distance_to_primitive(&self, k: usize, p: &Vec3) -> f64 {
+        (self.distance_to(k, p) - p).norm()
+    }
+
     /// Every primitive within `radius` of `p` (each listed once, in
     /// increasing index order).
     pub fn within(&self, p: &Vec3, radius: f64) -> Vec<usize> {

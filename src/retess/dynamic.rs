@@ -27,6 +27,20 @@ pub(super) fn edge_key(a: u32, b: u32) -> (u32, u32) {
     (a.min(b), a.max(b))
 }
 
+/// The one or two faces of an edge ([`DynamicMesh::edge_faces`]).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct EdgeFaces {
+    faces: [u32; 2],
+    len: usize,
+}
+
+impl std::ops::Deref for EdgeFaces {
+    type Target = [u32];
+    fn deref(&self) -> &[u32] {
+        &self.faces[..self.len]
+    }
+}
+
 /// The mutable mesh; see the [module docs](self).
 pub(super) struct DynamicMesh {
     pub positions: Vec<Vec3>,
@@ -87,9 +101,27 @@ impl DynamicMesh {
         }
     }
 
-    /// Alive faces containing both `a` and `b` (at most two on a manifold).
-    pub fn edge_faces(&self, a: u32, b: u32) -> Vec<u32> {
-        self.incident[a as usize].iter().copied().filter(|&t| self.triangles[t as usize].contains(&b)).collect()
+    /// The curve edge `a`–`b` belongs to, if it is constrained. Both ends of
+    /// a constrained edge are constrained, which answers most queries
+    /// without hashing.
+    pub fn curve_edge(&self, a: u32, b: u32) -> Option<u32> {
+        if self.constraint[a as usize] == Constraint::Free || self.constraint[b as usize] == Constraint::Free {
+            return None;
+        }
+        self.curve_edges.get(&edge_key(a, b)).copied()
+    }
+
+    /// Alive faces containing both `a` and `b` (at most two: the mesh stays
+    /// a manifold), without allocating.
+    pub fn edge_faces(&self, a: u32, b: u32) -> EdgeFaces {
+        let mut out = EdgeFaces { faces: [u32::MAX; 2], len: 0 };
+        for &t in &self.incident[a as usize] {
+            if out.len < 2 && self.triangles[t as usize].contains(&b) {
+                out.faces[out.len] = t;
+                out.len += 1;
+            }
+        }
+        out
     }
 
     /// The distinct neighbours of `v`.
@@ -112,18 +144,23 @@ impl DynamicMesh {
         self.boundary[v as usize]
     }
 
-    /// Every edge of the alive faces, sorted.
+    /// Every edge of the alive faces once, as `edge_key`s, in face order.
+    /// Without a sort: an interior edge runs from its smaller to its larger
+    /// end in exactly one of its two (consistently oriented) faces, and a
+    /// boundary edge has only one face.
     pub fn edges(&self) -> Vec<(u32, u32)> {
         let mut out = Vec::with_capacity(self.triangles.len() * 3 / 2 + 3);
         for (t, tri) in self.triangles.iter().enumerate() {
             if self.face_alive[t] {
                 for i in 0..3 {
-                    out.push(edge_key(tri[i], tri[(i + 1) % 3]));
+                    let (a, b) = (tri[i], tri[(i + 1) % 3]);
+                    let boundary = self.boundary[a as usize] && self.boundary[b as usize] && self.edge_faces(a, b).len() == 1;
+                    if a < b || boundary {
+                        out.push(edge_key(a, b));
+                    }
                 }
             }
         }
-        out.sort_unstable();
-        out.dedup();
         out
     }
 
@@ -142,6 +179,13 @@ impl DynamicMesh {
                 (x == a && y == b) || (x == b && y == a)
             })
             .expect("the face contains the edge");
+        [tri[i], tri[(i + 1) % 3], tri[(i + 2) % 3]]
+    }
+
+    /// The corners of face `t` rotated to start at `v`.
+    pub fn rotated_from(&self, t: u32, v: u32) -> [u32; 3] {
+        let tri = self.triangles[t as usize];
+        let i = (0..3).find(|&i| tri[i] == v).expect("the face contains the vertex");
         [tri[i], tri[(i + 1) % 3], tri[(i + 2) % 3]]
     }
 
@@ -193,7 +237,7 @@ impl DynamicMesh {
             self.curve_edges.insert(edge_key(a, m), curve);
             self.curve_edges.insert(edge_key(m, b), curve);
         }
-        for t in faces {
+        for &t in faces.iter() {
             let [x, y, c] = self.rotated(t, a, b);
             self.triangles[t as usize] = [x, m, c];
             self.incident[y as usize].retain(|&s| s != t);
@@ -209,7 +253,7 @@ impl DynamicMesh {
     /// move to `b`.
     pub fn collapse(&mut self, a: u32, b: u32) {
         let around = self.neighbors(a);
-        for t in self.edge_faces(a, b) {
+        for &t in self.edge_faces(a, b).iter() {
             self.face_alive[t as usize] = false;
             for v in self.triangles[t as usize] {
                 self.incident[v as usize].retain(|&s| s != t);
@@ -241,7 +285,7 @@ impl DynamicMesh {
         match self.constraint[a as usize] {
             Constraint::Corner => return false,
             Constraint::Curve(curve) => {
-                if self.curve_edges.get(&edge_key(a, b)) != Some(&curve) {
+                if self.curve_edge(a, b) != Some(curve) {
                     return false;
                 }
             }
@@ -265,7 +309,7 @@ impl DynamicMesh {
         // Two constrained edges of a tip would merge into one edge: only
         // when they are one curve's consecutive edges through `a` may they.
         tips.iter().all(|&c| {
-            !(self.curve_edges.contains_key(&edge_key(a, c)) && self.curve_edges.contains_key(&edge_key(b, c)))
+            !(self.curve_edge(a, c).is_some() && self.curve_edge(b, c).is_some())
         }) && na.len() > 3
     }
 
@@ -273,7 +317,7 @@ impl DynamicMesh {
     /// tips distinct and not yet joined, both ends keeping three edges.
     /// Returns the tips `(c, d)` with faces `[a, b, c]` and `[b, a, d]`.
     pub fn flip_tips(&self, a: u32, b: u32) -> Option<(u32, u32, u32, u32)> {
-        if self.curve_edges.contains_key(&edge_key(a, b)) {
+        if self.curve_edge(a, b).is_some() {
             return None;
         }
         let faces = self.edge_faces(a, b);

@@ -36,6 +36,7 @@
 //! report gives the triangle counts and smallest angles before and after
 //! and the two-sided Hausdorff distance to the input.
 
+mod deviation;
 mod dynamic;
 pub mod sizing;
 
@@ -43,7 +44,7 @@ use crate::clock::Stopwatch;
 use crate::error::Error;
 use crate::features::{curves_with_creases, features_from_edges, unfeatured_creases, Features};
 use crate::mesh::{EdgeData, FaceData, IndexedMesh, SurfaceMesh, Vec3, VertexData, VertexId};
-use crate::quad::{hausdorff_distance, PrimitiveGrid, QuadMesh};
+use crate::quad::PrimitiveGrid;
 use dynamic::{edge_key, Constraint, DynamicMesh};
 use serde::Serialize;
 use std::collections::HashMap;
@@ -136,10 +137,14 @@ pub fn retessellate(mesh: &SurfaceMesh, features: &Features, options: &RetessOpt
     let surface = InputSurface::new(mesh, &protected, sizes);
     let mut dynamic = surface.dynamic_mesh(mesh, &protected);
     for _ in 0..options.iterations {
-        split_long_edges(&mut dynamic, &surface);
-        collapse_short_edges(&mut dynamic, deviation);
-        equalize_valences(&mut dynamic, deviation);
-        smooth(&mut dynamic, &surface);
+        let splits = split_long_edges(&mut dynamic, &surface, deviation);
+        let collapses = collapse_short_edges(&mut dynamic, deviation);
+        let flips = equalize_valences(&mut dynamic, deviation);
+        let moves = smooth(&mut dynamic, &surface);
+        // A round that changed nothing leaves the next one nothing to do.
+        if splits + collapses + flips + moves == 0 {
+            break;
+        }
     }
     delaunay_flips(&mut dynamic, deviation);
 
@@ -166,7 +171,7 @@ pub fn retessellate(mesh: &SurfaceMesh, features: &Features, options: &RetessOpt
     );
     let out_features = features_from_edges(&out, is_feature, &is_corner);
 
-    let hausdorff = hausdorff_distance(&QuadMesh::from_triangles(&out), mesh).relative;
+    let hausdorff = deviation::hausdorff(&out, mesh, &surface.faces) / mesh.bbox_diagonal();
     let report = RetessReport {
         triangles_before: mesh.face_count(),
         triangles_after: out.face_count(),
@@ -209,8 +214,12 @@ fn corner_angle(p: &Vec3, q: &Vec3, r: &Vec3) -> f64 {
     u.cross(&w).norm().atan2(u.dot(&w))
 }
 
+/// The smallest angle of triangle `t` in degrees: the one opposite its
+/// shortest side (the law of sines), one `atan2` instead of three.
 fn triangle_min_angle(t: &[Vec3; 3]) -> f64 {
-    (0..3).map(|i| corner_angle(&t[i], &t[(i + 1) % 3], &t[(i + 2) % 3])).fold(f64::INFINITY, f64::min).to_degrees()
+    let opposite = |i: usize| (t[(i + 1) % 3] - t[(i + 2) % 3]).norm_squared();
+    let i = (0..3).min_by(|&i, &j| opposite(i).total_cmp(&opposite(j))).unwrap_or(0);
+    corner_angle(&t[i], &t[(i + 1) % 3], &t[(i + 2) % 3]).to_degrees()
 }
 
 /// The input surface the vertices are projected onto: its faces by patch
@@ -224,7 +233,13 @@ struct InputSurface<'a> {
     segment_curve: Vec<u32>,
     segment_ends: Vec<[VertexId; 2]>,
     size: VertexData<f64>,
+    /// A point this close to an input face of its patch is on it (rounding):
+    /// its projection is the point itself, found without searching further.
+    on_surface: f64,
 }
+
+/// [`InputSurface::on_surface`] relative to the bounding-box diagonal.
+const ON_SURFACE: f64 = 1e-12;
 
 impl<'a> InputSurface<'a> {
     fn new(mesh: &'a SurfaceMesh, features: &Features, size: VertexData<f64>) -> Self {
@@ -240,7 +255,8 @@ impl<'a> InputSurface<'a> {
             }
         }
         let segments = PrimitiveGrid::segments(segment_ends.iter().map(|&[a, b]| [positions[a], positions[b]]).collect());
-        InputSurface { mesh, faces, face_patch, segments, segment_curve, segment_ends, size }
+        let on_surface = ON_SURFACE * mesh.bbox_diagonal();
+        InputSurface { mesh, faces, face_patch, segments, segment_curve, segment_ends, size, on_surface }
     }
 
     /// The input as a [`DynamicMesh`] with every vertex's constraint.
@@ -271,7 +287,7 @@ impl<'a> InputSurface<'a> {
 
     /// The closest point to `p` on the input faces of `patch`, and the size there.
     fn onto_patch(&self, p: &Vec3, patch: u32) -> (Vec3, f64) {
-        let hit = self.faces.closest_where(p, |k| self.face_patch.as_slice()[k] == patch);
+        let hit = self.faces.closest_where_unless_within(p, |k| self.face_patch.as_slice()[k] == patch, self.on_surface);
         let Some(hit) = hit else { return (*p, self.size.as_slice()[0]) };
         let corners = self.mesh.face_vertices(crate::mesh::FaceId(hit.index as u32));
         let positions = self.mesh.positions();
@@ -330,6 +346,12 @@ const MIN_NORMAL_COSINE: f64 = std::f64::consts::FRAC_1_SQRT_2;
 const MIN_RELATIVE_AREA: f64 = 1e-8;
 /// Sweeps of splits per round at most (see [`split_long_edges`]).
 const MAX_SPLIT_SWEEPS: usize = 12;
+/// A smoothing move shorter than this fraction of the target length is not
+/// made: the vertex has settled, and the move (with its projection onto the
+/// input, the costly part) would change no angle by more than about a degree.
+const SETTLED_MOVE: f64 = 0.02;
+/// Flips around a split vertex at most (see [`legalize`]).
+const MAX_LEGALIZING_FLIPS: usize = 64;
 /// Delaunay flips per edge at most (see [`delaunay_flips`]).
 const MAX_DELAUNAY_FLIPS_PER_EDGE: usize = 4;
 
@@ -341,40 +363,82 @@ fn length(mesh: &DynamicMesh, a: u32, b: u32) -> f64 {
     (mesh.positions[a as usize] - mesh.positions[b as usize]).norm()
 }
 
+/// Flips the edges around the new vertex `m` toward Delaunay (Lawson's
+/// legalization after an insertion, the flips of [`delaunay_flip`]): an
+/// edge opposite `m` that flips brings two new ones opposite it. Without
+/// this, halving the spokes of a CAD fan keeps its hub and crowds vertices
+/// around it (abc4.stl: 230k vertices after the first round's splits, for
+/// 26k at the end, against 45k with it), which the collapses must then
+/// undo. At most [`MAX_LEGALIZING_FLIPS`] flips per vertex.
+fn legalize(mesh: &mut DynamicMesh, m: u32, deviation: f64) {
+    let mut work: Vec<(u32, u32)> = mesh.incident[m as usize]
+        .iter()
+        .map(|&t| {
+            let [_, x, y] = mesh.rotated_from(t, m);
+            (x, y)
+        })
+        .collect();
+    let mut budget = MAX_LEGALIZING_FLIPS;
+    while let Some((x, y)) = work.pop() {
+        if budget == 0 {
+            break;
+        }
+        if let Some((c, d)) = delaunay_flip(mesh, x, y, deviation) {
+            budget -= 1;
+            let z = if c == m { d } else { c };
+            work.extend([(x, z), (z, y)]);
+        }
+    }
+}
+
 /// Splits every edge longer than [`SPLIT_RATIO`] times its target at its
 /// midpoint, projected onto the input (its curve, or its faces' patch), in
 /// sweeps over all edges until none is left ([`MAX_SPLIT_SWEEPS`] at most:
-/// a very long edge needs several halvings). Sweeps, not a work list of
-/// the new edges: that would split around the newest vertex first and fan
-/// out slivers from it.
-fn split_long_edges(mesh: &mut DynamicMesh, surface: &InputSurface) {
+/// a very long edge needs several halvings), and makes the edges around
+/// each new vertex Delaunay ([`legalize`]). Sweeps, not a work list of the
+/// new edges: that would split around the newest vertex first and fan out
+/// slivers from it. Returns the number of splits.
+fn split_long_edges(mesh: &mut DynamicMesh, surface: &InputSurface, deviation: f64) -> usize {
+    let mut splits = 0;
     for _ in 0..MAX_SPLIT_SWEEPS {
         let mut split = false;
         for (a, b) in mesh.edges() {
-            if length(mesh, a, b) <= SPLIT_RATIO * target_length(mesh, a, b) {
+            if !mesh.has_edge(a, b) || length(mesh, a, b) <= SPLIT_RATIO * target_length(mesh, a, b) {
                 continue;
             }
             let middle = 0.5 * (mesh.positions[a as usize] + mesh.positions[b as usize]);
-            let (p, size) = match mesh.curve_edges.get(&edge_key(a, b)) {
-                Some(&curve) => surface.onto_curve(&middle, curve),
+            let (p, size) = match mesh.curve_edge(a, b) {
+                Some(curve) => surface.onto_curve(&middle, curve),
                 None => surface.onto_patch(&middle, mesh.patch[mesh.edge_faces(a, b)[0] as usize]),
             };
-            mesh.split(a, b, p, size);
+            let m = mesh.split(a, b, p, size);
             split = true;
+            splits += 1;
+            legalize(mesh, m, deviation);
         }
         if !split {
             break;
         }
     }
+    splits
 }
 
 /// Collapses every edge shorter than [`COLLAPSE_RATIO`] times its target
 /// where the constraints, the topology and the geometry allow
 /// ([`collapse_keeps_geometry`]): the freer end goes onto the other.
-fn collapse_short_edges(mesh: &mut DynamicMesh, deviation: f64) {
-    let mut edges = mesh.edges();
-    edges.sort_by(|&(a, b), &(c, d)| length(mesh, a, b).total_cmp(&length(mesh, c, d)));
-    for (a, b) in edges {
+/// Returns the number of collapses.
+fn collapse_short_edges(mesh: &mut DynamicMesh, deviation: f64) -> usize {
+    let mut collapses = 0;
+    // Only the short edges, shortest first (a collapse changes the lengths
+    // around it, so each is tested again when its turn comes).
+    let mut short: Vec<(f64, u32, u32)> = mesh
+        .edges()
+        .into_iter()
+        .map(|(a, b)| (length(mesh, a, b), a, b))
+        .filter(|&(l, a, b)| l < COLLAPSE_RATIO * target_length(mesh, a, b))
+        .collect();
+    short.sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
+    for (_, a, b) in short {
         if !mesh.vertex_alive[a as usize] || !mesh.vertex_alive[b as usize] || !mesh.has_edge(a, b) {
             continue;
         }
@@ -390,10 +454,12 @@ fn collapse_short_edges(mesh: &mut DynamicMesh, deviation: f64) {
         for (removed, kept) in order {
             if mesh.can_collapse(removed, kept) && collapse_keeps_geometry(mesh, removed, kept, deviation) {
                 mesh.collapse(removed, kept);
+                collapses += 1;
                 break;
             }
         }
     }
+    collapses
 }
 
 /// Whether moving `removed` onto `kept` leaves every changed face turned by
@@ -427,7 +493,7 @@ fn collapse_keeps_geometry(mesh: &DynamicMesh, removed: u32, kept: u32, deviatio
         let other = mesh
             .neighbors(removed)
             .into_iter()
-            .find(|&x| x != kept && mesh.curve_edges.get(&edge_key(removed, x)) == Some(&curve));
+            .find(|&x| x != kept && mesh.curve_edge(removed, x) == Some(curve));
         if let Some(x) = other {
             let q = mesh.positions[x as usize];
             if (crate::quad::closest_on_segment(&old, &p, &q) - old).norm() > deviation {
@@ -478,8 +544,10 @@ fn segment_distance(p0: &Vec3, p1: &Vec3, q0: &Vec3, q1: &Vec3) -> f64 {
 }
 
 /// Flips every edge whose flip brings its four vertices closer to valence
-/// 6 (4 on the boundary), where the geometry allows.
-fn equalize_valences(mesh: &mut DynamicMesh, deviation: f64) {
+/// 6 (4 on the boundary), where the geometry allows. Returns the number
+/// of flips.
+fn equalize_valences(mesh: &mut DynamicMesh, deviation: f64) -> usize {
+    let mut flips = 0;
     for (a, b) in mesh.edges() {
         let Some(tips) = mesh.flip_tips(a, b) else { continue };
         let (c, d) = (tips.2, tips.3);
@@ -489,13 +557,18 @@ fn equalize_valences(mesh: &mut DynamicMesh, deviation: f64) {
         };
         let before = off(a, 0) + off(b, 0) + off(c, 0) + off(d, 0);
         let after = off(a, -1) + off(b, -1) + off(c, 1) + off(d, 1);
+        if after >= before {
+            continue;
+        }
         // A valence flip may not make a small angle (the Delaunay flips
         // could only undo it, and on a bent pair not always).
         let (old, new) = flip_min_angles(mesh, a, b, c, d);
-        if after < before && new >= old.min(SMALL_ANGLE_DEGREES) && flip_keeps_geometry(mesh, a, b, c, d, deviation) {
+        if new >= old.min(SMALL_ANGLE_DEGREES) && flip_keeps_geometry(mesh, a, b, c, d, deviation) {
             mesh.flip(a, b, tips);
+            flips += 1;
         }
     }
+    flips
 }
 
 /// The smallest angle (degrees) of the faces `[a, b, c]`, `[b, a, d]` of
@@ -517,13 +590,7 @@ fn delaunay_flips(mesh: &mut DynamicMesh, deviation: f64) {
     let mut work = mesh.edges();
     let mut budget = MAX_DELAUNAY_FLIPS_PER_EDGE * work.len();
     while let Some((a, b)) = work.pop() {
-        let Some(tips) = mesh.flip_tips(a, b) else { continue };
-        let (c, d) = (tips.2, tips.3);
-        let [pa, pb, pc, pd] = [a, b, c, d].map(|v| mesh.positions[v as usize]);
-        let opposite = corner_angle(&pc, &pa, &pb) + corner_angle(&pd, &pa, &pb);
-        let (old, new) = flip_min_angles(mesh, a, b, c, d);
-        if opposite > std::f64::consts::PI + 1e-9 && new > old && flip_keeps_geometry(mesh, a, b, c, d, deviation) {
-            mesh.flip(a, b, tips);
+        if let Some((c, d)) = delaunay_flip(mesh, a, b, deviation) {
             work.extend([(a, c), (c, b), (b, d), (d, a)]);
             budget -= 1;
             if budget == 0 {
@@ -533,12 +600,34 @@ fn delaunay_flips(mesh: &mut DynamicMesh, deviation: f64) {
     }
 }
 
+/// Flips `a`–`b` into `c`–`d` when its opposite angles sum to more than π,
+/// the flip raises the pair's smallest angle and keeps the geometry; returns
+/// the tips `(c, d)` when it flipped.
+fn delaunay_flip(mesh: &mut DynamicMesh, a: u32, b: u32, deviation: f64) -> Option<(u32, u32)> {
+    let tips = mesh.flip_tips(a, b)?;
+    let (c, d) = (tips.2, tips.3);
+    let [pa, pb, pc, pd] = [a, b, c, d].map(|v| mesh.positions[v as usize]);
+    let opposite = corner_angle(&pc, &pa, &pb) + corner_angle(&pd, &pa, &pb);
+    if opposite <= std::f64::consts::PI + 1e-9 {
+        return None;
+    }
+    let (old, new) = flip_min_angles(mesh, a, b, c, d);
+    if new > old && flip_keeps_geometry(mesh, a, b, c, d, deviation) {
+        mesh.flip(a, b, tips);
+        Some((c, d))
+    } else {
+        None
+    }
+}
+
 /// Tangential smoothing (Botsch & Kobbelt §3, step 4): a free vertex moves
 /// toward the area-weighted centroid of its faces within its tangent plane,
 /// a curve vertex toward the middle of its two curve neighbours, and each
 /// is projected back onto the input (its patch or its curve); a move that
-/// would turn a face by 45° or more is not made.
-fn smooth(mesh: &mut DynamicMesh, surface: &InputSurface) {
+/// would turn a face by 45° or more is not made, nor one shorter than
+/// [`SETTLED_MOVE`]. Returns the number of moves.
+fn smooth(mesh: &mut DynamicMesh, surface: &InputSurface) -> usize {
+    let mut moves = 0;
     for v in 0..mesh.positions.len() as u32 {
         if !mesh.vertex_alive[v as usize] || mesh.incident[v as usize].is_empty() {
             continue;
@@ -560,17 +649,24 @@ fn smooth(mesh: &mut DynamicMesh, surface: &InputSurface) {
                 }
                 let n = normal.normalize();
                 let step = centroid / total - p;
+                let tangential = step - n * n.dot(&step);
+                if tangential.norm() < SETTLED_MOVE * mesh.size[v as usize] {
+                    continue;
+                }
                 let patch = mesh.patch[mesh.incident[v as usize][0] as usize];
-                surface.onto_patch(&(p + step - n * n.dot(&step)), patch)
+                surface.onto_patch(&(p + tangential), patch)
             }
             Constraint::Curve(curve) => {
                 let ends: Vec<u32> = mesh
                     .neighbors(v)
                     .into_iter()
-                    .filter(|&x| mesh.curve_edges.get(&edge_key(v, x)) == Some(&curve))
+                    .filter(|&x| mesh.curve_edge(v, x) == Some(curve))
                     .collect();
                 let [a, b] = ends[..] else { continue };
                 let middle = 0.5 * (mesh.positions[a as usize] + mesh.positions[b as usize]);
+                if (middle - p).norm() < SETTLED_MOVE * mesh.size[v as usize] {
+                    continue;
+                }
                 surface.onto_curve(&middle, curve)
             }
         };
@@ -581,6 +677,8 @@ fn smooth(mesh: &mut DynamicMesh, surface: &InputSurface) {
         if keeps {
             mesh.positions[v as usize] = target;
             mesh.size[v as usize] = size;
+            moves += 1;
         }
     }
+    moves
 }
