@@ -111,12 +111,16 @@ fn a_torus_keeps_its_genus_and_stays_close() {
 /// Shared CAD meshes at the quad edge length of their default density.
 #[test]
 fn shared_cad_meshes_keep_topology_features_and_surface() {
-    for name in ["fandisk.off", "joint.off"] {
+    // Non-exempt triangles with an angle under 20° at most (measured:
+    // fandisk 1, a sliver with its three vertices on constrained curves;
+    // joint 0).
+    for (name, small_angles) in [("fandisk.off", 1), ("joint.off", 0)] {
         let Some(mesh) = common::load_shared(name) else { return };
         let area: f64 = ricciquad::mesh::face_areas(mesh.connectivity(), &mesh.edge_lengths()).as_slice().iter().sum();
         let (features, r) = retessellated(&mesh, (area / mesh.vertex_count() as f64).sqrt());
         assert_keeps_the_input(&mesh, &features, &r);
         assert!(r.report.min_angle_after >= r.report.min_angle_before.min(10.0), "{name}: {:?}", r.report);
+        assert!(r.report.small_angle_triangles <= small_angles, "{name}: {:?}", r.report);
         // Measured: fandisk 0.17%, joint 0.36%: the goal of 0.1% is not met on
         // every input yet (docs/ARCHITECTURE.md, "Current limits").
         assert!(r.report.hausdorff <= 4e-3, "{name}: {:?}", r.report);

@@ -90,9 +90,13 @@ pub struct RetessReport {
     pub min_angle_before: f64,
     pub min_angle_after: f64,
     /// Triangles with an angle under [`SMALL_ANGLE_DEGREES`] afterwards,
-    /// not counting those whose small angle lies between two feature
-    /// curves meeting at a smaller angle.
+    /// not counting the exempt ones: the stage's shortfall
+    /// ([`SmallAngleCounts::non_exempt`]).
     pub small_angle_triangles: usize,
+    /// Triangles whose every angle under [`SMALL_ANGLE_DEGREES`] lies at a
+    /// corner between two feature curves meeting at that smaller angle,
+    /// which the targets allow ([`SmallAngleCounts::exempt`]).
+    pub exempt_small_angle_triangles: usize,
     /// The target edge length it ran with.
     pub edge_length: f64,
     /// Two-sided Hausdorff distance to the input, relative to its diagonal.
@@ -172,12 +176,14 @@ pub fn retessellate(mesh: &SurfaceMesh, features: &Features, options: &RetessOpt
     let out_features = features_from_edges(&out, is_feature, &is_corner);
 
     let hausdorff = deviation::hausdorff(&out, mesh, &surface.faces) / mesh.bbox_diagonal();
+    let small_angles = small_angle_counts(&out, &out_features);
     let report = RetessReport {
         triangles_before: mesh.face_count(),
         triangles_after: out.face_count(),
         min_angle_before: min_angle_degrees(mesh),
         min_angle_after: min_angle_degrees(&out),
-        small_angle_triangles: small_angle_triangles(&out, &out_features),
+        small_angle_triangles: small_angles.non_exempt,
+        exempt_small_angle_triangles: small_angles.exempt,
         edge_length: options.edge_length,
         hausdorff,
         ms: clock.elapsed_ms(),
@@ -194,18 +200,43 @@ pub fn min_angle_degrees(mesh: &SurfaceMesh) -> f64 {
 /// where that angle lies at a corner between two feature edges of
 /// different curves (two curves meeting at a smaller angle leave no room).
 pub fn small_angle_triangles(mesh: &SurfaceMesh, features: &Features) -> usize {
+    small_angle_counts(mesh, features).non_exempt
+}
+
+/// The triangles with an angle under [`SMALL_ANGLE_DEGREES`], in two counts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SmallAngleCounts {
+    /// Those with a small angle anywhere but at a corner between two
+    /// feature edges: the ones the stage should not leave.
+    pub non_exempt: usize,
+    /// Those whose every small angle lies at a corner between two feature
+    /// edges: two feature curves meet there at that angle, and no
+    /// triangulation that keeps both curves can do better.
+    pub exempt: usize,
+}
+
+/// Counts the small-angle triangles of `mesh`; see [`SmallAngleCounts`].
+pub fn small_angle_counts(mesh: &SurfaceMesh, features: &Features) -> SmallAngleCounts {
     let positions = mesh.positions();
     let is_feature = |a: VertexId, b: VertexId| crate::features::find_edge(mesh, a.0, b.0).is_some_and(|e| features.is_feature[e]);
-    mesh.faces()
-        .filter(|&f| {
-            let v = mesh.face_vertices(f);
-            (0..3).any(|i| {
-                let (p, q, r) = (v[i], v[(i + 1) % 3], v[(i + 2) % 3]);
-                let angle = corner_angle(&positions[p], &positions[q], &positions[r]).to_degrees();
-                angle < SMALL_ANGLE_DEGREES && !(features.is_corner(p) && is_feature(p, q) && is_feature(p, r))
-            })
-        })
-        .count()
+    let mut counts = SmallAngleCounts { non_exempt: 0, exempt: 0 };
+    for f in mesh.faces() {
+        let v = mesh.face_vertices(f);
+        let (mut small, mut exempt) = (false, true);
+        for i in 0..3 {
+            let (p, q, r) = (v[i], v[(i + 1) % 3], v[(i + 2) % 3]);
+            if corner_angle(&positions[p], &positions[q], &positions[r]).to_degrees() < SMALL_ANGLE_DEGREES {
+                small = true;
+                exempt &= features.is_corner(p) && is_feature(p, q) && is_feature(p, r);
+            }
+        }
+        match (small, exempt) {
+            (true, true) => counts.exempt += 1,
+            (true, false) => counts.non_exempt += 1,
+            _ => {}
+        }
+    }
+    counts
 }
 
 /// The angle at `p` of triangle `p q r`.
@@ -682,3 +713,4 @@ fn smooth(mesh: &mut DynamicMesh, surface: &InputSurface) -> usize {
     }
     moves
 }
+
