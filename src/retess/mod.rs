@@ -11,9 +11,12 @@
 //! modeling", §3), repeated [`RetessOptions::iterations`] times:
 //!
 //! ```text
-//! split edges longer than 4/3·h ─► collapse edges shorter than 4/5·h ─►
-//! flip toward valence 6 (4 on the boundary) ─► tangential smoothing + projection
+//! split edges longer than 4/3·h (each followed by Delaunay flips around it) ─►
+//! collapse edges shorter than 4/5·h ─► flip toward valence 6 (4 on the
+//! boundary) ─► tangential smoothing + projection
 //! ```
+//!
+//! (stopping early when a round changes nothing)
 //!
 //! then Delaunay flips (each edge whose opposite angles sum over π) for the
 //! angles. h is a sizing field ([`sizing`]): the requested edge length,
@@ -33,8 +36,11 @@
 //! of the input: every collapse passes the link condition); every input
 //! corner a vertex and every input feature curve a chain of feature edges
 //! between the same corners; every vertex on the input surface. The
-//! report gives the triangle counts and smallest angles before and after
-//! and the two-sided Hausdorff distance to the input.
+//! report gives the triangle counts and smallest angles before and after,
+//! the small-angle triangles that are and are not exempt
+//! ([`SmallAngleCounts`]), and the two-sided Hausdorff distance to the
+//! input: the quality report's dense measure, found with an early break
+//! (`deviation.rs`).
 
 mod deviation;
 mod dynamic;
