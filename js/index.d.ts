@@ -564,8 +564,8 @@ export interface ComponentReport {
   curvature_retry: { curvature_alignment: number; missed_before: number; missed_after: number | null; error: string | null; kept: boolean } | null;
   /** The density retry (see `retryDensities`), null when the result after the curvature retry met every bound. `missed_before`: bounds missed before it; `tries`: each quad-count `factor` tried, with the bounds its result `missed` and its `hausdorff` distance (null when a stage failed, with `error` saying why); `kept`: the factor of the kept try, or null. When a try is kept, `param`, `quad` and `extraction` describe it. */
   density_retry: { missed_before: number; tries: { factor: number; missed: number | null; hausdorff: number | null; error: string | null }[]; kept: number | null } | null;
-  /** The re-tessellation (see `retessellate`), null when it did not run: triangle counts and smallest angle (degrees) before and after, `small_angle_triangles` (an angle under 20° not between two feature curves meeting at a corner), the target `edge_length`, its two-sided `hausdorff` distance to the input relative to the diagonal, and its time `ms`. */
-  retessellation: { triangles_before: number; triangles_after: number; min_angle_before: number; min_angle_after: number; small_angle_triangles: number; edge_length: number; hausdorff: number; ms: number } | null;
+  /** The re-tessellation (see `retessellate`), null when it did not run: triangle counts and smallest angle (degrees) before and after, `small_angle_triangles` (an angle under 20° not between two feature curves meeting at a corner), `exempt_small_angle_triangles` (small angles only at such corners), the target `edge_length`, its two-sided `hausdorff` distance to the input relative to the diagonal, and its time `ms`. */
+  retessellation: { triangles_before: number; triangles_after: number; min_angle_before: number; min_angle_after: number; small_angle_triangles: number; exempt_small_angle_triangles: number; edge_length: number; hausdorff: number; ms: number } | null;
   timings_ms: StageTimings;
 }
 
