@@ -6,36 +6,47 @@
 //!
 //! 0. **Debris.** Faces that repeat another face's corners (every copy) and
 //!    small pieces detached from the rest (under 2% of the faces) are
-//!    dropped; boundary loops the extraction left that are not the input's
-//!    boundary are then closed by one polygon each (after the darts are taken
-//!    out of their faces, so that a loop's walk sees clean faces).
+//!    dropped.
 //! 1. **Darts.** A face that runs `… a, b, a …` has a dangling edge to a
 //!    vertex `b` of valence 1 — a cone whose other separatrices the
 //!    extraction lost. `b` is taken out of the boundary and becomes the
 //!    centre of the face: the quads `(b, p₀, p₁, p₂), (b, p₂, p₃, p₄), …`.
-//! 2. **Odd faces** come in pairs (Σ degrees = 2E). Two of them are joined
-//!    by the shortest path of faces between them (not crossing feature or
-//!    boundary edges where possible); every edge the path crosses gets a
-//!    midpoint, which adds one corner to each of the two odd faces and two
-//!    to every face in between: all of them become even.
-//! 3. **Even faces** with more than four corners are split by the diagonal
+//! 2. **Manifold.** What still cannot be part of an oriented manifold is
+//!    cut out: faces with a repeated corner, faces on an edge with more than
+//!    two faces or two of one direction, and every face around a vertex
+//!    whose faces form more than one fan (a tube the grid collapsed to a
+//!    point, or two holes touching), until none is left. What remains is an
+//!    oriented manifold with boundary; every operation from here on keeps
+//!    it one.
+//! 3. **Holes.** Boundary loops that do not run mostly along the input's
+//!    boundary are holes. Knowing the Euler characteristic the surface must
+//!    have (the input's), the repair closes as many holes by a polygon
+//!    each (χ + 1) as it must and joins the others in pairs, nearest first,
+//!    by a strip of quads (χ + 0: the tube a pinch or a lost strip of grid
+//!    cells had, which restores the genus).
+//! 4. **Odd faces** come in pairs in a closed surface (Σ degrees = 2E). Two
+//!    of them are joined by the shortest path of faces between them (not
+//!    crossing feature or boundary edges where possible); every edge the
+//!    path crosses gets a midpoint, which adds one corner to each of the two
+//!    odd faces and two to every face in between: all of them become even.
+//!    In a surface with boundary an odd face without a partner ends its path
+//!    at a boundary edge instead.
+//! 5. **Even faces** with more than four corners are split by the diagonal
 //!    between opposite corners (`p_i`, `p_{i+3}`) that cuts off the best quad,
 //!    until only quads remain; a face with a designated centre is fanned
-//!    around it instead.
-//!
-//! 4. **Pinches.** A vertex around which the faces form two closed fans
-//!    is a tube of the surface collapsed to a point (every grid line around
-//!    it rounded to the same integer). Its faces are removed and the two
-//!    rings around it joined by a strip of quads, which restores the tube
-//!    and with it the genus (χ: −1 for the vertex, 0 for the strip).
-//! 5. **Valence-2 vertices** inside the surface (two quads folded flat
+//!    around it instead, and so is a face no diagonal can split (every
+//!    diagonal already an edge), around a new vertex at its centroid.
+//! 6. **Valence-2 vertices** inside the surface (two quads folded flat
 //!    around them) are dissolved, their two quads merged into one, until
 //!    none is left (a merge can leave a neighbour with valence 2).
 //!
-//! Every operation after step 0 keeps the mesh manifold, its orientation,
-//! its genus and its boundary; step 0 removes what cannot be part of a
-//! manifold surface of one component (the caller passes one component).
-//! Dissolved and dropped vertices are left unreferenced for the caller to drop.
+//! Steps 4–6 keep the Euler characteristic, the boundary and the
+//! orientation: a midpoint adds a vertex and an edge, a diagonal an edge and
+//! a face, a centre of an n-gon one vertex, n/2 edges and n/2 − 1 faces, a
+//! dissolved vertex takes a vertex, two edges and a face. So the result has
+//! only quads, is an oriented manifold, and has the target χ whenever step 3
+//! could reach it. Dissolved and dropped vertices are left unreferenced for
+//! the caller to drop; added ones are appended to the positions.
 
 use super::topology::{find, union};
 use std::collections::{HashMap, HashSet, VecDeque};
@@ -47,24 +58,29 @@ pub struct AllQuadRepair {
     pub non_quads_before: usize,
     /// Darts (dangling edges) folded into their face as its centre.
     pub darts: usize,
-    /// Holes closed by a polygon before the conversion.
+    /// Holes closed by a polygon.
     pub holes: usize,
+    /// Pairs of holes joined by a strip of quads (a tube).
+    pub tubes: usize,
     /// Faces that appeared more than once (every copy dropped: two copies
     /// make an edge non-manifold or misoriented whatever is kept).
     pub duplicates: usize,
     /// Faces of small pieces detached from the rest (dropped: one input
     /// component gives one output component).
     pub fragments: usize,
+    /// Faces cut out because they could not be part of an oriented
+    /// manifold (a repeated corner, a non-manifold or misoriented edge, a
+    /// vertex of several fans).
+    pub unmanifold_faces: usize,
+    /// Vertices whose faces formed more than one fan (their faces cut out).
+    pub pinches: usize,
     /// Pairs of odd faces joined by a chord of midpoints.
     pub chords: usize,
-    /// Vertices added (midpoints).
+    /// Vertices added (midpoints and centres).
     pub added_vertices: usize,
-    /// Vertices where two closed fans of faces touched (a tube collapsed to
-    /// a point), opened into a tube of quads.
-    pub pinches: usize,
     /// Interior vertices of valence 2 removed (their two quads merged).
     pub dissolved: usize,
-    /// Non-quad faces left (0 unless a face had fewer than three distinct corners).
+    /// Non-quad faces left (0 unless an odd face had no partner).
     pub non_quads_after: usize,
 }
 
@@ -79,87 +95,46 @@ fn key(a: u32, b: u32) -> Edge {
 /// (features, as unordered vertex pairs); `on_split(a, b, m)` is told about
 /// every edge `a–b` that gets the midpoint `m`. Boundary loops of `faces`
 /// that do not run mostly along `is_boundary` edges (the input's boundary)
-/// are holes the extraction left (face walks it had to drop): each is first
-/// closed by one polygon.
+/// are holes the extraction left (face walks it had to drop); with
+/// `target_euler` (the input's Euler characteristic) they are closed or
+/// joined so that the result has it, without it each is closed by a polygon.
 pub fn make_all_quads(
     positions: &mut Vec<[f64; 3]>,
     faces: &mut Vec<Vec<u32>>,
     barrier: &HashSet<Edge>,
     is_boundary: &HashSet<Edge>,
+    target_euler: Option<i64>,
     mut on_split: impl FnMut(u32, u32, u32),
 ) -> AllQuadRepair {
     let mut stats = AllQuadRepair { non_quads_before: faces.iter().filter(|f| f.len() != 4).count(), ..Default::default() };
     stats.duplicates = drop_duplicate_faces(faces);
     stats.fragments = drop_fragments(faces);
     // Per face: its centre (a dart tip) and the corner the tip hangs from.
-    // Darts go first: their edges are walked both ways, and a hole's walk
-    // must see the face without them.
     // A tip walked by two faces (a non-manifold dangling edge) becomes the
     // centre of the first only: two fans round it would share its spoke.
-    let mut centre: HashMap<usize, (u32, u32)> = HashMap::new();
+    let mut centre: Vec<Option<(u32, u32)>> = vec![None; faces.len()];
     let mut tips: HashSet<u32> = HashSet::new();
     for (i, face) in faces.iter_mut().enumerate() {
         while let Some(dart) = remove_dart(face) {
             stats.darts += 1;
             if tips.insert(dart.0) {
-                centre.insert(i, dart);
+                centre[i] = Some(dart);
             }
         }
     }
-    stats.holes = fill_holes(faces, is_boundary);
-    if stats.non_quads_before == 0 && stats.holes == 0 && stats.darts == 0 && stats.duplicates == 0 && stats.fragments == 0 {
-        stats.dissolved = dissolve_valence_two(faces);
-        return stats;
-    }
-    // A dart walked as a face of its own, `[base, tip]`: the tip goes to the
-    // centre of a non-quad face around its base.
-    let mut dropped = vec![false; faces.len()];
-    for i in 0..faces.len() {
-        if faces[i].len() != 2 {
-            continue;
-        }
-        // Two 2-gons on the same pair (one dangling edge walked once each
-        // way): debris, as a duplicated face; dropping both changes no edge.
-        let same_pair = |f: &Vec<u32>| f.len() == 2 && (f[0], f[1]) == (faces[i][1], faces[i][0]) || *f == faces[i];
-        if (0..faces.len()).any(|j| j != i && same_pair(&faces[j])) {
-            dropped[i] = true;
-            stats.fragments += 1;
-            continue;
-        }
-        let uses = |v: u32| faces.iter().filter(|f| f.contains(&v)).count();
-        let (tip, base) = if uses(faces[i][1]) == 1 { (faces[i][1], faces[i][0]) } else { (faces[i][0], faces[i][1]) };
-        let hosts = |min: usize| (0..faces.len()).find(|&j| j != i && faces[j].len() >= min && !centre.contains_key(&j) && faces[j].contains(&base));
-        let host = if uses(tip) == 1 && uses(base) > 1 && !tips.contains(&tip) { hosts(5).or_else(|| hosts(4)) } else { None };
-        if let Some(j) = host {
-            tips.insert(tip);
-            centre.insert(j, (tip, base));
-            dropped[i] = true;
-            stats.darts += 1;
-        } else if matches!((0..faces.len()).filter(|&j| j != i && edge_position(&faces[j], tip, base).is_some()).count(), 0 | 2) {
-            // An edge no other face has (both ends free, a tip already
-            // centred elsewhere, a dangling path of such 2-gons) or that two
-            // faces already share: debris, and dropping it opens no boundary.
-            dropped[i] = true;
-            stats.fragments += 1;
-        }
-    }
-    drop_marked(faces, &dropped);
-    let centre: HashMap<usize, (u32, u32)> = {
-        let mut new_index = vec![usize::MAX; dropped.len()];
-        let mut k = 0;
-        for (i, &d) in dropped.iter().enumerate() {
-            if !d {
-                new_index[i] = k;
-                k += 1;
-            }
-        }
-        centre.into_iter().map(|(i, c)| (new_index[i], c)).collect()
-    };
+    place_two_gons(faces, &mut centre, &mut tips, &mut stats);
+    (stats.unmanifold_faces, stats.pinches) = cut_out_non_manifold(faces, &mut centre);
+    let (holes, tubes, detached) = close_holes(positions, faces, is_boundary, target_euler);
+    (stats.holes, stats.tubes) = (holes, tubes);
+    stats.fragments += detached;
+    centre.resize(faces.len(), None);
     // Odd faces, paired by chords.
     loop {
         let odd: Vec<usize> = (0..faces.len()).filter(|&i| faces[i].len() % 2 == 1).collect();
         let Some(&from) = odd.first() else { break };
-        let path = shortest_chord(faces, from, barrier).or_else(|| shortest_chord(faces, from, &HashSet::new()));
+        let path = shortest_chord(faces, from, barrier, false)
+            .or_else(|| shortest_chord(faces, from, &HashSet::new(), false))
+            .or_else(|| shortest_chord(faces, from, &HashSet::new(), true));
         let Some(path) = path else { break };
         for &(a, b) in &path {
             let m = positions.len() as u32;
@@ -179,17 +154,114 @@ pub fn make_all_quads(
         }
     }
     let mut out = Vec::with_capacity(faces.len() + 8);
-    for (i, face) in faces.drain(..).enumerate() {
-        match centre.get(&i) {
-            Some(&(tip, base)) if face.len() % 2 == 0 && face.len() >= 4 => fan(&face, tip, base, &mut out),
-            _ => split_even(positions, face, &mut edges, &mut out),
+    for (face, centre) in faces.drain(..).zip(centre) {
+        match centre {
+            Some((tip, base)) if face.len() % 2 == 0 && face.len() >= 4 => fan(&face, tip, base, &mut out),
+            _ => stats.added_vertices += split_even(positions, face, &mut edges, &mut out),
         }
     }
     *faces = out;
-    stats.pinches = open_pinches(positions, faces);
     stats.dissolved = dissolve_valence_two(faces);
     stats.non_quads_after = faces.iter().filter(|f| f.len() != 4).count();
     stats
+}
+
+/// A dart walked as a face of its own, `[base, tip]`: the tip goes to the
+/// centre of a non-quad face around its base (recorded in `centre`); a
+/// 2-gon that is debris is dropped (counted as a fragment).
+fn place_two_gons(faces: &mut Vec<Vec<u32>>, centre: &mut Vec<Option<(u32, u32)>>, tips: &mut HashSet<u32>, stats: &mut AllQuadRepair) {
+    let mut dropped = vec![false; faces.len()];
+    for i in 0..faces.len() {
+        if faces[i].len() != 2 {
+            continue;
+        }
+        // Two 2-gons on the same pair (one dangling edge walked once each
+        // way): debris, as a duplicated face; dropping both changes no edge.
+        let same_pair = |f: &Vec<u32>| f.len() == 2 && (f[0], f[1]) == (faces[i][1], faces[i][0]) || *f == faces[i];
+        if (0..faces.len()).any(|j| j != i && same_pair(&faces[j])) {
+            dropped[i] = true;
+            stats.fragments += 1;
+            continue;
+        }
+        let uses = |v: u32| faces.iter().filter(|f| f.contains(&v)).count();
+        let (tip, base) = if uses(faces[i][1]) == 1 { (faces[i][1], faces[i][0]) } else { (faces[i][0], faces[i][1]) };
+        let hosts = |min: usize| (0..faces.len()).find(|&j| j != i && faces[j].len() >= min && centre[j].is_none() && faces[j].contains(&base));
+        let host = if uses(tip) == 1 && uses(base) > 1 && !tips.contains(&tip) { hosts(5).or_else(|| hosts(4)) } else { None };
+        if let Some(j) = host {
+            tips.insert(tip);
+            centre[j] = Some((tip, base));
+            dropped[i] = true;
+            stats.darts += 1;
+        } else if matches!((0..faces.len()).filter(|&j| j != i && edge_position(&faces[j], tip, base).is_some()).count(), 0 | 2) {
+            // An edge no other face has (both ends free, a tip already
+            // centred elsewhere, a dangling path of such 2-gons) or that two
+            // faces already share: debris, and dropping it opens no boundary.
+            dropped[i] = true;
+            stats.fragments += 1;
+        }
+    }
+    drop_marked(faces, &dropped);
+    drop_marked(centre, &dropped);
+}
+
+/// Step 2 of the module docs: cuts out, until none is left, every face with
+/// fewer than three corners or a repeated one, every face on an edge with
+/// more than two faces or with two faces running it the same way, and every
+/// face around a vertex whose faces form more than one fan. Returns the
+/// faces cut out and the vertices of several fans.
+fn cut_out_non_manifold(faces: &mut Vec<Vec<u32>>, centre: &mut Vec<Option<(u32, u32)>>) -> (usize, usize) {
+    let (mut cut, mut pinches) = (0, 0);
+    loop {
+        let mut marked: Vec<bool> = faces.iter().map(|f| f.len() < 3 || f.iter().collect::<HashSet<_>>().len() != f.len()).collect();
+        let mut directed: HashMap<Edge, Vec<usize>> = HashMap::new();
+        for (i, f) in faces.iter().enumerate().filter(|&(i, _)| !marked[i]) {
+            for k in 0..f.len() {
+                directed.entry((f[k], f[(k + 1) % f.len()])).or_default().push(i);
+            }
+        }
+        for (&(a, b), fs) in &directed {
+            let back = directed.get(&(b, a)).map_or(0, Vec::len);
+            if fs.len() > 1 || fs.len() + back > 2 {
+                fs.iter().for_each(|&i| marked[i] = true);
+            }
+        }
+        // A vertex is manifold when its corners chain into one fan: each
+        // corner's next edge is the previous edge of at most one other corner.
+        let mut corners: HashMap<u32, Vec<(usize, u32, u32)>> = HashMap::new();
+        for (i, f) in faces.iter().enumerate().filter(|&(i, _)| !marked[i]) {
+            let n = f.len();
+            for k in 0..n {
+                corners.entry(f[k]).or_default().push((i, f[(k + n - 1) % n], f[(k + 1) % n]));
+            }
+        }
+        let mut several: Vec<u32> = corners.iter().filter(|(_, c)| fan_count(c) > 1).map(|(&v, _)| v).collect();
+        several.sort_unstable();
+        pinches += several.len();
+        for v in several {
+            corners[&v].iter().for_each(|c| marked[c.0] = true);
+        }
+        let count = marked.iter().filter(|&&m| m).count();
+        if count == 0 {
+            return (cut, pinches);
+        }
+        cut += count;
+        drop_marked(faces, &marked);
+        drop_marked(centre, &marked);
+    }
+}
+
+/// The number of fans the corners `(face, previous, next)` of one vertex
+/// form, on manifold edges: corners joined where one's next corner is the
+/// other's previous.
+fn fan_count(corners: &[(usize, u32, u32)]) -> usize {
+    let mut parent: Vec<u32> = (0..corners.len() as u32).collect();
+    let by_previous: HashMap<u32, usize> = corners.iter().enumerate().map(|(k, c)| (c.1, k)).collect();
+    for (k, c) in corners.iter().enumerate() {
+        if let Some(&j) = by_previous.get(&c.2) {
+            union(&mut parent, k as u32, j as u32);
+        }
+    }
+    (0..corners.len() as u32).filter(|&k| find(&mut parent, k) == k).count()
 }
 
 /// Drops every face whose corners are those of another face (in either
@@ -215,13 +287,7 @@ fn drop_duplicate_faces(faces: &mut Vec<Vec<u32>>) -> usize {
 /// grid cells an extraction left apart from the surface. A larger second
 /// piece stays, for validation to report. Returns the number of faces dropped.
 fn drop_fragments(faces: &mut Vec<Vec<u32>>) -> usize {
-    let vertex_count = faces.iter().flatten().map(|&v| v as usize + 1).max().unwrap_or(0);
-    let mut parent: Vec<u32> = (0..vertex_count as u32).collect();
-    for f in faces.iter() {
-        for &v in &f[1..] {
-            union(&mut parent, f[0], v);
-        }
-    }
+    let mut parent = vertex_pieces(faces);
     let mut size: HashMap<u32, usize> = HashMap::new();
     for f in faces.iter().filter(|f| !f.is_empty()) {
         *size.entry(find(&mut parent, f[0])).or_default() += 1;
@@ -235,104 +301,22 @@ fn drop_fragments(faces: &mut Vec<Vec<u32>>) -> usize {
 /// Pieces with a smaller share of the faces are fragments ([`drop_fragments`]).
 const FRAGMENT_SHARE: f64 = 0.02;
 
-/// Opens every vertex whose faces form exactly two closed fans (see the
-/// module docs, step 4) into a strip of quads between the two rings
-/// around it. Returns the number of vertices opened.
-fn open_pinches(positions: &[[f64; 3]], faces: &mut Vec<Vec<u32>>) -> usize {
-    // Per vertex, its corners as (face, previous corner, next corner).
-    let mut corners: HashMap<u32, Vec<(usize, u32, u32)>> = HashMap::new();
-    for (i, f) in faces.iter().enumerate() {
-        let n = f.len();
-        for k in 0..n {
-            corners.entry(f[k]).or_default().push((i, f[(k + n - 1) % n], f[(k + 1) % n]));
-        }
-    }
-    let mut pinched: Vec<u32> = corners.iter().filter(|(_, c)| c.len() >= 4).map(|(&v, _)| v).collect();
-    pinched.sort_unstable();
-    let mut removed = vec![false; faces.len()];
-    let mut strips = Vec::new();
-    for v in pinched {
-        let Some([fan_a, fan_b]) = closed_fans(&corners[&v]) else { continue };
-        let fans_faces = || corners[&v].iter().map(|c| c.0);
-        if fans_faces().any(|i| removed[i]) {
-            continue;
-        }
-        // Two fans are the ends of a collapsed tube only if both are rings
-        // of polygons: a fan of 2-gons (a dangling edge walked twice) has
-        // an empty rim, which no strip can join.
-        let polygons = |fan: &[usize]| fan.iter().all(|&i| faces[i].len() >= 3);
-        if !polygons(&fan_a) || !polygons(&fan_b) {
-            continue;
-        }
-        let (a, b) = (rim_of(faces, v, &fan_a), rim_of(faces, v, &fan_b));
-        let (long, short) = if a.len() >= b.len() { (a, b) } else { (b, a) };
-        if short.len() < 3 || long.iter().any(|x| short.contains(x)) || (long.len() - short.len()) % 2 == 1 {
-            continue;
-        }
-        for i in fans_faces() {
-            removed[i] = true;
-        }
-        strips.push(quad_strip(positions, &long, &short));
-    }
-    drop_marked(faces, &removed);
-    let opened = strips.len();
-    faces.extend(strips.into_iter().flatten());
-    opened
-}
-
-/// The faces of `corners` (one vertex's) grouped into fans, in order around
-/// the vertex, if they form exactly two closed ones.
-fn closed_fans(corners: &[(usize, u32, u32)]) -> Option<[Vec<usize>; 2]> {
-    let mut left: Vec<(usize, u32, u32)> = corners.to_vec();
-    let mut fans = Vec::new();
-    while let Some(first) = left.pop() {
-        // The face across the edge to `next` has that vertex as its previous corner.
-        let mut fan = vec![first.0];
-        let mut next = first.2;
-        loop {
-            let successors: Vec<usize> = (0..left.len()).filter(|&c| left[c].1 == next).collect();
-            match successors[..] {
-                [c] => {
-                    let corner = left.swap_remove(c);
-                    fan.push(corner.0);
-                    next = corner.2;
-                }
-                [] if next == first.1 => break,
-                _ => return None,
-            }
-        }
-        fans.push(fan);
-    }
-    <[Vec<usize>; 2]>::try_from(fans).ok()
-}
-
-/// The boundary loop the faces of `fan` leave around `v` once removed,
-/// in the direction of the remaining faces' boundary.
-fn rim_of(faces: &[Vec<u32>], v: u32, fan: &[usize]) -> Vec<u32> {
-    let mut rim = Vec::new();
-    for &i in fan {
-        let f = &faces[i];
-        let k = f.iter().position(|&w| w == v).expect("fan faces contain v");
-        // The face's corners after v, reversed, without the last (the next face's first).
-        let n = f.len();
-        rim.extend((1..n).rev().map(|d| f[(k + d) % n]).take(n - 2));
-    }
-    rim
-}
-
-/// Quads joining the boundary loops `long` and `short` (each in its
-/// boundary direction, `long` at least as long, the difference even): the
-/// walk goes forward on one and backward on the other, so that every quad
-/// takes each loop edge reversed; `(long.len() − short.len())/2` of them
-/// take two edges of `long` and none of `short`, spread evenly. The short
-/// loop's start is the one with the shortest rungs. Both loops must be
-/// rings of at least three vertices ([`open_pinches`] checks).
+/// Quads joining the boundary loops `long` and `short` (each in the
+/// direction of its faces' edges, `long` at least as long): the walk goes
+/// forward on one and backward on the other, so that every strip face takes
+/// each loop edge reversed; `(long.len() − short.len())/2` of them take two
+/// edges of `long` and none of `short`, spread evenly, and when the
+/// difference is odd the first face is a triangle taking one edge of `long`
+/// only (an odd face for the chords to pair). The short loop's start is the
+/// one with the shortest rungs. Both loops must be rings of at least three
+/// vertices.
 fn quad_strip(positions: &[[f64; 3]], long: &[u32], short: &[u32]) -> Vec<Vec<u32>> {
     let (m, n) = (long.len(), short.len());
     debug_assert!(n >= 3 && m >= n, "quad_strip needs two rings, got {m} and {n} vertices");
+    let triangle = (m - n) % 2;
     let extra = (m - n) / 2;
-    let steps = n + extra;
-    let double = |t: usize| (t + 1) * extra / steps > t * extra / steps;
+    let steps = n + extra + triangle;
+    let double = |t: usize| t >= triangle && (t - triangle + 1) * extra / (n + extra) > (t - triangle) * extra / (n + extra);
     let distance = |a: u32, b: u32| {
         let (p, q) = (positions[a as usize], positions[b as usize]);
         ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
@@ -346,7 +330,10 @@ fn quad_strip(positions: &[[f64; 3]], long: &[u32], short: &[u32]) -> Vec<Vec<u3
             let p = |d: usize| long[(i + d) % m];
             let q = |d: usize| short[(j - d) % n];
             rungs += distance(p(0), q(0));
-            if double(t) {
+            if t < triangle {
+                strip.push(vec![p(1), p(0), q(0)]);
+                i += 1;
+            } else if double(t) {
                 strip.push(vec![p(2), p(1), p(0), q(0)]);
                 i += 2;
             } else {
@@ -418,66 +405,147 @@ fn dissolve_valence_two_once(faces: &mut Vec<Vec<u32>>) -> usize {
     removed
 }
 
-/// Closes every boundary loop that is not mostly along `is_boundary` edges
-/// with one polygon (the loop reversed, so orientations agree). A loop
-/// through a vertex twice (a pinch) is split there into simple loops, each
-/// closed on its own, which also makes the pinch vertex manifold again.
-/// Returns the number of polygons added.
-fn fill_holes(faces: &mut Vec<Vec<u32>>, is_boundary: &HashSet<Edge>) -> usize {
+/// The boundary loops of `faces` (an oriented manifold with boundary), each
+/// in the direction of its faces' edges.
+fn boundary_loops(faces: &[Vec<u32>]) -> Vec<Vec<u32>> {
     let mut directed: HashSet<Edge> = HashSet::new();
-    for f in faces.iter() {
+    for f in faces {
         for k in 0..f.len() {
             directed.insert((f[k], f[(k + 1) % f.len()]));
         }
     }
-    let mut next: HashMap<u32, Vec<u32>> = HashMap::new();
+    let mut next: HashMap<u32, u32> = HashMap::new();
     for &(a, b) in &directed {
         if !directed.contains(&(b, a)) {
-            next.entry(a).or_default().push(b);
+            next.insert(a, b);
         }
-    }
-    for successors in next.values_mut() {
-        successors.sort_unstable();
     }
     let mut starts: Vec<u32> = next.keys().copied().collect();
     starts.sort_unstable();
-    let mut added = 0;
+    let mut loops = Vec::new();
     for start in starts {
-        // Walk unused boundary edges; whenever the walk revisits a vertex,
-        // the part since its first visit is a simple loop.
-        let mut walk: Vec<u32> = vec![start];
-        loop {
-            let v = *walk.last().expect("walk is never empty");
-            let Some(w) = next.get_mut(&v).and_then(Vec::pop) else { break };
-            match walk.iter().position(|&x| x == w) {
-                Some(i) => {
-                    let lap: Vec<u32> = walk.drain(i + 1..).collect();
-                    let mut lap = [vec![w], lap].concat();
-                    if close_hole(&mut lap, is_boundary) {
-                        faces.push(lap);
-                        added += 1;
-                    }
-                }
-                None => walk.push(w),
-            }
+        let mut lap = Vec::new();
+        let mut v = start;
+        while let Some(w) = next.remove(&v) {
+            lap.push(v);
+            v = w;
+        }
+        if v == start && !lap.is_empty() {
+            loops.push(lap);
         }
     }
-    added
+    loops
 }
 
-/// Whether the boundary loop `lap` is a hole (fewer than half of its edges
-/// along the input's boundary, at least three corners); if so, reverses it
-/// into the polygon that closes it.
-fn close_hole(lap: &mut Vec<u32>, is_boundary: &HashSet<Edge>) -> bool {
-    if lap.len() < 3 {
-        return false;
+/// Step 3 of the module docs: the holes of `faces` (boundary loops fewer
+/// than half of whose edges are `is_boundary` edges) closed by a polygon
+/// each or joined in pairs by strips of quads, as many pairs as reaching
+/// `target_euler` needs (none without a target, or when no number of pairs
+/// reaches it). Pieces the cuts separated are joined first (the pairs of
+/// holes in different pieces, nearest first, as in Kruskal's spanning
+/// tree); a piece that no tube can reach is dropped. Returns the holes
+/// closed, the tubes made and the faces dropped.
+fn close_holes(
+    positions: &[[f64; 3]],
+    faces: &mut Vec<Vec<u32>>,
+    is_boundary: &HashSet<Edge>,
+    target_euler: Option<i64>,
+) -> (usize, usize, usize) {
+    let mut dropped = 0;
+    let (holes, tubes, mut piece) = loop {
+        let holes: Vec<Vec<u32>> = boundary_loops(faces)
+            .into_iter()
+            .filter(|lap| {
+                let along = (0..lap.len()).filter(|&k| is_boundary.contains(&key(lap[k], lap[(k + 1) % lap.len()]))).count();
+                lap.len() >= 3 && 2 * along <= lap.len()
+            })
+            .collect();
+        // Closing a hole adds one to χ, a tube nothing.
+        let euler = euler_characteristic(faces);
+        let tubes = match target_euler.map(|target| target - euler) {
+            Some(closed) if (0..=holes.len() as i64).contains(&closed) && (holes.len() as i64 - closed) % 2 == 0 => {
+                (holes.len() - closed as usize) / 2
+            }
+            _ => 0,
+        };
+        let mut piece = vertex_pieces(faces);
+        let mut sizes: HashMap<u32, usize> = HashMap::new();
+        for f in faces.iter() {
+            *sizes.entry(find(&mut piece, f[0])).or_default() += 1;
+        }
+        let with_holes: HashSet<u32> = holes.iter().map(|lap| find(&mut piece, lap[0])).collect();
+        let reachable = sizes.len() == 1 || (tubes + 1 >= sizes.len() && with_holes.len() == sizes.len());
+        if reachable {
+            break (holes, tubes, piece);
+        }
+        let Some((&smallest, &size)) = sizes.iter().min_by_key(|&(&p, &n)| (n, p)) else {
+            break (holes, tubes, piece);
+        };
+        faces.retain(|f| find(&mut piece, f[0]) != smallest);
+        dropped += size;
+    };
+    let centroid = |lap: &[u32]| -> [f64; 3] {
+        let mut c = [0.0; 3];
+        for &v in lap {
+            (0..3).for_each(|k| c[k] += positions[v as usize][k] / lap.len() as f64);
+        }
+        c
+    };
+    let centres: Vec<[f64; 3]> = holes.iter().map(|lap| centroid(lap)).collect();
+    let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
+    for i in 0..holes.len() {
+        for j in i + 1..holes.len() {
+            let d = (0..3).map(|k| (centres[i][k] - centres[j][k]).powi(2)).sum::<f64>();
+            pairs.push((d, i, j));
+        }
     }
-    let along = (0..lap.len()).filter(|&k| is_boundary.contains(&key(lap[k], lap[(k + 1) % lap.len()]))).count();
-    if 2 * along > lap.len() {
-        return false;
+    pairs.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let mut joined = vec![false; holes.len()];
+    let mut made = Vec::new();
+    // First the pairs that join two pieces, then any.
+    for across in [true, false] {
+        for &(_, i, j) in &pairs {
+            if made.len() == tubes || joined[i] || joined[j] {
+                continue;
+            }
+            let (a, b) = (find(&mut piece, holes[i][0]), find(&mut piece, holes[j][0]));
+            if across && a == b {
+                continue;
+            }
+            union(&mut piece, a, b);
+            (joined[i], joined[j]) = (true, true);
+            made.push((i, j));
+        }
     }
-    lap.reverse();
-    true
+    for &(i, j) in &made {
+        let (long, short) = if holes[i].len() >= holes[j].len() { (&holes[i], &holes[j]) } else { (&holes[j], &holes[i]) };
+        faces.extend(quad_strip(positions, long, short));
+    }
+    let mut closed = 0;
+    for (lap, _) in holes.into_iter().zip(joined).filter(|(_, j)| !j) {
+        faces.push(lap.into_iter().rev().collect());
+        closed += 1;
+    }
+    (closed, made.len(), dropped)
+}
+
+/// Union–find parents joining the vertices of every face (its pieces).
+fn vertex_pieces(faces: &[Vec<u32>]) -> Vec<u32> {
+    let vertex_count = faces.iter().flatten().map(|&v| v as usize + 1).max().unwrap_or(0);
+    let mut parent: Vec<u32> = (0..vertex_count as u32).collect();
+    for f in faces {
+        for &v in f.iter().skip(1) {
+            union(&mut parent, f[0], v);
+        }
+    }
+    parent
+}
+
+/// V − E + F of `faces`, counting the vertices they use.
+fn euler_characteristic(faces: &[Vec<u32>]) -> i64 {
+    let vertices: HashSet<u32> = faces.iter().flatten().copied().collect();
+    let edges: HashSet<Edge> = faces.iter().flat_map(|f| (0..f.len()).map(move |k| key(f[k], f[(k + 1) % f.len()]))).collect();
+    vertices.len() as i64 - edges.len() as i64 + faces.len() as i64
 }
 
 /// Removes one dart `… a, b, a …` (cyclically) from `face`, returning its tip `b` and base `a`.
@@ -497,8 +565,9 @@ fn remove_dart(face: &mut Vec<u32>) -> Option<(u32, u32)> {
 }
 
 /// The edges crossed by the shortest dual path from odd face `from` to
-/// another odd face, never through a `barrier` edge or a boundary edge.
-fn shortest_chord(faces: &[Vec<u32>], from: usize, barrier: &HashSet<Edge>) -> Option<Vec<Edge>> {
+/// another odd face (or, with `to_boundary`, to a boundary edge, the path's
+/// last edge), never through a `barrier` edge or a boundary edge.
+fn shortest_chord(faces: &[Vec<u32>], from: usize, barrier: &HashSet<Edge>, to_boundary: bool) -> Option<Vec<Edge>> {
     let mut edge_faces: HashMap<Edge, Vec<usize>> = HashMap::new();
     for (i, f) in faces.iter().enumerate() {
         for k in 0..f.len() {
@@ -508,16 +577,18 @@ fn shortest_chord(faces: &[Vec<u32>], from: usize, barrier: &HashSet<Edge>) -> O
     let mut parent: HashMap<usize, (usize, Edge)> = HashMap::new();
     let mut queue = VecDeque::from([from]);
     let mut seen = HashSet::from([from]);
+    let path_to = |parent: &HashMap<usize, (usize, Edge)>, mut j: usize, last: Option<Edge>| {
+        let mut path: Vec<Edge> = last.into_iter().collect();
+        while j != from {
+            let (p, e) = parent[&j];
+            path.push(e);
+            j = p;
+        }
+        path
+    };
     while let Some(i) = queue.pop_front() {
         if i != from && faces[i].len() % 2 == 1 {
-            let mut path = Vec::new();
-            let mut j = i;
-            while j != from {
-                let (p, e) = parent[&j];
-                path.push(e);
-                j = p;
-            }
-            return Some(path);
+            return Some(path_to(&parent, i, None));
         }
         let f = &faces[i];
         for k in 0..f.len() {
@@ -526,6 +597,9 @@ fn shortest_chord(faces: &[Vec<u32>], from: usize, barrier: &HashSet<Edge>) -> O
                 continue;
             }
             let neighbours = &edge_faces[&e];
+            if neighbours.len() == 1 && to_boundary {
+                return Some(path_to(&parent, i, Some(e)));
+            }
             if neighbours.len() != 2 {
                 continue;
             }
@@ -540,8 +614,8 @@ fn shortest_chord(faces: &[Vec<u32>], from: usize, barrier: &HashSet<Edge>) -> O
     None
 }
 
-/// Removes the faces whose flag in `marked` is set, keeping the order of the rest.
-fn drop_marked(faces: &mut Vec<Vec<u32>>, marked: &[bool]) {
+/// Removes the entries whose flag in `marked` is set, keeping the order of the rest.
+fn drop_marked<T>(faces: &mut Vec<T>, marked: &[bool]) {
     let mut k = 0;
     faces.retain(|_| {
         k += 1;
@@ -575,8 +649,10 @@ fn fan(face: &[u32], c: u32, base: u32, out: &mut Vec<Vec<u32>>) {
 }
 
 /// Splits an even face into quads by diagonals `p_i – p_{i+3}`, each time
-/// cutting off the quad whose worst corner is best; odd or tiny faces are kept.
-fn split_even(positions: &[[f64; 3]], mut face: Vec<u32>, edges: &mut HashSet<Edge>, out: &mut Vec<Vec<u32>>) {
+/// cutting off the quad whose worst corner is best; what no diagonal can
+/// split (each one already an edge) is fanned around a new vertex at its
+/// centroid. Odd and tiny faces are kept. Returns the vertices added.
+fn split_even(positions: &mut Vec<[f64; 3]>, mut face: Vec<u32>, edges: &mut HashSet<Edge>, out: &mut Vec<Vec<u32>>) -> usize {
     while face.len() > 4 && face.len() % 2 == 0 {
         let n = face.len();
         let q = |s: usize| [face[s], face[(s + 1) % n], face[(s + 2) % n], face[(s + 3) % n]];
@@ -584,7 +660,14 @@ fn split_even(positions: &[[f64; 3]], mut face: Vec<u32>, edges: &mut HashSet<Ed
             .filter(|&i| face[i] != face[(i + 3) % n] && !edges.contains(&key(face[i], face[(i + 3) % n])))
             .max_by(|&i, &j| quad_quality(positions, q(i)).total_cmp(&quad_quality(positions, q(j))))
         else {
-            break;
+            let c = positions.len() as u32;
+            let mut centroid = [0.0; 3];
+            for &v in &face {
+                (0..3).for_each(|k| centroid[k] += positions[v as usize][k] / n as f64);
+            }
+            positions.push(centroid);
+            fan(&face, c, face[0], out);
+            return 1;
         };
         edges.insert(key(face[best], face[(best + 3) % n]));
         out.push((0..4).map(|k| face[(best + k) % n]).collect());
@@ -593,6 +676,7 @@ fn split_even(positions: &[[f64; 3]], mut face: Vec<u32>, edges: &mut HashSet<Ed
         face = (0..n).filter(|k| !drop.contains(k)).map(|k| face[k]).collect();
     }
     out.push(face);
+    0
 }
 
 /// The scaled Jacobian of the quad `q` (the quality report's measure).
@@ -635,12 +719,9 @@ mod tests {
         // 0–5 walked as two 2-gons, a second "fan" with an empty rim.
         let positions = vec![[0.0, 0.0, 0.0], [1.0, 1.0, 0.0], [1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]];
         let mut faces = vec![vec![1, 2, 0, 3], vec![0, 2, 4, 3], vec![0, 5], vec![0, 5]];
-        let before = faces.clone();
-        assert_eq!(open_pinches(&positions, &mut faces), 0);
-        assert_eq!(faces, before, "nothing to open, nothing changed");
         // The whole repair drops the twin 2-gons and dissolves the valence-2 vertex.
-        let (mut positions, mut faces) = (positions, before);
-        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &HashSet::new(), |_, _, _| {});
+        let mut positions = positions;
+        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &HashSet::new(), None, |_, _, _| {});
         assert!(faces.iter().all(|f| f.len() >= 3), "{faces:?}");
         assert_eq!(stats.pinches, 0);
     }
@@ -700,7 +781,7 @@ mod tests {
         let mut positions: Vec<[f64; 3]> = (0..8).map(|i| [(i & 1) as f64, ((i >> 1) & 1) as f64, (i >> 2) as f64]).collect();
         let mut faces: Vec<Vec<u32>> =
             vec![vec![0, 2, 3, 1], vec![4, 5, 7, 6], vec![0, 1, 5, 4], vec![2, 6, 7, 3], vec![0, 4, 6, 2]];
-        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &HashSet::new(), |_, _, _| {});
+        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &HashSet::new(), None, |_, _, _| {});
         assert_eq!(stats.holes, 1);
         let t = poly_topology(positions.len(), faces.iter().map(|f| &f[..]));
         assert!(t.is_oriented_manifold());
@@ -718,7 +799,7 @@ mod tests {
         faces.push(vec![v(1, 1), v(2, 2), v(1, 2)]);
         let before = poly_topology(positions.len(), faces.iter().map(|f| &f[..]));
         let rim = boundary_edges(&faces);
-        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &rim, |_, _, _| {});
+        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &rim, None, |_, _, _| {});
         assert_eq!(stats.non_quads_before, 2);
         assert_eq!(stats.non_quads_after, 0, "{faces:?}");
         assert!(faces.iter().all(|f| f.len() == 4));
@@ -740,7 +821,7 @@ mod tests {
         positions.push([0.0, 0.0, 0.0]);
         let mut faces = vec![vec![0, 6, 0, 1, 2, 3, 4, 5]];
         let rim = boundary_edges(&faces);
-        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &rim, |_, _, _| {});
+        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &rim, None, |_, _, _| {});
         assert_eq!(stats.darts, 1);
         assert_eq!(faces.len(), 3);
         assert!(faces.iter().all(|f| f.len() == 4 && f.contains(&6)));
@@ -761,11 +842,13 @@ mod tests {
         faces.extend(box_faces([7, 8, 9, 10, 11, 12, 13, 14]));
         let before = poly_topology(positions.len(), faces.iter().map(|f| &f[..]));
         assert_eq!((before.non_manifold_vertices, before.euler_characteristic), (1, 3));
-        assert_eq!(open_pinches(&positions, &mut faces), 1);
+        // The input was one sphere (χ = 2): the pinch's faces are cut out and
+        // the two rims joined by a tube, not closed into two spheres.
+        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &HashSet::new(), Some(2), |_, _, _| {});
+        assert_eq!((stats.pinches, stats.tubes, stats.holes), (1, 1, 0));
         assert!(faces.iter().all(|f| f.len() == 4));
         let after = poly_topology(positions.len(), faces.iter().map(|f| &f[..]));
         assert!(after.is_oriented_manifold(), "{after:?}");
-        // The shared vertex goes (χ − 1) and the tube adds as many edges as faces.
         assert_eq!((after.euler_characteristic, after.components, after.boundary_loops), (2, 1, 0));
     }
 
@@ -778,7 +861,7 @@ mod tests {
         faces.push(faces[55].clone());
         positions.extend([[20.0, 0.0, 0.0], [21.0, 0.0, 0.0], [21.0, 1.0, 0.0], [20.0, 1.0, 0.0]]);
         faces.push(vec![121, 122, 123, 124]);
-        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &rim, |_, _, _| {});
+        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &rim, None, |_, _, _| {});
         assert_eq!((stats.duplicates, stats.fragments, stats.holes), (2, 1, 1));
         assert_eq!(faces.len(), 100);
         let t = poly_topology(positions.len(), faces.iter().map(|f| &f[..]));
@@ -794,11 +877,111 @@ mod tests {
         faces.truncate(2);
         let rim = boundary_edges(&faces);
         faces.push(vec![1, 4]);
-        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &rim, |_, _, _| {});
+        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &rim, None, |_, _, _| {});
         assert_eq!((stats.fragments, stats.non_quads_after), (1, 0));
         assert_eq!(faces.len(), 2);
         let t = poly_topology(positions.len(), faces.iter().map(|f| &f[..]));
         assert!(t.is_oriented_manifold());
         assert_eq!((t.boundary_loops, t.euler_characteristic), (1, 1));
+    }
+
+    /// A torus of `k × k` quads (major radius 3, minor 1), cell `(i, j)` at
+    /// index `j·k + i`.
+    fn torus(k: u32) -> (Vec<[f64; 3]>, Vec<Vec<u32>>) {
+        let v = |i: u32, j: u32| (j % k) * k + i % k;
+        let tau = std::f64::consts::TAU;
+        let positions = (0..k * k)
+            .map(|n| {
+                let (a, b) = (tau * (n % k) as f64 / k as f64, tau * (n / k) as f64 / k as f64);
+                [(3.0 + b.cos()) * a.cos(), (3.0 + b.cos()) * a.sin(), b.sin()]
+            })
+            .collect();
+        let faces = (0..k * k).map(|c| (c % k, c / k)).map(|(i, j)| vec![v(i, j), v(i + 1, j), v(i + 1, j + 1), v(i, j + 1)]).collect();
+        (positions, faces)
+    }
+
+    /// A torus whose grid lost a ring of cells across the tube (the face
+    /// walks an extraction drops where its map folds) has two holes. Closing
+    /// each by a polygon would make it a sphere; knowing the input's χ = 0,
+    /// the repair joins them by a tube and keeps the genus.
+    #[test]
+    fn two_holes_of_a_torus_are_joined_by_a_tube() {
+        let (mut positions, mut faces) = torus(8);
+        // The ring of cells (2, j): every j.
+        faces.retain(|f| !(0..8).any(|j| *f == vec![j * 8 + 2, j * 8 + 3, ((j + 1) % 8) * 8 + 3, ((j + 1) % 8) * 8 + 2]));
+        assert_eq!(faces.len(), 56);
+        let capped = {
+            let (mut positions, mut faces) = (positions.clone(), faces.clone());
+            make_all_quads(&mut positions, &mut faces, &HashSet::new(), &HashSet::new(), None, |_, _, _| {});
+            poly_topology(positions.len(), faces.iter().map(|f| &f[..]))
+        };
+        assert_eq!(capped.genus, 0, "without a target both holes are capped");
+        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &HashSet::new(), Some(0), |_, _, _| {});
+        assert_eq!((stats.tubes, stats.holes), (1, 0));
+        assert!(faces.iter().all(|f| f.len() == 4), "{faces:?}");
+        let t = poly_topology(positions.len(), faces.iter().map(|f| &f[..]));
+        assert!(t.is_oriented_manifold(), "{t:?}");
+        assert_eq!((t.genus, t.components, t.boundary_loops), (1, 1, 0));
+    }
+
+    /// Two holes of different odd and even lengths: the strip between them
+    /// starts with a triangle, which the chords then make even, and the
+    /// result is all quads with the target genus.
+    #[test]
+    fn a_tube_between_loops_of_odd_difference_ends_all_quads() {
+        let (mut positions, mut faces) = torus(8);
+        faces.retain(|f| !(0..8).any(|j| *f == vec![j * 8 + 2, j * 8 + 3, ((j + 1) % 8) * 8 + 3, ((j + 1) % 8) * 8 + 2]));
+        // One rim edge of the cut gets a midpoint in its face: that rim has 9 vertices.
+        let (a, b) = (3, 11);
+        let m = positions.len() as u32;
+        positions.push([0.0, 0.0, 0.0]);
+        for f in &mut faces {
+            if let Some(k) = edge_position(f, a, b) {
+                f.insert(k + 1, m);
+            }
+        }
+        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &HashSet::new(), Some(0), |_, _, _| {});
+        assert_eq!(stats.tubes, 1);
+        assert!(faces.iter().all(|f| f.len() == 4), "{faces:?}");
+        let t = poly_topology(positions.len(), faces.iter().map(|f| &f[..]));
+        assert!(t.is_oriented_manifold(), "{t:?}");
+        assert_eq!((t.genus, t.components, t.boundary_loops), (1, 1, 0));
+    }
+
+    /// A hexagon whose three diagonals are edges already (of faces
+    /// elsewhere) cannot be cut by one: it is fanned around a new centre
+    /// vertex into three quads instead of being left as a hexagon.
+    #[test]
+    fn an_even_face_no_diagonal_splits_gets_a_centre() {
+        let mut positions: Vec<[f64; 3]> = (0..6)
+            .map(|k| {
+                let a = k as f64 * std::f64::consts::PI / 3.0;
+                [a.cos(), a.sin(), 0.0]
+            })
+            .collect();
+        let mut edges: HashSet<Edge> = [key(0, 3), key(1, 4), key(2, 5)].into_iter().collect();
+        let mut out = Vec::new();
+        assert_eq!(split_even(&mut positions, vec![0, 1, 2, 3, 4, 5], &mut edges, &mut out), 1);
+        assert_eq!(out.len(), 3);
+        assert!(out.iter().all(|f| f.len() == 4 && f[0] == 6), "{out:?}");
+        assert_eq!(positions[6].map(|c| (c * 1e9).round()), [0.0, 0.0, 0.0]);
+    }
+
+    /// Faces around a vertex where two open fans touch (two holes sharing a
+    /// corner, a bowtie) are cut out, so that the hole closing sees simple
+    /// loops; the result is a manifold disk of quads.
+    #[test]
+    fn a_bowtie_vertex_is_cut_out_and_closed() {
+        let (mut positions, mut faces) = grid(4);
+        let v = |x: u32, y: u32| y * 5 + x;
+        // Cells (1, 1) and (2, 2) missing: they touch at vertex (2, 2).
+        faces.retain(|f| f[0] != v(1, 1) && f[0] != v(2, 2));
+        let rim = boundary_edges(&grid(4).1);
+        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &rim, Some(1), |_, _, _| {});
+        assert_eq!(stats.pinches, 1);
+        assert!(faces.iter().all(|f| f.len() == 4), "{faces:?}");
+        let t = poly_topology(positions.len(), faces.iter().map(|f| &f[..]));
+        assert!(t.is_oriented_manifold(), "{t:?}");
+        assert_eq!((t.euler_characteristic, t.components, t.boundary_loops), (1, 1, 1));
     }
 }

@@ -161,6 +161,10 @@ pub struct Extraction {
     pub along_input_edges: Vec<([u32; 2], EdgeId)>,
     /// What went wrong, if anything.
     pub defects: ExtractionDefects,
+    /// The Euler characteristic of the input mesh: what
+    /// [`Extraction::make_all_quads`] restores when it closes holes.
+    #[serde(skip)]
+    pub input_euler_characteristic: i64,
 }
 
 impl Extraction {
@@ -238,13 +242,15 @@ impl Extraction {
         let (walls, rim) = (pairs(barrier), pairs(boundary));
         let mut faces: Vec<Vec<u32>> = self.mesh.faces().map(|f| f.to_vec()).collect();
         let mut split: Vec<(u32, u32, u32)> = Vec::new();
-        let repair =
-            super::make_all_quads(&mut self.mesh.positions, &mut faces, &walls, &rim, |a, b, m| split.push((a, b, m)));
+        let target = Some(self.input_euler_characteristic);
+        let repair = super::make_all_quads(&mut self.mesh.positions, &mut faces, &walls, &rim, target, |a, b, m| {
+            split.push((a, b, m))
+        });
         if repair == super::AllQuadRepair::default() {
             return;
         }
+        self.sources.resize(self.mesh.positions.len(), GridPointSource::Inserted);
         for (a, b, m) in split {
-            self.sources.push(GridPointSource::Inserted);
             if let Some(k) = self.along_input_edges.iter().position(|(q, _)| (q[0], q[1]) == (a, b) || (q[0], q[1]) == (b, a)) {
                 let ([p, q], e) = self.along_input_edges[k];
                 self.along_input_edges[k] = ([p, m], e);
@@ -314,7 +320,9 @@ pub fn extract(map: &GridMap<'_>) -> Result<Extraction, QuadError> {
     b.defects.inconsistent_transitions = inconsistent_transitions(map);
     b.untangle();
     b.vertex_nodes();
+    b.merge_coincident_vertices();
     b.edge_events()?;
+    b.cover_flat_triangles();
     b.face_arcs();
     b.along_edge_arcs();
     Ok(b.finish())
@@ -452,6 +460,11 @@ struct Builder<'a> {
     vertex_node: Vec<u32>,
     event_start: Vec<u32>,
     events: Vec<Event>,
+    /// Per edge: the long edge of a flat triangle, whose iso-line runs along
+    /// its two short edges instead ([`Self::cover_flat_triangles`]).
+    covered: Vec<bool>,
+    /// Per node: the node and slot it is forwarded to (a covered edge's).
+    forward: Vec<Option<(u32, u32)>>,
     nodes: Vec<Node>,
     ends: Vec<End>,
     arcs: Vec<Arc>,
@@ -475,6 +488,8 @@ impl<'a> Builder<'a> {
             vertex_node: vec![NONE; m.vertex_count()],
             event_start: Vec::new(),
             events: Vec::new(),
+            covered: vec![false; m.edge_count()],
+            forward: Vec::new(),
             nodes: Vec::new(),
             ends: Vec::new(),
             arcs: Vec::new(),
@@ -509,12 +524,15 @@ impl<'a> Builder<'a> {
 
     fn add_node(&mut self, position: [f64; 3], grid: bool, source: GridPointSource) -> u32 {
         self.nodes.push(Node { position, grid, source });
+        self.forward.push(None);
         (self.nodes.len() - 1) as u32
     }
 
     fn add_arc(&mut self, a: (u32, u32, f64), b: (u32, u32, f64), along: u32, outside_side: u8) {
         let arc = self.arcs.len() as u32;
         self.arcs.push(Arc { along, outside_side });
+        let (a, b) = ((self.resolve(a.0, a.1), a.2), (self.resolve(b.0, b.1), b.2));
+        let (a, b) = (((a.0).0, (a.0).1, a.1), ((b.0).0, (b.0).1, b.1));
         self.ends.push(End { node: a.0, slot: a.1, angle: a.2, arc, side: 0 });
         self.ends.push(End { node: b.0, slot: b.1, angle: b.2, arc, side: 1 });
     }
@@ -569,6 +587,185 @@ impl<'a> Builder<'a> {
         Ok(())
     }
 
+    /// The indices of edge `e`'s events in `events`.
+    fn event_range(&self, e: EdgeId) -> std::ops::Range<usize> {
+        self.event_start[e.idx()] as usize..self.event_start[e.idx() + 1] as usize
+    }
+
+    /// Event `k` (of `edge(h)`) in the chart of `face(h)`.
+    fn event_in_chart_of(&self, k: usize, h: HalfedgeId) -> ([f64; 2], [Option<i64>; 2]) {
+        let m = self.map.mesh;
+        let (ev, e) = (&self.events[k], m.edge(h));
+        if m.edge_halfedge(e) == h {
+            (ev.p, ev.on)
+        } else {
+            transform_event(ev, &self.map.transition[e])
+        }
+    }
+
+    /// Makes the vertices of every cluster joined by zero-length edges (in
+    /// uv) one node: two input vertices the map sends to the same point (the
+    /// ends of a short CAD edge rounded onto one grid point) are one quad
+    /// vertex. Their outgoing halfedges get one counter-clockwise order, as
+    /// around the vertex the edge collapse would leave (rotating past a
+    /// zero-length edge continues around its other end), which gives the
+    /// merged node its slots. Clusters on the boundary are left alone.
+    fn merge_coincident_vertices(&mut self) {
+        let m = self.map.mesh;
+        let uv = &self.uv;
+        let zero = |h: HalfedgeId| !m.is_boundary_halfedge(h) && uv[h.idx()] == uv[m.next(h).idx()];
+        let mut parent: Vec<u32> = (0..m.vertex_count() as u32).collect();
+        let mut any = false;
+        for e in m.edges() {
+            let h = m.edge_halfedge(e);
+            if zero(h) && !m.is_boundary_edge(e) {
+                super::topology::union(&mut parent, m.tail(h).0, m.head(h).0);
+                any = true;
+            }
+        }
+        if !any {
+            return;
+        }
+        let mut members: HashMap<u32, Vec<VertexId>> = HashMap::new();
+        for v in m.vertices() {
+            members.entry(super::topology::find(&mut parent, v.0)).or_default().push(v);
+        }
+        for cluster in members.into_values().filter(|c| c.len() > 1) {
+            let node = cluster.iter().map(|&v| self.vertex_node[v.idx()]).find(|&n| n != NONE);
+            if node.is_none() || cluster.iter().any(|&v| m.is_boundary_vertex(v)) {
+                continue;
+            }
+            let inside = |w: VertexId| cluster.contains(&w);
+            // The next outgoing halfedge counter-clockwise around the cluster.
+            let turn = |h: HalfedgeId| {
+                let mut g = m.twin(m.prev(h));
+                for _ in 0..m.halfedge_count() {
+                    if !(inside(m.head(g)) && zero(g)) {
+                        break;
+                    }
+                    g = m.twin(m.prev(m.twin(g)));
+                }
+                g
+            };
+            let Some(start) = cluster.iter().flat_map(|&v| m.outgoing(v)).find(|&h| !(inside(m.head(h)) && zero(h))) else {
+                continue;
+            };
+            let (mut h, mut rank) = (start, 0u32);
+            loop {
+                self.outgoing_index[h.idx()] = rank;
+                rank += 1;
+                h = turn(h);
+                if h == start || rank as usize > m.halfedge_count() {
+                    break;
+                }
+            }
+            for &v in &cluster {
+                self.vertex_node[v.idx()] = node.unwrap_or(NONE);
+            }
+        }
+    }
+
+    /// Identifies the two sides of every *flat* triangle, one whose uv image
+    /// has zero area. On raw CAD input these are common, not accidental:
+    /// three consecutive vertices of a curved feature curve (a hole's rim,
+    /// fanned) all lie on the curve's integer iso-line, and the two ends of a
+    /// short edge are rounded onto one grid point. Left alone, an iso-line
+    /// would run along both sides of the triangle, a double path whose ends
+    /// branch and whose grid points exist twice, and the lines crossing it
+    /// would end on one side and start again on the other: the face walks
+    /// around it stay open and leave holes (QEx, Ebke et al. 2013, needs
+    /// every triangle to have a proper uv image; a zero-area one has no
+    /// inside, so its sides are one curve in the parameter plane). One edge
+    /// is therefore *covered* by the rest of the triangle: the long edge by
+    /// the two short ones and the middle vertex (a corner strictly between
+    /// the other two), or, where one edge has zero length, one of the two
+    /// coincident edges by the other. Every node of the covered edge is
+    /// forwarded to the node at the same grid coordinates on the cover, in
+    /// the slot the flat triangle has there ([`Self::resolve`]), and the
+    /// covered edge carries no iso-line piece of its own
+    /// ([`Self::along_edge_arcs`]).
+    fn cover_flat_triangles(&mut self) {
+        let m = self.map.mesh;
+        for f in m.faces() {
+            let hs = m.face_halfedges(f);
+            let c = hs.map(|h| self.corner(h));
+            if cross(sub(c[1], c[0]), sub(c[2], c[0])) != 0.0 {
+                continue;
+            }
+            // (covered halfedge, halfedges of the cover, middle corner)
+            let between = |k: usize| {
+                let (a, b) = (c[(k + 1) % 3], c[(k + 2) % 3]);
+                let t = dot(sub(c[k], a), sub(b, a));
+                t > 0.0 && t < dot(sub(b, a), sub(b, a))
+            };
+            let cover = if let Some(k) = (0..3).find(|&k| between(k)) {
+                (hs[(k + 1) % 3], vec![hs[k], hs[(k + 2) % 3]], Some(hs[k]))
+            } else if let Some(k) = (0..3).find(|&k| c[k] == c[(k + 1) % 3] && c[k] != c[(k + 2) % 3]) {
+                let (one, other) = (hs[(k + 1) % 3], hs[(k + 2) % 3]);
+                if self.covered[m.edge(one).idx()] {
+                    (other, vec![one], None)
+                } else {
+                    (one, vec![other], None)
+                }
+            } else {
+                continue;
+            };
+            self.cover(cover.0, &cover.1, cover.2);
+        }
+    }
+
+    /// Covers `edge(covered)` by the halfedges `path` and the corner at
+    /// `tail(middle)`, all of one flat triangle (see [`Self::cover_flat_triangles`]).
+    /// Nothing is done when the edge is on the boundary, already covered, or
+    /// a node of it has no single counterpart on the cover.
+    fn cover(&mut self, covered: HalfedgeId, path: &[HalfedgeId], middle: Option<HalfedgeId>) {
+        let m = self.map.mesh;
+        let e = m.edge(covered);
+        if self.covered[e.idx()] || m.is_boundary_edge(e) || path.iter().any(|&h| m.edge(h) == e) {
+            return;
+        }
+        let mut points: Vec<([Option<i64>; 2], u32, u32)> = Vec::new();
+        for &h in path {
+            let side = if m.edge_halfedge(m.edge(h)) == h { 1 } else { 3 };
+            for j in self.event_range(m.edge(h)) {
+                points.push((self.event_in_chart_of(j, h).1, self.events[j].node, side));
+            }
+        }
+        if let Some(h) = middle {
+            let node = self.vertex_node[m.tail(h).idx()];
+            if node != NONE {
+                points.push((self.corner(h).map(integral), node, 2 * self.outgoing_index[h.idx()] + 1));
+            }
+        }
+        let range = self.event_range(e);
+        let mut targets = Vec::with_capacity(range.len());
+        for j in range.clone() {
+            let on = self.event_in_chart_of(j, covered).1;
+            let mut same = points.iter().filter(|p| p.0 == on);
+            match (same.next(), same.next()) {
+                (Some(&(_, node, slot)), None) => targets.push((node, slot)),
+                // All or nothing: a partly covered edge would keep half a double path.
+                _ => return,
+            }
+        }
+        for (j, target) in range.zip(targets) {
+            self.forward[self.events[j].node as usize] = Some(target);
+        }
+        self.covered[e.idx()] = true;
+    }
+
+    /// The node and slot an end at `(node, slot)` really belongs to: a node
+    /// of a covered edge is forwarded to its cover (possibly covered in turn).
+    fn resolve(&self, mut node: u32, mut slot: u32) -> (u32, u32) {
+        for _ in 0..self.nodes.len() {
+            match self.forward[node as usize] {
+                Some(next) => (node, slot) = next,
+                None => break,
+            }
+        }
+        (node, slot)
+    }
+
     /// The nodes on the boundary of face `hs` (its halfedges), in its chart.
     fn boundary_points(&mut self, hs: [HalfedgeId; 3], out: &mut Vec<BoundaryPoint>) {
         let m = self.map.mesh;
@@ -585,13 +782,10 @@ impl<'a> Builder<'a> {
                 }
             }
             let e = m.edge(h);
-            let canonical = m.edge_halfedge(e) == h;
-            let transition = self.map.transition[e];
-            let slot = if canonical { 1 } else { 3 };
-            let range = self.event_start[e.idx()] as usize..self.event_start[e.idx() + 1] as usize;
-            for ev in &self.events[range] {
-                let (p, on) = if canonical { (ev.p, ev.on) } else { transform_event(ev, &transition) };
-                out.push(BoundaryPoint { node: ev.node, p, on, slot, reference });
+            let side = if m.edge_halfedge(e) == h { 1 } else { 3 };
+            for k in self.event_range(e) {
+                let (p, on) = self.event_in_chart_of(k, h);
+                out.push(BoundaryPoint { node: self.events[k].node, p, on, slot: side, reference });
             }
         }
     }
@@ -678,7 +872,7 @@ impl<'a> Builder<'a> {
             let h = m.edge_halfedge(e);
             let (a, b) = (self.corner(h), self.corner(m.next(h)));
             let on_line = (0..2).filter(|&ax| a[ax] == b[ax] && integral(a[ax]).is_some()).count();
-            if on_line != 1 {
+            if on_line != 1 || self.covered[e.idx()] {
                 continue;
             }
             let (tail, head) = (self.vertex_node[m.tail(h).idx()], self.vertex_node[m.head(h).idx()]);
@@ -686,10 +880,13 @@ impl<'a> Builder<'a> {
                 self.defects.inconsistent_vertices += 1;
                 continue;
             }
+            if tail == head {
+                // A zero-length edge inside a merged cluster.
+                continue;
+            }
             let outside_side = if m.is_boundary_edge(e) { 1 } else { 2 };
-            let range = self.event_start[e.idx()] as usize..self.event_start[e.idx() + 1] as usize;
             let mut prev = (tail, 2 * self.outgoing_index[h.idx()], 0.0);
-            for k in range {
+            for k in self.event_range(e) {
                 let node = self.events[k].node;
                 self.add_arc(prev, (node, 2, 0.0), e.0, outside_side);
                 prev = (node, 0, 0.0);
@@ -717,6 +914,9 @@ impl<'a> Builder<'a> {
         }
         for n in 0..node_count {
             let degree = start[n + 1] - start[n];
+            if self.forward[n].is_some() {
+                continue;
+            }
             if self.nodes[n].grid && degree == 0 {
                 self.defects.isolated_grid_points += 1;
             }
@@ -802,7 +1002,15 @@ impl<'a> Builder<'a> {
             }
         }
         self.defects.non_quads = polygons.len();
-        Extraction { mesh: QuadMesh { positions, quads, polygons }, sources, along_input_edges, defects: self.defects }
+        let m = self.map.mesh;
+        let input_euler_characteristic = m.vertex_count() as i64 - m.edge_count() as i64 + m.face_count() as i64;
+        Extraction {
+            mesh: QuadMesh { positions, quads, polygons },
+            sources,
+            along_input_edges,
+            defects: self.defects,
+            input_euler_characteristic,
+        }
     }
 
     /// Follows the chain of arcs leaving end `g` through non-grid nodes (each
@@ -925,6 +1133,7 @@ mod tests {
             sources: (0..25).map(|i| GridPointSource::Vertex { vertex: VertexId(i) }).collect(),
             along_input_edges,
             defects: ExtractionDefects::default(),
+            input_euler_characteristic: 1,
         };
         extraction.relax_bad_quads(&input, &boundary, &[VertexId(v(0, 0))]);
         assert!(extraction.defects.relaxation.moves > 0, "{:?}", extraction.defects.relaxation);
@@ -972,5 +1181,57 @@ mod tests {
         let grid: Vec<_> = c.iter().filter(|x| x.2[0].is_some() && x.2[1].is_some()).collect();
         assert_eq!(grid.len(), 1);
         assert_eq!(c.len(), 1, "no separate crossing of u = 1 or v = 1");
+    }
+
+    /// Extracts from the map that sends input vertex `i` to `uv[i]` (no
+    /// seams, every transition the identity).
+    fn extract_planar(positions: &[[f64; 3]], uv: &[[f64; 2]], triangles: Vec<[u32; 3]>) -> Extraction {
+        use crate::mesh::{IndexedMesh, SurfaceMesh};
+        let mesh = SurfaceMesh::new(&IndexedMesh { positions: positions.to_vec(), triangles }).expect("a valid test mesh");
+        let corners = HalfedgeData::from_vec(mesh.halfedges().map(|h| uv[mesh.tail(h).idx()]).collect());
+        let transition = EdgeData::filled(mesh.edge_count(), Transition::IDENTITY);
+        let map = GridMap { mesh: mesh.connectivity(), positions: mesh.positions(), uv: &corners, transition: &transition };
+        extract(&map).expect("a valid grid map")
+    }
+
+    /// The square [0, 3]² with the iso-line u = 1 running through a flat
+    /// triangle P, Q, M: all three corners on u = 1 (a fanned rim's three
+    /// consecutive vertices on their feature line), M between P and Q, so
+    /// the line runs both along P–Q and along P–M–Q. The grid points (1, 1)
+    /// and (1, 2) must be found once and every face closed: the 3 × 3 grid.
+    #[test]
+    fn a_flat_triangle_on_an_iso_line_is_one_line() {
+        let uv = [[0.0, 0.0], [3.0, 0.0], [3.0, 3.0], [0.0, 3.0], [1.0, 0.0], [1.0, 3.0], [1.0, 1.5]];
+        let mut positions: Vec<[f64; 3]> = uv.iter().map(|p| [p[0], p[1], 0.0]).collect();
+        positions[6] = [0.8, 1.5, 0.0];
+        let [a, b, c, d, p, q, m] = [0, 1, 2, 3, 4, 5, 6];
+        let triangles = vec![[p, b, c], [p, c, q], [p, q, m], [a, p, m], [a, m, d], [d, m, q]];
+        let result = extract_planar(&positions, &uv, triangles);
+        assert_eq!((result.defects.open_faces, result.defects.branching_points), (0, 0), "{:?}", result.defects);
+        assert_eq!((result.mesh.positions.len(), result.mesh.quads.len()), (16, 9));
+        assert!(result.mesh.polygons.is_empty(), "{:?}", result.mesh.polygons);
+        let t = super::super::poly_topology(16, result.mesh.faces());
+        assert!(t.is_oriented_manifold());
+        assert_eq!((t.euler_characteristic, t.boundary_loops), (1, 1));
+    }
+
+    /// The same square with a short input edge M–N whose two ends the map
+    /// sends to one grid point (1, 1), inside the surface: the two flat
+    /// triangles on M–N collapse, M and N are one quad vertex, and the
+    /// coincident edges to the third corners are one line each.
+    #[test]
+    fn the_ends_of_a_zero_length_edge_are_one_grid_point() {
+        let uv = [[0.0, 0.0], [3.0, 0.0], [3.0, 3.0], [0.0, 3.0], [1.0, 1.0], [1.0, 1.0], [2.5, 0.5], [0.5, 2.5]];
+        let mut positions: Vec<[f64; 3]> = uv.iter().map(|p| [p[0], p[1], 0.0]).collect();
+        positions[5] = [1.2, 1.2, 0.0];
+        let [a, b, c, d, m, n, r, s] = [0, 1, 2, 3, 4, 5, 6, 7];
+        // M–N with R on its right and S on its left; each of M, N fanned to the square's corners.
+        let triangles = vec![[m, r, n], [m, n, s], [a, b, r], [a, r, m], [b, c, r], [r, c, n], [n, c, s], [c, d, s], [s, d, m], [d, a, m]];
+        let result = extract_planar(&positions, &uv, triangles);
+        assert_eq!(result.defects.open_faces, 0, "{:?}", result.defects);
+        assert_eq!((result.mesh.positions.len(), result.mesh.quads.len()), (16, 9), "{:?}", result.mesh);
+        let t = super::super::poly_topology(16, result.mesh.faces());
+        assert!(t.is_oriented_manifold());
+        assert_eq!((t.euler_characteristic, t.boundary_loops), (1, 1));
     }
 }
