@@ -748,14 +748,16 @@ struct QuadPass {
 }
 
 impl QuadPass {
-    /// Whether `self` (a refined pass) should replace `first`: valid whenever
-    /// the first is, then fewer of the quality bounds missed
-    /// ([`QuadPass::missed_bounds`]), then fewer flipped quads, then closer
-    /// to the input.
+    /// Whether `self` (a refined pass) should replace `first`: valid where
+    /// the first is not (an invalid mesh is an internal error, whatever its
+    /// quality), else valid whenever the first is, then fewer of the quality
+    /// bounds missed ([`QuadPass::missed_bounds`]), then fewer flipped quads,
+    /// then closer to the input.
     fn improves_on(&self, first: &QuadPass) -> bool {
         let rank = |p: &QuadPass| (p.missed_bounds(), p.quad.flipped_quads);
         let closer = self.quad.hausdorff.input_to_quad < first.quad.hausdorff.input_to_quad;
-        (self.valid || !first.valid) && (rank(self) < rank(first) || (rank(self) == rank(first) && closer))
+        (self.valid && !first.valid)
+            || ((self.valid || !first.valid) && (rank(self) < rank(first) || (rank(self) == rank(first) && closer)))
     }
 
     /// Valid and within every quality bound.
