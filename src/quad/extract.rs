@@ -13,7 +13,11 @@
 //!   (`face(edge_halfedge(e))`) and carried to the other face by the
 //!   transition — both faces see the same node;
 //! - a face owns only the grid points strictly between two crossings of one
-//!   of its iso-lines.
+//!   of its iso-lines;
+//! - a triangle whose image has zero area has no inside, so its sides are one
+//!   curve: its long edge (or one of two coincident edges) is covered by the
+//!   rest of it, and the ends of a zero-length edge are one node
+//!   ([`Builder::cover_flat_triangles`], [`Builder::merge_coincident_vertices`]).
 
 use super::QuadMesh;
 use crate::mesh::{EdgeData, EdgeId, FaceId, HalfedgeData, HalfedgeId, HalfedgeMesh, Vec3, VertexData, VertexId};
@@ -724,6 +728,17 @@ impl<'a> Builder<'a> {
         if self.covered[e.idx()] || m.is_boundary_edge(e) || path.iter().any(|&h| m.edge(h) == e) {
             return;
         }
+        // Only a flat triangle between its neighbours is one curve: the face
+        // across the covered edge must lie on the far side of it (the right
+        // of the flat triangle's halfedge), as at a rim. One folded back onto
+        // the cover's side makes the triangle part of a fold-over, which the
+        // faces' orientations (`sigma` in `face_arcs`) handle instead
+        // (covering there moved spot.obj's re-tessellated grid off the
+        // surface). The cover's own neighbours are not asked: on raw CAD
+        // maps with many folds, covering anyway still closes the rims.
+        if !self.neighbour_on_the_right(covered) {
+            return;
+        }
         let mut points: Vec<([Option<i64>; 2], u32, u32)> = Vec::new();
         for &h in path {
             let side = if m.edge_halfedge(m.edge(h)) == h { 1 } else { 3 };
@@ -752,6 +767,22 @@ impl<'a> Builder<'a> {
             self.forward[self.events[j].node as usize] = Some(target);
         }
         self.covered[e.idx()] = true;
+    }
+
+    /// Whether the corner of `face(twin(h))` opposite the edge lies strictly
+    /// to the right of `h` in the chart of `face(h)` (boundary: true).
+    fn neighbour_on_the_right(&self, h: HalfedgeId) -> bool {
+        let m = self.map.mesh;
+        let t = m.twin(h);
+        if m.is_boundary_halfedge(t) {
+            return true;
+        }
+        let e = m.edge(h);
+        // The edge's transition maps the chart of face(edge_halfedge(e)) to the other face's.
+        let to_here = if m.edge_halfedge(e) == h { self.map.transition[e].inverse() } else { self.map.transition[e] };
+        let opposite = to_here.apply(self.corner(m.prev(t)));
+        let (a, b) = (self.corner(h), self.corner(m.next(h)));
+        cross(sub(b, a), sub(opposite, a)) < 0.0
     }
 
     /// The node and slot an end at `(node, slot)` really belongs to: a node
