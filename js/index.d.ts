@@ -139,13 +139,12 @@ export interface RemeshOptions extends InputOptions {
    */
   retryDensities?: boolean;
   /**
-   * Re-tessellate every component first (stage 0): isotropic triangles of
-   * about the quad edge length, feature curves and boundaries kept as
-   * constrained polylines, every vertex on the input. The stages from the
-   * cross field on then run on those triangles; the quality report still
-   * measures against the input. What it did is in
-   * `report.components[i].retessellation`. `false` runs the paper's method
-   * on the input's own triangles (CLI `--keep-triangulation`). Default true.
+   * Re-tessellate every component first (stage 0, CLI `--retessellate`):
+   * isotropic triangles of about the quad edge length, feature curves and
+   * boundaries kept as constrained polylines, every vertex on the input.
+   * The stages from the cross field on then run on those triangles; the
+   * quality report still measures against the input. What it did is in
+   * `report.components[i].retessellation`. Default false.
    */
   retessellate?: boolean;
   /**
@@ -554,7 +553,7 @@ export interface ComponentReport {
   quad: QualityReport;
   /** What the extraction could not make perfect (counts of fold-over effects) and what the local repairs changed. */
   extraction: {
-    repair: { non_quads_before: number; duplicates: number; fragments: number; holes: number; darts: number; chords: number; added_vertices: number; pinches: number; dissolved: number; non_quads_after: number };
+    repair: { non_quads_before: number; duplicates: number; fragments: number; holes: number; tubes: number; unmanifold_faces: number; darts: number; chords: number; added_vertices: number; pinches: number; dissolved: number; non_quads_after: number };
     relaxation: { bad_before: number; bad_after: number; moves: number };
     [defect: string]: unknown;
   };

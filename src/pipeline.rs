@@ -51,10 +51,9 @@ pub struct RemeshOptions {
     pub features: FeatureOptions,
     /// Re-tessellate every component before the cross field (stage 0,
     /// [`crate::retess`]): isotropic triangles of about the quad edge
-    /// length, features kept, so that raw exports (needles, fans of
-    /// valence 100+) give the later stages good triangles. `false` (CLI
-    /// `--keep-triangulation`) runs the paper's method on the input's own
-    /// triangles. Default true.
+    /// length, features kept. `false` runs the method on the input's own
+    /// triangles. Default false while the later stages are tuned to it
+    /// (see docs/ARCHITECTURE.md, "Current limits").
     pub retessellate: bool,
     /// Cross field (stage 2).
     pub field: FieldOptions,
@@ -106,7 +105,7 @@ impl RemeshOptions {
     /// The defaults of every stage.
     pub const DEFAULT: RemeshOptions = RemeshOptions {
         features: FeatureOptions::DEFAULT,
-        retessellate: true,
+        retessellate: false,
         field: FieldOptions::DEFAULT,
         ricci: RicciOptions::DEFAULT,
         param: ParamOptions::DEFAULT,

@@ -1,4 +1,4 @@
-//! `bench_stages [--runs N] [--warmup W] [--keep-triangulation] [--scaling] [MESH ...]`: the median
+//! `bench_stages [--runs N] [--warmup W] [--retessellate] [--scaling] [MESH ...]`: the median
 //! time of every pipeline stage and the peak memory, per mesh (default: all
 //! shared meshes in `../shared/meshes`), as a table on stderr and one JSON
 //! object on stdout. See `bench/README.md`.
@@ -7,7 +7,7 @@
 //! gives (`RemeshReport::timings_ms`), so the stage sequence lives only in
 //! the pipeline, and a stage added there shows up here as a new column.
 //! Options are the CLI's defaults (target faces = input vertex count; stage 0
-//! on, off with `--keep-triangulation`, as the CLI's), except that the output is not validated: a mesh whose output is not yet a valid
+//! with `--retessellate`, as the CLI's), except that the output is not validated: a mesh whose output is not yet a valid
 //! quad mesh is still timed, and the "valid" column says which ones are.
 //!
 //! Peak memory is process-wide (Linux `VmHWM`; under WASI the size of the
@@ -34,7 +34,7 @@ use serde_json::{json, Map, Value};
 struct MeshSpec {
     path: String,
     subdivide: usize,
-    /// Stage 0 on ([`RemeshOptions::retessellate`]); off with `--keep-triangulation`.
+    /// `--retessellate`: stage 0 on ([`RemeshOptions::retessellate`]).
     retessellate: bool,
 }
 
@@ -236,7 +236,7 @@ fn measure_isolated(spec: &MeshSpec, runs: usize, warmup: usize) -> Value {
         };
         let output = std::process::Command::new(exe)
             .args(["--one", &spec.path, "--subdivide", &spec.subdivide.to_string()])
-            .args((!spec.retessellate).then_some("--keep-triangulation"))
+            .args(spec.retessellate.then_some("--retessellate"))
             .args(["--runs", &runs.to_string(), "--warmup", &warmup.to_string()])
             .stderr(std::process::Stdio::inherit())
             .output();
@@ -349,7 +349,7 @@ fn default_meshes() -> Vec<MeshSpec> {
         eprintln!("note: no meshes given and {dir} has none");
     }
     names.sort();
-    names.into_iter().map(|path| MeshSpec { path, subdivide: 1, retessellate: true }).collect()
+    names.into_iter().map(|path| MeshSpec { path, subdivide: 1, retessellate: false }).collect()
 }
 
 fn parse_args() -> Result<Settings, Error> {
@@ -358,7 +358,7 @@ fn parse_args() -> Result<Settings, Error> {
     let mut scaling_mesh = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/meshes/fandisk.off").to_string();
     let mut levels = vec![1, 2, 3, 5];
     let mut subdivide = 1;
-    let mut retessellate = true;
+    let mut retessellate = false;
     let mut args = std::env::args().skip(1);
     let count = |name: &str, text: Option<String>| -> Result<usize, Error> {
         text.ok_or_else(|| Error::invalid_option(name, "expects a value"))?
@@ -388,11 +388,11 @@ fn parse_args() -> Result<Settings, Error> {
             "--one" => {
                 settings.one = true;
                 let path = args.next().ok_or_else(|| Error::invalid_option("--one", "expects a mesh path"))?;
-                settings.meshes.push(MeshSpec { path, subdivide: 1, retessellate: true });
+                settings.meshes.push(MeshSpec { path, subdivide: 1, retessellate: false });
             }
-            "--keep-triangulation" => retessellate = false,
+            "--retessellate" => retessellate = true,
             flag if flag.starts_with("--") => return Err(Error::invalid_option(flag, "unknown option")),
-            _ => settings.meshes.push(MeshSpec { path: arg, subdivide: 1, retessellate: true }),
+            _ => settings.meshes.push(MeshSpec { path: arg, subdivide: 1, retessellate: false }),
         }
     }
     if settings.one && settings.meshes.len() != 1 {

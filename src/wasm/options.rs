@@ -23,7 +23,7 @@
 //! | `refineHausdorff` | number ≥ 0 | `--refine-hausdorff F` | 0.008 (0: never refine) |
 //! | `retryCurvatureAlignment` | number ≥ 0 | `--retry-curvature-alignment W` | 0.1 (0: never retry) |
 //! | `retryDensities` | boolean | `--no-retry-densities` (negated) | true |
-//! | `retessellate` | boolean | `--keep-triangulation` (negated) | true |
+//! | `retessellate` | boolean | `--retessellate` | false |
 //! | `validate`     | boolean | `--no-validate` (negated) | true |
 //! | `compareCg`    | boolean | (none)            | false: no CG comparison (paper Fig. 9) |
 //!

@@ -33,7 +33,6 @@ export interface RemeshOptions extends MeshOptions {
   retryCurvatureAlignment?: number;
   /** When a component's quads still miss a quality bound after the curvature retry, rerun the parameterization and extraction at 1.04, 1.08, 1.12, 1.16, 0.96 and 0.92 times the quad count until one meets every bound, and keep the result that misses fewer bounds (CLI: `--no-retry-densities` turns it off; result in `report.components[i].density_retry`). Default true. */
   retryDensities?: boolean;
-  /** Re-tessellate every component first (stage 0): isotropic triangles of about the quad edge length with the feature curves and boundaries kept, so that raw exports give the later stages good triangles (result in `report.components[i].retessellation`). `false` runs on the input's own triangles (CLI `--keep-triangulation`). Default true. */
   retessellate?: boolean;
   /** Check the output (all quads, manifold, genus, no T-junctions) and throw `code: "internal"` if it fails (CLI: `--no-validate` turns it off). Default true. */
   validate?: boolean;

@@ -32,10 +32,9 @@ commands:
 
   remesh MESH -o OUT.obj [--faces N | --edge-length L] [--report REPORT.json] [--stages DIR]
            [--curvature-alignment W] [--min-component-faces K] [--small-components drop|copy] [--refine-hausdorff F]
-           [--retry-curvature-alignment W] [--no-retry-densities] [--keep-triangulation] [--no-validate]
+           [--retry-curvature-alignment W] [--no-retry-densities] [--no-validate]
            [input options]
-      the whole method: an all-quad mesh following the features; prints the report as JSON;
-      --keep-triangulation skips stage 0 (the feature-preserving re-tessellation) and runs on the input's own triangles
+      the whole method: an all-quad mesh following the features; prints the report as JSON
 
 formats: obj, off, stl, ply (by --format, else the file extension, else the content)";
 

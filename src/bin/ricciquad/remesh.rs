@@ -20,7 +20,6 @@ const REMESH_OPTIONS: &[&str] = &[
     "refine-hausdorff",
     "retry-curvature-alignment",
     "no-retry-densities",
-    "keep-triangulation",
     "retessellate",
     "small-components",
     "no-validate",
@@ -28,7 +27,7 @@ const REMESH_OPTIONS: &[&str] = &[
 
 /// Runs the subcommand on the raw arguments after `remesh`.
 pub fn run(raw: &[String]) -> Result<serde_json::Value, Error> {
-    let switches: Vec<&str> = input::INPUT_SWITCHES.iter().copied().chain(["no-validate", "no-retry-densities", "keep-triangulation", "retessellate"]).collect();
+    let switches: Vec<&str> = input::INPUT_SWITCHES.iter().copied().chain(["no-validate", "no-retry-densities", "retessellate"]).collect();
     let args = Args::parse(raw, &switches)?;
     let known: Vec<&str> = input::INPUT_OPTIONS.iter().chain(REMESH_OPTIONS).chain(field::FIELD_OPTIONS).copied().collect();
     args.reject_unknown(&known)?;
@@ -54,12 +53,7 @@ pub fn run(raw: &[String]) -> Result<serde_json::Value, Error> {
     };
     options.validate_output = !args.flag("no-validate");
     options.retry_densities = !args.flag("no-retry-densities");
-    // Stage 0 is the default; `--retessellate` (its switch when it was
-    // opt-in) is still accepted so that older scripts run unchanged.
-    if args.flag("keep-triangulation") && args.flag("retessellate") {
-        return Err(Error::invalid_option("--keep-triangulation", "contradicts --retessellate"));
-    }
-    options.retessellate = !args.flag("keep-triangulation");
+    options.retessellate = args.flag("retessellate");
     if let Some(limit) = args.value::<f64>("refine-hausdorff")? {
         options.refine_hausdorff = refine_limit(limit).map_err(|message| Error::invalid_option("--refine-hausdorff", message))?;
     }
