@@ -757,8 +757,10 @@ impl QuadPass {
     fn improves_on(&self, first: &QuadPass) -> bool {
         let rank = |p: &QuadPass| (p.missed_bounds(), p.quad.flipped_quads);
         let closer = self.quad.hausdorff.input_to_quad < first.quad.hausdorff.input_to_quad;
-        (self.valid && !first.valid)
-            || ((self.valid || !first.valid) && (rank(self) < rank(first) || (rank(self) == rank(first) && closer)))
+        if self.valid != first.valid {
+            return self.valid;
+        }
+        rank(self) < rank(first) || (rank(self) == rank(first) && closer)
     }
 
     /// Valid and within every quality bound.

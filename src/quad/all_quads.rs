@@ -484,14 +484,7 @@ fn close_holes(
         faces.retain(|f| find(&mut piece, f[0]) != smallest);
         dropped += size;
     };
-    let centroid = |lap: &[u32]| -> [f64; 3] {
-        let mut c = [0.0; 3];
-        for &v in lap {
-            (0..3).for_each(|k| c[k] += positions[v as usize][k] / lap.len() as f64);
-        }
-        c
-    };
-    let centres: Vec<[f64; 3]> = holes.iter().map(|lap| centroid(lap)).collect();
+    let centres: Vec<[f64; 3]> = holes.iter().map(|lap| centroid(positions, lap)).collect();
     let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
     for i in 0..holes.len() {
         for j in i + 1..holes.len() {
@@ -527,6 +520,15 @@ fn close_holes(
         closed += 1;
     }
     (closed, made.len(), dropped)
+}
+
+/// The mean position of `vertices`.
+fn centroid(positions: &[[f64; 3]], vertices: &[u32]) -> [f64; 3] {
+    let mut c = [0.0; 3];
+    for &v in vertices {
+        (0..3).for_each(|k| c[k] += positions[v as usize][k] / vertices.len() as f64);
+    }
+    c
 }
 
 /// Union–find parents joining the vertices of every face (its pieces).
@@ -661,11 +663,7 @@ fn split_even(positions: &mut Vec<[f64; 3]>, mut face: Vec<u32>, edges: &mut Has
             .max_by(|&i, &j| quad_quality(positions, q(i)).total_cmp(&quad_quality(positions, q(j))))
         else {
             let c = positions.len() as u32;
-            let mut centroid = [0.0; 3];
-            for &v in &face {
-                (0..3).for_each(|k| centroid[k] += positions[v as usize][k] / n as f64);
-            }
-            positions.push(centroid);
+            positions.push(centroid(positions, &face));
             fan(&face, c, face[0], out);
             return 1;
         };
@@ -900,16 +898,30 @@ mod tests {
         (positions, faces)
     }
 
+    /// [`torus`] of 8 × 8 cells without the ring of cells `(2, j)`, every `j`:
+    /// two holes around the tube.
+    fn torus_without_a_ring() -> (Vec<[f64; 3]>, Vec<Vec<u32>>) {
+        let (positions, mut faces) = torus(8);
+        faces.retain(|f| !(0..8).any(|j| *f == vec![j * 8 + 2, j * 8 + 3, ((j + 1) % 8) * 8 + 3, ((j + 1) % 8) * 8 + 2]));
+        assert_eq!(faces.len(), 56);
+        (positions, faces)
+    }
+
+    /// All quads, an oriented manifold, one closed component of genus 1.
+    fn assert_closed_quad_torus(positions: &[[f64; 3]], faces: &[Vec<u32>]) {
+        assert!(faces.iter().all(|f| f.len() == 4), "{faces:?}");
+        let t = poly_topology(positions.len(), faces.iter().map(|f| &f[..]));
+        assert!(t.is_oriented_manifold(), "{t:?}");
+        assert_eq!((t.genus, t.components, t.boundary_loops), (1, 1, 0));
+    }
+
     /// A torus whose grid lost a ring of cells across the tube (the face
     /// walks an extraction drops where its map folds) has two holes. Closing
     /// each by a polygon would make it a sphere; knowing the input's χ = 0,
     /// the repair joins them by a tube and keeps the genus.
     #[test]
     fn two_holes_of_a_torus_are_joined_by_a_tube() {
-        let (mut positions, mut faces) = torus(8);
-        // The ring of cells (2, j): every j.
-        faces.retain(|f| !(0..8).any(|j| *f == vec![j * 8 + 2, j * 8 + 3, ((j + 1) % 8) * 8 + 3, ((j + 1) % 8) * 8 + 2]));
-        assert_eq!(faces.len(), 56);
+        let (mut positions, mut faces) = torus_without_a_ring();
         let capped = {
             let (mut positions, mut faces) = (positions.clone(), faces.clone());
             make_all_quads(&mut positions, &mut faces, &HashSet::new(), &HashSet::new(), None, |_, _, _| {});
@@ -918,10 +930,7 @@ mod tests {
         assert_eq!(capped.genus, 0, "without a target both holes are capped");
         let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &HashSet::new(), Some(0), |_, _, _| {});
         assert_eq!((stats.tubes, stats.holes), (1, 0));
-        assert!(faces.iter().all(|f| f.len() == 4), "{faces:?}");
-        let t = poly_topology(positions.len(), faces.iter().map(|f| &f[..]));
-        assert!(t.is_oriented_manifold(), "{t:?}");
-        assert_eq!((t.genus, t.components, t.boundary_loops), (1, 1, 0));
+        assert_closed_quad_torus(&positions, &faces);
     }
 
     /// Two holes of different odd and even lengths: the strip between them
@@ -929,8 +938,7 @@ mod tests {
     /// result is all quads with the target genus.
     #[test]
     fn a_tube_between_loops_of_odd_difference_ends_all_quads() {
-        let (mut positions, mut faces) = torus(8);
-        faces.retain(|f| !(0..8).any(|j| *f == vec![j * 8 + 2, j * 8 + 3, ((j + 1) % 8) * 8 + 3, ((j + 1) % 8) * 8 + 2]));
+        let (mut positions, mut faces) = torus_without_a_ring();
         // One rim edge of the cut gets a midpoint in its face: that rim has 9 vertices.
         let (a, b) = (3, 11);
         let m = positions.len() as u32;
@@ -942,10 +950,7 @@ mod tests {
         }
         let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &HashSet::new(), Some(0), |_, _, _| {});
         assert_eq!(stats.tubes, 1);
-        assert!(faces.iter().all(|f| f.len() == 4), "{faces:?}");
-        let t = poly_topology(positions.len(), faces.iter().map(|f| &f[..]));
-        assert!(t.is_oriented_manifold(), "{t:?}");
-        assert_eq!((t.genus, t.components, t.boundary_loops), (1, 1, 0));
+        assert_closed_quad_torus(&positions, &faces);
     }
 
     /// A hexagon whose three diagonals are edges already (of faces

@@ -535,8 +535,11 @@ impl<'a> Builder<'a> {
     fn add_arc(&mut self, a: (u32, u32, f64), b: (u32, u32, f64), along: u32, outside_side: u8) {
         let arc = self.arcs.len() as u32;
         self.arcs.push(Arc { along, outside_side });
-        let (a, b) = ((self.resolve(a.0, a.1), a.2), (self.resolve(b.0, b.1), b.2));
-        let (a, b) = (((a.0).0, (a.0).1, a.1), ((b.0).0, (b.0).1, b.1));
+        let resolve = |(node, slot, angle): (u32, u32, f64)| {
+            let (node, slot) = self.resolve(node, slot);
+            (node, slot, angle)
+        };
+        let (a, b) = (resolve(a), resolve(b));
         self.ends.push(End { node: a.0, slot: a.1, angle: a.2, arc, side: 0 });
         self.ends.push(End { node: b.0, slot: b.1, angle: b.2, arc, side: 1 });
     }
@@ -594,6 +597,17 @@ impl<'a> Builder<'a> {
     /// The indices of edge `e`'s events in `events`.
     fn event_range(&self, e: EdgeId) -> std::ops::Range<usize> {
         self.event_start[e.idx()] as usize..self.event_start[e.idx() + 1] as usize
+    }
+
+    /// The slot of an event on `edge(h)` as seen from `face(h)`: 1 from the
+    /// edge's own halfedge, 3 from its twin.
+    fn edge_slot(&self, h: HalfedgeId) -> u32 {
+        let m = self.map.mesh;
+        if m.edge_halfedge(m.edge(h)) == h {
+            1
+        } else {
+            3
+        }
     }
 
     /// Event `k` (of `edge(h)`) in the chart of `face(h)`.
@@ -741,7 +755,7 @@ impl<'a> Builder<'a> {
         }
         let mut points: Vec<([Option<i64>; 2], u32, u32)> = Vec::new();
         for &h in path {
-            let side = if m.edge_halfedge(m.edge(h)) == h { 1 } else { 3 };
+            let side = self.edge_slot(h);
             for j in self.event_range(m.edge(h)) {
                 points.push((self.event_in_chart_of(j, h).1, self.events[j].node, side));
             }
@@ -813,7 +827,7 @@ impl<'a> Builder<'a> {
                 }
             }
             let e = m.edge(h);
-            let side = if m.edge_halfedge(e) == h { 1 } else { 3 };
+            let side = self.edge_slot(h);
             for k in self.event_range(e) {
                 let (p, on) = self.event_in_chart_of(k, h);
                 out.push(BoundaryPoint { node: self.events[k].node, p, on, slot: side, reference });

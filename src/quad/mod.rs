@@ -78,6 +78,7 @@ pub use report::{
     FEATURE_TOLERANCE,
 };
 pub use spatial::{ClosestPrimitive, PrimitiveGrid};
+pub(crate) use report::SurfaceSamples;
 pub(crate) use spatial::{closest_on_segment, closest_on_triangle};
 pub use topology::{poly_topology, PolyTopology};
 

@@ -200,14 +200,14 @@ pub const MAX_HAUSDORFF_SAMPLES: usize = 400_000;
 /// centroids, grouped per triangle. A stratified pattern: every sub-triangle
 /// holds exactly one sample, so no region of the surface is left unsampled
 /// by chance and the result is the same on every run and platform.
-struct SurfaceSamples {
-    points: Vec<Vec3>,
+pub(crate) struct SurfaceSamples {
+    pub(crate) points: Vec<Vec3>,
     /// The samples of triangle `t` are `points[start[t]..start[t + 1]]`.
     start: Vec<usize>,
 }
 
 impl SurfaceSamples {
-    fn of(triangles: &[[Vec3; 3]]) -> Self {
+    pub(crate) fn of(triangles: &[[Vec3; 3]]) -> Self {
         let area = |t: &[Vec3; 3]| 0.5 * (t[1] - t[0]).cross(&(t[2] - t[0])).norm();
         let total: f64 = triangles.iter().map(area).sum();
         let budget = (HAUSDORFF_SAMPLES_PER_FACE * triangles.len()).clamp(MIN_HAUSDORFF_SAMPLES, MAX_HAUSDORFF_SAMPLES);

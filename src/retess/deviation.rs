@@ -11,15 +11,7 @@
 //! instead of a grid search.
 
 use crate::mesh::{SurfaceMesh, Vec3};
-use crate::quad::PrimitiveGrid;
-
-/// Samples per face of each surface, at least [`MIN_SAMPLES`] and at most
-/// [`MAX_SAMPLES`] per surface: the quality report's density
-/// (`quad::report`'s `HAUSDORFF_SAMPLES_PER_FACE` and its bounds), so that
-/// the stage reports the distance the report would measure.
-const SAMPLES_PER_FACE: usize = 20;
-const MIN_SAMPLES: usize = 100_000;
-const MAX_SAMPLES: usize = 400_000;
+use crate::quad::{PrimitiveGrid, SurfaceSamples};
 
 /// Two-sided Hausdorff distance between `output` and `input` (absolute),
 /// `input_grid` being the grid over the input's faces in face order.
@@ -76,29 +68,8 @@ fn directed(grid: &PrimitiveGrid, neighbors: &[[u32; 3]], vertices: &[Vec3], tri
         }
     };
     vertices.iter().for_each(&mut visit);
-    let area = |t: &[Vec3; 3]| 0.5 * (t[1] - t[0]).cross(&(t[2] - t[0])).norm();
-    let total: f64 = triangles.iter().map(area).sum();
-    let budget = (SAMPLES_PER_FACE * triangles.len()).clamp(MIN_SAMPLES, MAX_SAMPLES);
-    let per_area = if total > 0.0 { budget as f64 / total } else { 0.0 };
-    for t in triangles {
-        let m = ((area(t) * per_area).sqrt().round() as usize).max(1);
-        sub_triangle_centroids(t, m, &mut visit);
-    }
+    // The quality report's dense samples, in their order (triangle by
+    // triangle, so that consecutive samples are near each other).
+    SurfaceSamples::of(triangles).points.iter().for_each(&mut visit);
     largest
-}
-
-/// The centroids of the `m²` sub-triangles of `t` cut by lines parallel to
-/// its sides at steps of 1/m: the quality report's stratified samples.
-fn sub_triangle_centroids(t: &[Vec3; 3], m: usize, visit: &mut impl FnMut(&Vec3)) {
-    let (e1, e2) = (t[1] - t[0], t[2] - t[0]);
-    let step = 1.0 / m as f64;
-    for i in 0..m {
-        for j in 0..m - i {
-            let (u, v) = (i as f64, j as f64);
-            visit(&(t[0] + e1 * ((u + 1.0 / 3.0) * step) + e2 * ((v + 1.0 / 3.0) * step)));
-            if i + j + 1 < m {
-                visit(&(t[0] + e1 * ((u + 2.0 / 3.0) * step) + e2 * ((v + 2.0 / 3.0) * step)));
-            }
-        }
-    }
 }
