@@ -30,6 +30,7 @@ pub mod quad;
 pub mod repair;
 pub mod retess;
 pub mod ricci;
+pub mod sizing;
 pub mod sparse;
 pub mod summary;
 

@@ -19,7 +19,7 @@ use crate::error::Error;
 use crate::features::{detect_features, FeatureOptions, Features};
 use crate::field::{compute_cross_field, CrossField, FieldOptions, FieldSummary};
 use crate::mesh::{collapse_needles, flip_caps, topology, EdgeData, EdgeId, FaceData, SurfaceMesh, VertexId};
-use crate::param::sizing::refine;
+use crate::param::sizing::{grid_sizing, refine};
 use crate::param::{parameterize_refined, ParamDiagnostics, ParamOptions, Parameterization};
 use crate::quad::{ExtractionDefects, 
     extract, input_face_distances, motorcycle_graph, poly_topology, quality_report, Extraction, GridMap, MotorcycleGraph, QualityReport,
@@ -75,6 +75,14 @@ pub struct RemeshOptions {
     /// with the grid refined where it missed ([`crate::param::sizing`]);
     /// `None` never refines. Default `Some(0.008)`, under the 1% a quad mesh is accepted at.
     pub refine_hausdorff: Option<f64>,
+    /// The grid is sized up front so that a quad edge over a curved part
+    /// sags at most this fraction of the bounding-box diagonal (κh²/8) and
+    /// two quads cross the strip between close feature curves
+    /// ([`crate::param::sizing::grid_sizing`]); without an explicit quad
+    /// count the component gets the quads this asks for. `None`: a uniform
+    /// density. Default `Some(0.0025)`: a quarter of the 1% a quad mesh is
+    /// accepted at (a quad's centre sags about twice its edge's chord).
+    pub grid_deviation: Option<f64>,
     /// When a component's best quad mesh (after refinement) still misses a
     /// quality bound, the whole method from the cross field on runs once
     /// more with the field aligned to principal curvature at this weight
@@ -113,6 +121,7 @@ impl RemeshOptions {
         small_components: SmallComponents::Drop,
         validate_output: true,
         refine_hausdorff: Some(0.008),
+        grid_deviation: Some(0.0025),
         retry_curvature_alignment: Some(0.1),
         retry_densities: true,
     };
@@ -225,6 +234,8 @@ pub struct ComponentReport {
     pub retessellation: Option<RetessReport>,
     #[serde(flatten)]
     pub stages: StageReports,
+    /// The grid's up-front sizing.
+    pub grid: GridReport,
     pub quad: QualityReport,
     /// What the extraction could not make perfect, and the local all-quad
     /// repair of its non-quad faces ([`crate::quad::make_all_quads`]).
@@ -242,6 +253,21 @@ pub struct ComponentReport {
     /// try is kept, `param`, `quad` and `extraction` describe it.
     pub density_retry: Option<DensityRetry>,
     pub timings_ms: StageTimings,
+}
+
+/// How a component's grid was sized up front ([`RemeshOptions::grid_deviation`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct GridReport {
+    /// Quads of a uniform grid at the requested density (the area over the
+    /// requested edge length squared).
+    pub requested_quads: f64,
+    /// Quads the parameterization was asked for: the sizing field's count,
+    /// or the requested one when the user gave a count.
+    pub quads: f64,
+    /// The largest density factor of a face (1: nothing needed more).
+    pub max_factor: f64,
+    /// Faces whose density the sizing raised.
+    pub sized_faces: usize,
 }
 
 /// What the density retry of a component did.
@@ -487,8 +513,9 @@ fn remesh_component(
         None => (input.clone(), input_features.clone(), None),
     };
     let reference = Reference { mesh: &input, feature_edges: &input_features.edges };
+    let grid = size_grid(&mesh, &features, options, param_options, input.bbox_diagonal());
 
-    let mut chosen = field_onwards(&mesh, &features, &options.field, options, param_options, &reference, report_stage)?;
+    let mut chosen = field_onwards(&mesh, &features, &options.field, options, &grid, &reference, report_stage)?;
     let mut curvature_retry = None;
     let retry_weight = options.retry_curvature_alignment.filter(|&w| w != options.field.curvature_alignment);
     if let (Some(weight), false) = (retry_weight, chosen.pass.is_acceptable()) {
@@ -502,7 +529,7 @@ fn remesh_component(
         // Like a refinement pass, the retry reports no stage of its own.
         let mut silent = |_: &'static str, _: Option<f64>| {};
         let field_options = options.field.clone().with_curvature_alignment(weight);
-        match field_onwards(&mesh, &features, &field_options, options, param_options, &reference, &mut silent) {
+        match field_onwards(&mesh, &features, &field_options, options, &grid, &reference, &mut silent) {
             Ok(second) => {
                 retry.missed_after = Some(second.pass.missed_bounds());
                 retry.kept = second.pass.improves_on(&chosen.pass);
@@ -519,7 +546,7 @@ fn remesh_component(
     }
     let mut density_retry = None;
     if options.retry_densities && !chosen.pass.is_acceptable() {
-        density_retry = Some(retry_densities(&mesh, &features, &mut chosen, options, param_options, &reference));
+        density_retry = Some(retry_densities(&mesh, &features, &mut chosen, options, &grid, &reference));
     }
     report_stage("report", None);
     let FieldOnwards { field, metric, pass, refinement, timings: spent } = chosen;
@@ -538,6 +565,7 @@ fn remesh_component(
             ricci: metric.diagnostics.clone(),
             param: param.diagnostics.clone(),
         },
+        grid: grid.report,
         quad,
         extraction: extraction.defects.clone(),
         refinement,
@@ -597,6 +625,48 @@ fn clean_triangulation(part: SurfaceMesh, original_vertices: Vec<VertexId>, feat
     }
 }
 
+/// The grid of a component's stages 5–6: its density factors and the
+/// options that ask for them.
+struct Grid {
+    factors: FaceData<f64>,
+    options: ParamOptions,
+    report: GridReport,
+}
+
+/// Sizes the grid of `mesh` up front ([`crate::param::sizing::grid_sizing`],
+/// chords within [`RemeshOptions::grid_deviation`] of the `diagonal`). A
+/// run without an explicit quad count takes the quads the sizing field asks
+/// for (the requested edge length, or a quad per input vertex, is the
+/// longest edge); an explicit count keeps its number, the field only
+/// distributes it.
+fn size_grid(
+    mesh: &SurfaceMesh,
+    features: &Features,
+    options: &RemeshOptions,
+    param_options: &ParamOptions,
+    diagonal: f64,
+) -> Grid {
+    let edge_length = quad_edge_length(mesh, param_options);
+    let requested = surface_area(mesh) / (edge_length * edge_length);
+    let uniform = || Grid {
+        factors: FaceData::from_vec(vec![1.0; mesh.face_count()]),
+        options: param_options.clone(),
+        report: GridReport { requested_quads: requested, quads: requested, max_factor: 1.0, sized_faces: 0 },
+    };
+    let Some(deviation) = options.grid_deviation else { return uniform() };
+    let sizing = grid_sizing(mesh, features, edge_length, deviation * diagonal);
+    let explicit_count = options.param.target_faces.is_some() && options.param.edge_length.is_none();
+    let quads = if explicit_count { requested } else { sizing.quads };
+    let report = GridReport {
+        requested_quads: requested,
+        quads,
+        max_factor: sizing.factors.iter().fold(1.0, |m, (_, &x)| m.max(x)),
+        sized_faces: sizing.factors.iter().filter(|(_, &x)| x > 1.0).count(),
+    };
+    let options = ParamOptions { edge_length: None, ..param_options.clone() }.with_target_faces((quads.round() as usize).max(1));
+    Grid { factors: sizing.factors, options, report }
+}
+
 /// The quad edge length `options` ask for on `mesh`: the given one, or
 /// √(area / target quads) (the default target: a quad per vertex).
 fn quad_edge_length(mesh: &SurfaceMesh, options: &ParamOptions) -> f64 {
@@ -634,10 +704,11 @@ fn field_onwards(
     features: &Features,
     field_options: &FieldOptions,
     options: &RemeshOptions,
-    param_options: &ParamOptions,
+    grid: &Grid,
     reference: &Reference,
     report_stage: &mut dyn FnMut(&'static str, Option<f64>),
 ) -> Result<FieldOnwards, Error> {
+    let param_options = &grid.options;
     let mut lap = Stopwatch::start();
     let field = compute_cross_field(mesh, features, field_options)?;
     let field_ms = lap.elapsed_ms();
@@ -650,7 +721,8 @@ fn field_onwards(
     let ricci_ms = lap.elapsed_ms();
     report_stage("ricci", metric.diagnostics.residuals.last().copied());
 
-    let mut pass = quad_pass(mesh, features, &field, &metric, options, param_options, None, reference, report_stage)?;
+    let sizing = &grid.factors;
+    let mut pass = quad_pass(mesh, features, &field, &metric, options, param_options, Some(sizing), reference, report_stage)?;
     // Distances are relative to the input's diagonal, as in the quality report.
     let diagonal = reference.mesh.bbox_diagonal();
     // Where the quads cut across a thin or sharply bent part, more passes
@@ -662,6 +734,7 @@ fn field_onwards(
         while refinement.len() < MAX_REFINEMENT_PASSES && pass.quad.hausdorff.input_to_quad > limit * diagonal {
             let distances = input_face_distances(&pass.extraction.mesh, mesh);
             factors = refine(mesh, &factors, &distances, REFINE_TARGET * limit * diagonal);
+            let combined = FaceData::from_vec(mesh.faces().map(|f| factors[f] * sizing[f]).collect());
             let mut summary = Refinement {
                 refined_faces: mesh.faces().filter(|&f| factors[f] > 1.0).count(),
                 max_factor: factors.iter().fold(1.0, |m, (_, &x)| m.max(x)),
@@ -672,7 +745,7 @@ fn field_onwards(
             // A refinement pass reports no stage of its own: progress stays
             // at "extraction" until the final report is chosen.
             let mut silent = |_: &'static str, _: Option<f64>| {};
-            if let Ok(next) = quad_pass(mesh, features, &field, &metric, options, param_options, Some(&factors), reference, &mut silent) {
+            if let Ok(next) = quad_pass(mesh, features, &field, &metric, options, param_options, Some(&combined), reference, &mut silent) {
                 summary.hausdorff_after = Some(next.quad.hausdorff.input_to_quad / diagonal);
                 pass.timings.add(&next.timings);
                 summary.kept = next.improves_on(&pass);
@@ -699,9 +772,10 @@ fn retry_densities(
     features: &Features,
     chosen: &mut FieldOnwards,
     options: &RemeshOptions,
-    param_options: &ParamOptions,
+    grid: &Grid,
     reference: &Reference,
 ) -> DensityRetry {
+    let param_options = &grid.options;
     let mut retry = DensityRetry { missed_before: chosen.pass.missed_bounds(), tries: Vec::new(), kept: None };
     let target = param_options.target_faces.unwrap_or(mesh.vertex_count());
     let diagonal = reference.mesh.bbox_diagonal();
@@ -712,7 +786,7 @@ fn retry_densities(
             Some(length) => param_options.clone().with_edge_length(length / factor.sqrt()),
             None => param_options.clone().with_target_faces(((target as f64 * factor).round() as usize).max(1)),
         };
-        match quad_pass(mesh, features, &chosen.field, &chosen.metric, options, &scaled, None, reference, &mut silent) {
+        match quad_pass(mesh, features, &chosen.field, &chosen.metric, options, &scaled, Some(&grid.factors), reference, &mut silent) {
             Ok(pass) => {
                 retry.tries.push(DensityTry {
                     factor,

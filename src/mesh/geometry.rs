@@ -249,3 +249,17 @@ pub fn lower_along_edges(
         }
     }
 }
+
+/// Barycentric weights of `p` (on or near triangle `t`).
+pub fn barycentric(p: &Vec3, t: &[Vec3; 3]) -> [f64; 3] {
+    let (v0, v1, v2) = (t[1] - t[0], t[2] - t[0], p - t[0]);
+    let (d00, d01, d11) = (v0.dot(&v0), v0.dot(&v1), v1.dot(&v1));
+    let (d20, d21) = (v2.dot(&v0), v2.dot(&v1));
+    let denominator = d00 * d11 - d01 * d01;
+    if denominator.abs() <= f64::MIN_POSITIVE {
+        return [1.0 / 3.0; 3];
+    }
+    let y = ((d11 * d20 - d01 * d21) / denominator).clamp(0.0, 1.0);
+    let z = ((d00 * d21 - d01 * d20) / denominator).clamp(0.0, 1.0 - y);
+    [1.0 - y - z, y, z]
+}

@@ -1,21 +1,53 @@
-//! Local grid refinement: per-face factors on the grid density, from where
-//! a first quad mesh missed the input surface.
+//! Per-face factors on the grid density: sized up front from the geometry
+//! ([`grid_sizing`]), then raised where a quad mesh missed the input surface
+//! (refinement).
 //!
-//! The density of the integer grid follows the flat metric (`e^{u}`, see
-//! the [module docs](super)), which knows nothing of how sharply the surface
-//! bends: a thin tail or a small bump can fall between grid lines, and the
-//! quads then cut across it (sampled Hausdorff distance over 1% of the
-//! bounding-box diagonal on bunny, fertility and spot at the default
-//! density). A quad of edge `h` over a surface of curvature `κ` deviates
-//! from it by about `κh²/8`, so a face whose distance to the quad mesh is
-//! `d` needs its edge length shrunk by `√(target/d)`: its density is raised
-//! by `√(d/target)`. The factors are spread over a few rings of faces (the
-//! quad around the miss is larger than one triangle) and smoothed, so the
-//! target field changes gradually; the parameterization renormalizes the
-//! density afterwards, so the number of quads stays the requested one and
-//! the quads elsewhere grow a little.
+//! **Up front.** The flat metric decides where the grid is stretched, but
+//! not how densely a curved or crowded part needs quads. The sizing field
+//! ([`crate::sizing`], [`SizingRule::quads`]) shortens the requested edge
+//! length `h₀` where a quad edge would sag more than the deviation budget
+//! (κh²/8 over a curve of curvature κ) and where two feature curves are
+//! closer than two quads; each face's density is raised by `h₀/h`. A
+//! default run takes the quads this asks for, ∫ (1/h)² dA, so a CAD part of
+//! a few hundred triangles with holes and fillets gets the thousands of
+//! quads its features need instead of one per input vertex (measured:
+//! plate_holes.STL 352 → 1999 asked, within every bound on the first pass).
+//!
+//! **Refinement.** Where a quad mesh still misses the input (sampled
+//! distance over the budget), a face whose distance is `d` needs its edge
+//! length shrunk by `√(target/d)`: its density is raised by `√(d/target)`.
+//! The factors are spread over a few rings of faces (the quad around the
+//! miss is larger than one triangle) and smoothed, so the target field
+//! changes gradually; the parameterization renormalizes the density
+//! afterwards, so the number of quads stays and the quads elsewhere grow a
+//! little.
 
-use crate::mesh::{FaceData, SurfaceMesh};
+use crate::features::Features;
+use crate::mesh::{face_areas, FaceData, SurfaceMesh};
+use crate::sizing::{input_sizes, SizingRule};
+
+/// The grid's density sized up front; see the [module docs](self).
+#[derive(Clone, Debug)]
+pub struct GridSizing {
+    /// `h₀/h ≥ 1` per face, `h` the smallest size at its corners.
+    pub factors: FaceData<f64>,
+    /// The quads the field asks for: Σ_f A_f·(factor_f/h₀)², at least
+    /// area/h₀².
+    pub quads: f64,
+}
+
+/// Sizes the grid of `mesh` from its geometry: `edge_length` (`h₀`) where
+/// nothing asks for less, shorter by the chord model within `deviation`
+/// (model units) and between close feature curves.
+pub fn grid_sizing(mesh: &SurfaceMesh, features: &Features, edge_length: f64, deviation: f64) -> GridSizing {
+    let sizes = input_sizes(mesh, features, &SizingRule::quads(edge_length, deviation));
+    let factors = FaceData::from_vec(
+        mesh.faces().map(|f| edge_length / mesh.face_vertices(f).iter().map(|&v| sizes[v]).fold(edge_length, f64::min)).collect(),
+    );
+    let areas = face_areas(mesh.connectivity(), &mesh.edge_lengths());
+    let quads = mesh.faces().map(|f| areas[f] * factors[f] * factors[f]).sum::<f64>() / (edge_length * edge_length);
+    GridSizing { factors, quads }
+}
 
 /// The largest factor one pass puts on the density of a face.
 pub const MAX_REFINEMENT: f64 = 1.6;
@@ -72,7 +104,37 @@ fn neighbourhood(mesh: &SurfaceMesh, value: &FaceData<f64>, combine: impl Fn(f64
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::features::{detect_features, FeatureOptions};
     use crate::mesh::{shapes, FaceId};
+
+    fn features_of(mesh: &SurfaceMesh) -> Features {
+        detect_features(mesh, &FeatureOptions::default()).unwrap()
+    }
+
+    /// Nothing bends and no curves crowd a flat square: a uniform grid of
+    /// area/h₀² quads. On a unit sphere (κ = 1) quads of h₀ = 0.4 sag
+    /// h₀²/8 = 0.02; within ε = 0.005 the edge is √(8ε) = 0.2, so every
+    /// density factor is about 2 and the count about 4 times the uniform one.
+    #[test]
+    fn the_grid_count_follows_the_chord_deviation() {
+        let flat = SurfaceMesh::new(&shapes::square_grid(8)).unwrap();
+        let uniform = grid_sizing(&flat, &features_of(&flat), 0.1, 1e-4);
+        assert!(flat.faces().all(|f| uniform.factors[f] == 1.0));
+        assert!((uniform.quads - 1.0 / 0.01).abs() < 1e-9, "{}", uniform.quads);
+
+        let sphere = SurfaceMesh::new(&shapes::sphere(4)).unwrap();
+        let (h, eps) = (0.4, 0.005);
+        let sized = grid_sizing(&sphere, &features_of(&sphere), h, eps);
+        for f in sphere.faces() {
+            assert!((sized.factors[f] / 2.0 - 1.0).abs() < 0.25, "face {f:?}: factor {}", sized.factors[f]);
+        }
+        let area: f64 = face_areas(sphere.connectivity(), &sphere.edge_lengths()).as_slice().iter().sum();
+        let ratio = sized.quads / (area / (h * h));
+        assert!((ratio / 4.0 - 1.0).abs() < 0.5, "{ratio}");
+        // A looser budget leaves the uniform grid.
+        let loose = grid_sizing(&sphere, &features_of(&sphere), h, 0.1);
+        assert!(sphere.faces().all(|f| loose.factors[f] == 1.0));
+    }
 
     /// One face missed by 4× the target: its factor is √4 = 2 capped at the
     /// maximum before smoothing, its neighbours get most of it, far faces

@@ -19,7 +19,7 @@
 //! (stopping early when a round changes nothing)
 //!
 //! then Delaunay flips (each edge whose opposite angles sum over π) for the
-//! angles. h is a sizing field ([`sizing`]): the requested edge length,
+//! angles. h is a sizing field ([`crate::sizing`]): the requested edge length,
 //! shortened where the surface or a feature curve bends (chords within the
 //! deviation budget) and where feature curves run close, graded.
 //!
@@ -44,13 +44,13 @@
 
 mod deviation;
 mod dynamic;
-pub mod sizing;
 
 use crate::clock::Stopwatch;
 use crate::error::Error;
 use crate::features::{curves_with_creases, features_from_edges, unfeatured_creases, Features};
 use crate::mesh::{EdgeData, FaceData, IndexedMesh, SurfaceMesh, Vec3, VertexData, VertexId};
 use crate::quad::PrimitiveGrid;
+use crate::sizing::{input_sizes, SizingRule};
 use dynamic::{edge_key, Constraint, DynamicMesh};
 use serde::Serialize;
 use std::collections::HashMap;
@@ -143,7 +143,7 @@ pub fn retessellate(mesh: &SurfaceMesh, features: &Features, options: &RetessOpt
     let protected = curves_with_creases(mesh, features, &creases);
     let is_feature_curve: Vec<bool> = protected.curves.iter().map(|c| c.edges.iter().all(|&e| features.is_feature[e])).collect();
     // Chords aim a little inside the budget: smoothing moves vertices after the sizes are read.
-    let sizes = sizing::input_sizes(mesh, &protected, options.edge_length, 0.8 * deviation);
+    let sizes = input_sizes(mesh, &protected, &SizingRule::triangles(options.edge_length, 0.8 * deviation));
     let surface = InputSurface::new(mesh, &protected, sizes);
     let mut dynamic = surface.dynamic_mesh(mesh, &protected);
     for _ in 0..options.iterations {
@@ -328,7 +328,7 @@ impl<'a> InputSurface<'a> {
         let Some(hit) = hit else { return (*p, self.size.as_slice()[0]) };
         let corners = self.mesh.face_vertices(crate::mesh::FaceId(hit.index as u32));
         let positions = self.mesh.positions();
-        let w = sizing::barycentric(&hit.point, &corners.map(|v| positions[v]));
+        let w = crate::mesh::barycentric(&hit.point, &corners.map(|v| positions[v]));
         (hit.point, (0..3).map(|i| w[i] * self.size[corners[i]]).sum())
     }
 

@@ -1,12 +1,18 @@
-//! The sizing field of the re-tessellation: a target edge length at every
-//! input vertex, from the requested density, shortened where the surface
-//! bends (so that the chords stay within the deviation budget) and where
-//! feature curves run close to each other (so that a strip between them is
-//! crossed by well-shaped triangles), then graded so that neighbouring
-//! sizes differ by at most [`GRADATION`] times their distance.
+//! The sizing field: a target edge length at every input vertex, from the
+//! requested density, shortened where the surface bends (so that chords
+//! stay within a deviation budget) and where feature curves run close to
+//! each other (so that a strip between them is crossed by several edges),
+//! then graded so that neighbouring sizes differ by at most [`GRADATION`]
+//! times their distance.
+//!
+//! Two stages follow it, each with its own [`SizingRule`]: stage 0's
+//! triangles ([`SizingRule::triangles`], `crate::retess`) and stage 5's
+//! grid density ([`SizingRule::quads`], `crate::param::sizing`), so the
+//! quad count of a default run is what the geometry asks for rather than
+//! a fixed number per input vertex.
 
 use crate::features::Features;
-use crate::mesh::{dihedral_angles, lower_along_edges, SurfaceMesh, Vec3, VertexData, VertexId};
+use crate::mesh::{dihedral_angles, lower_along_edges, SurfaceMesh, VertexData, VertexId};
 use crate::quad::PrimitiveGrid;
 use std::collections::HashMap;
 
@@ -49,11 +55,44 @@ pub fn chord_length(angle: f64, spacing: f64, deviation: f64) -> f64 {
     }
 }
 
+/// How a sizing field is derived: the longest edge, the chord deviation
+/// budget, and the floors of its shortening.
+#[derive(Clone, Copy, Debug)]
+pub struct SizingRule {
+    /// The length where nothing asks for less.
+    pub edge_length: f64,
+    /// Largest sag of a chord (model units).
+    pub deviation: f64,
+    /// Curvature shortens to no less than this fraction of `edge_length`.
+    pub curvature_floor: f64,
+    /// No size is below this fraction of `edge_length`.
+    pub floor: f64,
+    /// Edges across the gap between two close feature curves.
+    pub edges_across: f64,
+}
+
+impl SizingRule {
+    /// Stage 0's triangles: down to a quarter of the quad length where
+    /// curvature asks, to 1/64 of it between close curves, one edge across
+    /// the gap between two curves.
+    pub fn triangles(edge_length: f64, deviation: f64) -> Self {
+        SizingRule { edge_length, deviation, curvature_floor: MIN_CURVATURE_SIZE_FRACTION, floor: MIN_SIZE_FRACTION, edges_across: 1.0 }
+    }
+    /// Stage 5's grid: quads down to a quarter of `edge_length` (at most
+    /// 16 times the density), two quads across the gap between two curves
+    /// (with one, the rounding puts both curves on neighbouring grid lines
+    /// or, off by one, on the same line, and the strip collapses).
+    pub fn quads(edge_length: f64, deviation: f64) -> Self {
+        SizingRule { edge_length, deviation, curvature_floor: MIN_CURVATURE_SIZE_FRACTION, floor: MIN_CURVATURE_SIZE_FRACTION, edges_across: 2.0 }
+    }
+}
+
 /// Target edge length per input vertex; see the [module docs](self).
-pub fn input_sizes(mesh: &SurfaceMesh, features: &Features, edge_length: f64, deviation: f64) -> VertexData<f64> {
+pub fn input_sizes(mesh: &SurfaceMesh, features: &Features, rule: &SizingRule) -> VertexData<f64> {
+    let SizingRule { edge_length, deviation, .. } = *rule;
     let positions = mesh.positions();
     let mut size = VertexData::filled(mesh.vertex_count(), edge_length);
-    let curvature_floor = edge_length * MIN_CURVATURE_SIZE_FRACTION;
+    let curvature_floor = edge_length * rule.curvature_floor;
     let lower = |size: &mut VertexData<f64>, v: VertexId, h: f64| {
         let h = h.max(curvature_floor);
         if h < size[v] {
@@ -93,9 +132,9 @@ pub fn input_sizes(mesh: &SurfaceMesh, features: &Features, edge_length: f64, de
         }
     }
 
-    feature_spacing(mesh, features, edge_length, &mut size);
+    feature_spacing(mesh, features, edge_length, rule.edges_across, &mut size);
 
-    let floor = edge_length * MIN_SIZE_FRACTION;
+    let floor = edge_length * rule.floor;
     for h in size.as_mut_slice() {
         *h = h.max(floor);
     }
@@ -107,7 +146,7 @@ pub fn input_sizes(mesh: &SurfaceMesh, features: &Features, edge_length: f64, de
 /// nearest other feature: another curve (except near a corner they share,
 /// see [`SHARED_CORNER_RATIO`]) or a far part of its own curve (one that is
 /// more than twice as far along the curve as in space: the curve came back).
-fn feature_spacing(mesh: &SurfaceMesh, features: &Features, edge_length: f64, size: &mut VertexData<f64>) {
+fn feature_spacing(mesh: &SurfaceMesh, features: &Features, edge_length: f64, edges_across: f64, size: &mut VertexData<f64>) {
     let positions = mesh.positions();
     // Each feature edge as a segment, with its curve and the arc length of its ends.
     let mut segments = Vec::new();
@@ -142,10 +181,10 @@ fn feature_spacing(mesh: &SurfaceMesh, features: &Features, edge_length: f64, si
     let grid = PrimitiveGrid::segments(segments.clone());
     for (&v, &(c, s)) in &vertex_arc {
         let p = positions[v];
-        for k in grid.within(&p, edge_length.min(size[v])) {
+        for k in grid.within(&p, edge_length.min(size[v] * edges_across)) {
             let [a, b] = segments[k];
             let d = (crate::quad::closest_on_segment(&p, &a, &b) - p).norm();
-            if d >= size[v] || d <= 0.0 {
+            if d >= size[v] * edges_across || d <= 0.0 {
                 continue;
             }
             let other = segment_curve[k];
@@ -161,7 +200,7 @@ fn feature_spacing(mesh: &SurfaceMesh, features: &Features, edge_length: f64, si
                 shared.into_iter().all(|&corner| (positions[corner] - p).norm() > SHARED_CORNER_RATIO * d)
             };
             if counts {
-                size[v] = d;
+                size[v] = d / edges_across;
             }
         }
     }
@@ -172,20 +211,6 @@ fn feature_spacing(mesh: &SurfaceMesh, features: &Features, edge_length: f64, si
 fn grade(mesh: &SurfaceMesh, size: &mut VertexData<f64>) {
     let weights = mesh.edge_lengths().map(|&l| GRADATION * l);
     lower_along_edges(mesh.connectivity(), &weights, mesh.vertices(), size);
-}
-
-/// Barycentric weights of `p` (on or near triangle `t`).
-pub fn barycentric(p: &Vec3, t: &[Vec3; 3]) -> [f64; 3] {
-    let (v0, v1, v2) = (t[1] - t[0], t[2] - t[0], p - t[0]);
-    let (d00, d01, d11) = (v0.dot(&v0), v0.dot(&v1), v1.dot(&v1));
-    let (d20, d21) = (v2.dot(&v0), v2.dot(&v1));
-    let denominator = d00 * d11 - d01 * d01;
-    if denominator.abs() <= f64::MIN_POSITIVE {
-        return [1.0 / 3.0; 3];
-    }
-    let y = ((d11 * d20 - d01 * d21) / denominator).clamp(0.0, 1.0);
-    let z = ((d00 * d21 - d01 * d20) / denominator).clamp(0.0, 1.0 - y);
-    [1.0 - y - z, y, z]
 }
 
 #[cfg(test)]
