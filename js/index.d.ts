@@ -118,6 +118,17 @@ export interface RemeshOptions extends InputOptions {
    */
   refineHausdorff?: number;
   /**
+   * Size the grid up front: where a quad edge over a curved part would
+   * sag more than this fraction of the bounding-box diagonal (κh²/8), or
+   * where fewer than two quads would cross the strip between two close
+   * feature curves, the grid is made denser. Without `faces`, a component
+   * gets the quads this asks for (at least a quad per input vertex, or
+   * the count `edgeLength` gives); with `faces`, the count is kept and only
+   * distributed. What it did is in `report.components[i].grid`. Default
+   * 0.0025; 0 a uniform grid (CLI `--grid-deviation`). Range: 0 or in (0, 1).
+   */
+  gridDeviation?: number;
+  /**
    * When a component's quads still miss a quality bound after refinement
    * (a flipped quad, scaled Jacobian ≤ 0.2, Hausdorff distance ≥ 1% of the
    * diagonal, or under 95% of the features on quad edges), the method runs
@@ -139,12 +150,13 @@ export interface RemeshOptions extends InputOptions {
    */
   retryDensities?: boolean;
   /**
-   * Re-tessellate every component first (stage 0, CLI `--retessellate`):
-   * isotropic triangles of about the quad edge length, feature curves and
-   * boundaries kept as constrained polylines, every vertex on the input.
-   * The stages from the cross field on then run on those triangles; the
-   * quality report still measures against the input. What it did is in
-   * `report.components[i].retessellation`. Default false.
+   * Re-tessellate every component first (stage 0): isotropic triangles of
+   * about the quad edge length, feature curves and boundaries kept as
+   * constrained polylines, every vertex on the input. The stages from the
+   * cross field on then run on those triangles; the quality report still
+   * measures against the input. What it did is in
+   * `report.components[i].retessellation`. `false` runs the paper's method
+   * on the input's own triangles (CLI `--keep-triangulation`). Default true.
    */
   retessellate?: boolean;
   /**
@@ -550,10 +562,12 @@ export interface ComponentReport {
   cross_field: FieldSummary;
   ricci: RicciDiagnostics;
   param: ParamDiagnostics;
+  /** The grid's up-front sizing (see `gridDeviation`): quads of a uniform grid at the requested density, quads asked of the parameterization, the largest density factor and the faces it raised. */
+  grid: { requested_quads: number; quads: number; max_factor: number; sized_faces: number };
   quad: QualityReport;
   /** What the extraction could not make perfect (counts of fold-over effects) and what the local repairs changed. */
   extraction: {
-    repair: { non_quads_before: number; duplicates: number; fragments: number; holes: number; tubes: number; unmanifold_faces: number; darts: number; chords: number; added_vertices: number; pinches: number; dissolved: number; non_quads_after: number };
+    repair: { non_quads_before: number; duplicates: number; fragments: number; holes: number; darts: number; chords: number; added_vertices: number; pinches: number; dissolved: number; non_quads_after: number };
     relaxation: { bad_before: number; bad_after: number; moves: number };
     [defect: string]: unknown;
   };

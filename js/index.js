@@ -28,6 +28,7 @@ const OPTION_CHECKS = {
   minComponentFaces: integer({ min: 0 }),
   smallComponents: oneOf(['drop', 'copy']),
   refineHausdorff: number({ min: 0, max: 1, exclusive: true, exclusiveMin: false, unit: 'of the bounding-box diagonal' }),
+  gridDeviation: number({ min: 0, max: 1, exclusive: true, exclusiveMin: false, unit: 'of the bounding-box diagonal' }),
   retryCurvatureAlignment: number({ min: 0 }),
   retryDensities: boolean(),
   retessellate: boolean(),

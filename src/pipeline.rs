@@ -51,9 +51,10 @@ pub struct RemeshOptions {
     pub features: FeatureOptions,
     /// Re-tessellate every component before the cross field (stage 0,
     /// [`crate::retess`]): isotropic triangles of about the quad edge
-    /// length, features kept. `false` runs the method on the input's own
-    /// triangles. Default false while the later stages are tuned to it
-    /// (see docs/ARCHITECTURE.md, "Current limits").
+    /// length, features kept, so that raw exports (needles, fans of
+    /// valence 100+) give the later stages good triangles. `false` (CLI
+    /// `--keep-triangulation`) runs the paper's method on the input's own
+    /// triangles. Default true.
     pub retessellate: bool,
     /// Cross field (stage 2).
     pub field: FieldOptions,
@@ -113,7 +114,7 @@ impl RemeshOptions {
     /// The defaults of every stage.
     pub const DEFAULT: RemeshOptions = RemeshOptions {
         features: FeatureOptions::DEFAULT,
-        retessellate: false,
+        retessellate: true,
         field: FieldOptions::DEFAULT,
         ricci: RicciOptions::DEFAULT,
         param: ParamOptions::DEFAULT,
@@ -867,11 +868,12 @@ const ACCEPTABLE_HAUSDORFF: f64 = 0.01;
 const ACCEPTABLE_FEATURE_FRACTION: f64 = 0.95;
 
 /// Checks a user's [`RemeshOptions::refine_hausdorff`] value: 0 turns the
-/// refinement off, otherwise a fraction of the diagonal below 1.
+/// refinement off, otherwise a fraction of the diagonal below 1 (also
+/// [`RemeshOptions::grid_deviation`]: 0 a uniform grid).
 ///
 /// # Errors
 /// The reason, for a negative, non-finite or ≥ 1 value.
-pub fn refine_limit(fraction: f64) -> Result<Option<f64>, String> {
+pub fn fraction_or_off(fraction: f64) -> Result<Option<f64>, String> {
     if fraction == 0.0 {
         Ok(None)
     } else if fraction > 0.0 && fraction < 1.0 {

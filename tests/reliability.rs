@@ -274,7 +274,7 @@ fn user_feature_edges_reach_the_component_they_lie_on() {
             stage.original_vertices.iter().enumerate().map(|(i, v)| (v.0, i as u32)).collect();
         let mine: Vec<[u32; 2]> =
             user.iter().filter_map(|&[i, j]| Some([*local.get(&i)?, *local.get(&j)?])).collect();
-        // On the component as read (stage 0, when on, re-tessellates it afterwards).
+        // On the component as read (stage 0 re-tessellates it afterwards).
         let features: Vec<[u32; 2]> =
             stage.input_features.edges.iter().map(|&e| stage.input.edge_vertices(e).map(|v| v.0)).collect();
         assert_eq!(features.len(), mine.len());
@@ -421,6 +421,12 @@ fn run_case(case: &Case, repair_first: bool) -> Result<Outcome, String> {
             };
             let mut options = small_options(40 + 20 * case_owned.size);
             options.min_component_faces = 8;
+            // Validity or a typed error is what this checks, not the quality
+            // bounds: the retries would run the same stages again (up to 14
+            // passes on a jittered sphere of a few dozen triangles).
+            options.refine_hausdorff = None;
+            options.retry_curvature_alignment = None;
+            options.retry_densities = false;
             remesh_checked(&mesh, &options)
         });
         let _ = send.send(result);

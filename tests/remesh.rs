@@ -5,10 +5,11 @@
 //! counts — nothing from the extraction's data structures.
 //!
 //! Two levels: `valid` (all quads, manifold, oriented, the input's genus and
-//! boundary loops) holds on every shared mesh; `acceptable` adds the
-//! quality bounds of the issue (minimum scaled Jacobian, no flipped quads,
-//! Hausdorff distance, features kept) and holds on every shared mesh and
-//! the cube.
+//! boundary loops) holds on every shared mesh with the defaults and with
+//! stage 0 turned off (the paper's method on the input's own triangles);
+//! `acceptable` adds the quality bounds of the issue (minimum scaled
+//! Jacobian, no flipped quads, Hausdorff distance, features kept) and holds
+//! with the defaults (stage 0 on) on every shared mesh and the cube.
 
 mod common;
 
@@ -76,14 +77,17 @@ fn eight_remeshes_to_an_acceptable_quad_mesh() {
     acceptable_shared("eight.off");
 }
 
-/// Every shared mesh gives an all-quad manifold with the input's genus and
-/// boundary loops.
+/// With stage 0 off (`--keep-triangulation`), every shared mesh still gives
+/// an all-quad manifold with the input's genus and boundary loops (the
+/// acceptable runs below cover the defaults).
 #[test]
-fn shared_meshes_remesh_to_valid_quad_meshes() {
+fn shared_meshes_remesh_to_valid_quad_meshes_on_their_own_triangles() {
+    let mut options = RemeshOptions::default();
+    options.retessellate = false;
     for &(file, _, _, genus, loops) in common::SHARED_MESHES {
         let Some(mesh) = common::load_shared(file) else { return };
-        let (polys, param_flips) = valid(file, &mesh, genus, loops);
-        eprintln!("{file}: {} quads, valid, param flips {param_flips}", polys.faces.len());
+        let (polys, param_flips) = valid_with(file, &mesh, genus, loops, options.clone());
+        eprintln!("{file}: {} quads on its own triangles, valid, param flips {param_flips}", polys.faces.len());
     }
 }
 
@@ -126,12 +130,11 @@ fn fandisk_remeshes_to_an_acceptable_quad_mesh() {
 /// face x = −8.2 is one closed feature curve and no feature sector is
 /// opened. On its own raw triangles it stays valid (every shared mesh does,
 /// above) but the dense two-sided Hausdorff distance stays at 1.41% after
-/// every retry; re-tessellated first (stage 0) it meets every bound.
+/// every retry; re-tessellated first (stage 0, the default) it meets every bound.
 #[test]
 fn block_remeshes_to_an_acceptable_quad_mesh_through_its_repairs_and_the_retessellation() {
     let Some(mesh) = common::load_shared("block.obj") else { return };
     let mut options = RemeshOptions::default();
-    options.retessellate = true;
     let (polys, _) = valid_with("block.obj", &mesh, 3, 0, options.clone());
     let q = quality(&polys, &mesh, &options.features);
     assert_acceptable("block.obj", &q);
@@ -151,17 +154,19 @@ fn block_remeshes_to_an_acceptable_quad_mesh_through_its_repairs_and_the_retesse
     assert!(rims[0].closed && rims[0].edges.len() >= 24, "{:?}", (rims[0].closed, rims[0].edges.len()));
 }
 
-/// spot meets the bounds only through the curvature-aligned retry: the
-/// smooth field's flat metric gives its muzzle half the mean grid density
+/// spot meets every bound with the defaults. On its own triangles (stage 0
+/// off) it does so only through the curvature-aligned retry: the smooth
+/// field's flat metric gives its muzzle half the mean grid density
 /// (Hausdorff 1.31% even after refinement). The retry is reported as kept,
 /// its stage reports are the ones returned, and turning it off gives the
 /// smooth field's result, which misses bounds.
 #[test]
-fn spot_remeshes_to_an_acceptable_quad_mesh_through_the_curvature_retry() {
+fn spot_remeshes_to_an_acceptable_quad_mesh_and_through_the_curvature_retry_on_its_own_triangles() {
     acceptable_shared("spot.obj");
     let Some(mesh) = common::load_shared("spot.obj") else { return };
     let run = |retry: Option<f64>| {
         let mut options = RemeshOptions::default();
+        options.retessellate = false;
         options.param = options.param.with_target_faces(mesh.vertex_count());
         options.retry_curvature_alignment = retry;
         // What the curvature retry does alone.

@@ -251,7 +251,11 @@ fn sphere_obj() -> String {
 #[wasm_bindgen_test]
 fn remesh_gives_all_quads_and_artefacts_of_consistent_lengths() {
     let obj = sphere_obj();
-    let out = remesh_js(JsValue::from_str(&obj), options(&[("faces", 200.0.into())]), JsValue::UNDEFINED).unwrap();
+    // On the input's own triangles, so that the stage arrays have its counts
+    // (and a coarse sphere is not refined to thousands of triangles on a
+    // browser test's page thread).
+    let opts = options(&[("faces", 200.0.into()), ("retessellate", false.into())]);
+    let out = remesh_js(JsValue::from_str(&obj), opts, JsValue::UNDEFINED).unwrap();
     let positions = out.positions();
     let quads = out.quads();
     assert!(!quads.is_empty() && quads.len() % 4 == 0, "quads come in fours");
@@ -305,16 +309,16 @@ fn remesh_gives_all_quads_and_artefacts_of_consistent_lengths() {
     assert!(out.quad_irregular_valence().iter().all(|&k| k != 4));
 }
 
-/// `retessellate: true` runs stage 0: reported per component, timed, and
-/// the quads are still all quads.
+/// Stage 0 runs by default: reported per component, timed, the stage
+/// arrays are its triangles, and the quads are still all quads;
+/// `retessellate: false` turns it off.
 #[wasm_bindgen_test]
 fn remesh_with_the_retessellation_reports_the_stage() {
     // A cube: flat faces need no curvature refinement, so the run stays
     // short (a browser test runs on the page's thread).
     let cube = ricciquad::mesh::shapes::cube(4);
     let obj = ricciquad::io::write_obj(&cube.positions, &cube.triangles);
-    let opts = options(&[("faces", 200.0.into()), ("retessellate", true.into())]);
-    let out = remesh_js(JsValue::from_str(&obj), opts, JsValue::UNDEFINED).unwrap();
+    let out = remesh_js(JsValue::from_str(&obj), options(&[("faces", 200.0.into())]), JsValue::UNDEFINED).unwrap();
     assert!(out.polygons().is_empty() && !out.quads().is_empty());
     let report = out.report().unwrap();
     let component = Reflect::get(&get(&report, "components"), &JsValue::from_f64(0.0)).unwrap();
@@ -322,10 +326,13 @@ fn remesh_with_the_retessellation_reports_the_stage() {
     assert!(stage.is_object(), "stage 0 is reported");
     assert!(number(&stage, "triangles_after") > 0.0 && number(&stage, "min_angle_after") > 0.0);
     assert!(number(&get(&report, "timings_ms"), "retessellation") > 0.0);
-    let off = remesh_js(JsValue::from_str(&obj), options(&[("faces", 200.0.into())]), JsValue::UNDEFINED).unwrap();
+    assert_eq!(out.input_triangles().len() as f64, 3.0 * number(&stage, "triangles_after"), "the stage mesh is stage 0's");
+    let opts = options(&[("faces", 200.0.into()), ("retessellate", false.into())]);
+    let off = remesh_js(JsValue::from_str(&obj), opts, JsValue::UNDEFINED).unwrap();
     let report = off.report().unwrap();
     let component = Reflect::get(&get(&report, "components"), &JsValue::from_f64(0.0)).unwrap();
-    assert!(get(&component, "retessellation").is_null(), "off by default");
+    assert!(get(&component, "retessellation").is_null(), "retessellate: false turns it off");
+    assert_eq!(off.input_triangles().len(), cube.triangles.len() * 3, "the input's own triangles");
 }
 
 #[wasm_bindgen_test]
@@ -336,7 +343,7 @@ fn remesh_reports_progress_per_stage_in_order() {
         sink.push(&p);
     });
     let obj = sphere_obj();
-    let opts = options(&[("compareCg", true.into())]);
+    let opts = options(&[("compareCg", true.into()), ("retessellate", false.into())]);
     let out = remesh_js(JsValue::from_str(&obj), opts, callback.as_ref().clone()).unwrap();
     let stages: Vec<String> = events.iter().map(|p| get(&p, "stage").as_string().unwrap()).collect();
     assert_eq!(stages, ["features", "cross_field", "ricci", "param", "extraction", "report"]);

@@ -33,9 +33,10 @@ const WILD: &[(&str, i64, usize, bool)] = &[
     ("u_arch.off", 0, 0, true),
 ];
 
-/// The files that meet every bound with the defaults today; the others are
-/// the open part of issue 17 (docs/ARCHITECTURE.md, "Current limits").
-const ACCEPTABLE: &[&str] = &["abc9.stl", "busted.STL", "u_arch.off"];
+/// The files that meet every bound with the defaults (stage 0 on) today;
+/// the others are the open part of issue 17 (docs/ARCHITECTURE.md,
+/// "Current limits").
+const ACCEPTABLE: &[&str] = &["abc4.stl", "abc9.stl", "busted.STL", "groups.obj", "plate_holes.STL", "u_arch.off"];
 
 /// What one run gave.
 enum Outcome {

@@ -220,7 +220,7 @@ const pipeline = new Pipeline({
     state.result = null;
     showInfo(info);
     if (!ui.faces.value) {
-      ui.faces.placeholder = `auto (${grouped(info.vertices)})`;
+      ui.faces.placeholder = `auto (≥ ${grouped(info.vertices)})`;
       ui.facesRange.value = String(info.vertices);
     }
     showTab(state.tab, { frame: true });
@@ -284,7 +284,7 @@ function currentOptions(name) {
   const extension = name.split('.').pop().toLowerCase();
   if (['obj', 'off', 'stl', 'ply'].includes(extension)) options.format = extension;
   if (ui.repair.checked) options.repair = true;
-  if (ui.retessellate.checked) options.retessellate = true;
+  options.retessellate = ui.retessellate.checked;
   return options;
 }
 
@@ -361,7 +361,7 @@ function fillReport(report) {
   const q = report.quad;
   const irregular = (map) => Object.entries(map ?? {}).map(([k, n]) => `${n}×${k}`).join(', ') || 'none';
   const t = report.timings_ms;
-  // Stage 0 of the largest component (null when it did not run).
+  // Stage 0 of the largest component (null when it was turned off).
   const r = report.components[0]?.retessellation;
   const stage0 = r
     ? `${grouped(r.triangles_before)} → ${grouped(r.triangles_after)} triangles, min angle ${formatReal(r.min_angle_before)}° → ${formatReal(r.min_angle_after)}°`
@@ -531,7 +531,7 @@ function readHash() {
   if (params.has('faces')) ui.faces.value = params.get('faces');
   if (params.has('angle')) ui.featureAngle.value = params.get('angle');
   if (params.get('strict') === '1') ui.validate.checked = true;
-  if (params.get('retess') === '1') ui.retessellate.checked = true;
+  if (params.has('retess')) ui.retessellate.checked = params.get('retess') !== '0';
   if (STAGES.includes(params.get('stage'))) state.tab = params.get('stage');
   return params.get('model') ?? DEFAULT_MODEL;
 }
@@ -542,7 +542,7 @@ function writeHash() {
   if (ui.faces.value) params.set('faces', ui.faces.value);
   if (ui.featureAngle.value !== '35') params.set('angle', ui.featureAngle.value);
   if (ui.validate.checked) params.set('strict', '1');
-  if (ui.retessellate.checked) params.set('retess', '1');
+  if (!ui.retessellate.checked) params.set('retess', '0');
   params.set('stage', state.tab);
   // replaceState costs milliseconds (it goes through the browser process): only on a change.
   const hash = `#${params}`;

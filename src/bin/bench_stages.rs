@@ -1,4 +1,4 @@
-//! `bench_stages [--runs N] [--warmup W] [--retessellate] [--scaling] [MESH ...]`: the median
+//! `bench_stages [--runs N] [--warmup W] [--keep-triangulation] [--scaling] [MESH ...]`: the median
 //! time of every pipeline stage and the peak memory, per mesh (default: all
 //! shared meshes in `../shared/meshes`), as a table on stderr and one JSON
 //! object on stdout. See `bench/README.md`.
@@ -7,7 +7,7 @@
 //! gives (`RemeshReport::timings_ms`), so the stage sequence lives only in
 //! the pipeline, and a stage added there shows up here as a new column.
 //! Options are the CLI's defaults (target faces = input vertex count; stage 0
-//! with `--retessellate`, as the CLI's), except that the output is not validated: a mesh whose output is not yet a valid
+//! on, off with `--keep-triangulation`, as the CLI's), except that the output is not validated: a mesh whose output is not yet a valid
 //! quad mesh is still timed, and the "valid" column says which ones are.
 //!
 //! Peak memory is process-wide (Linux `VmHWM`; under WASI the size of the
@@ -34,7 +34,7 @@ use serde_json::{json, Map, Value};
 struct MeshSpec {
     path: String,
     subdivide: usize,
-    /// `--retessellate`: stage 0 on ([`RemeshOptions::retessellate`]).
+    /// Stage 0 on ([`RemeshOptions::retessellate`]); off with `--keep-triangulation`.
     retessellate: bool,
 }
 
@@ -164,8 +164,7 @@ fn measure(spec: &MeshSpec, runs: usize, warmup: usize) -> Value {
     out["faces"] = json!(mesh.face_count());
     out["memory_after_load_bytes"] = json!(peak_memory().0);
     let mut options = RemeshOptions::default();
-    // As the CLI: about as many quads as the input has vertices.
-    options.param = options.param.with_target_faces(mesh.vertex_count());
+    // As the CLI: the quad count the grid sizing asks for.
     options.validate_output = false;
     options.retessellate = spec.retessellate;
 
@@ -236,7 +235,7 @@ fn measure_isolated(spec: &MeshSpec, runs: usize, warmup: usize) -> Value {
         };
         let output = std::process::Command::new(exe)
             .args(["--one", &spec.path, "--subdivide", &spec.subdivide.to_string()])
-            .args(spec.retessellate.then_some("--retessellate"))
+            .args((!spec.retessellate).then_some("--keep-triangulation"))
             .args(["--runs", &runs.to_string(), "--warmup", &warmup.to_string()])
             .stderr(std::process::Stdio::inherit())
             .output();
@@ -349,7 +348,7 @@ fn default_meshes() -> Vec<MeshSpec> {
         eprintln!("note: no meshes given and {dir} has none");
     }
     names.sort();
-    names.into_iter().map(|path| MeshSpec { path, subdivide: 1, retessellate: false }).collect()
+    names.into_iter().map(|path| MeshSpec { path, subdivide: 1, retessellate: true }).collect()
 }
 
 fn parse_args() -> Result<Settings, Error> {
@@ -358,7 +357,7 @@ fn parse_args() -> Result<Settings, Error> {
     let mut scaling_mesh = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/meshes/fandisk.off").to_string();
     let mut levels = vec![1, 2, 3, 5];
     let mut subdivide = 1;
-    let mut retessellate = false;
+    let mut retessellate = true;
     let mut args = std::env::args().skip(1);
     let count = |name: &str, text: Option<String>| -> Result<usize, Error> {
         text.ok_or_else(|| Error::invalid_option(name, "expects a value"))?
@@ -388,11 +387,11 @@ fn parse_args() -> Result<Settings, Error> {
             "--one" => {
                 settings.one = true;
                 let path = args.next().ok_or_else(|| Error::invalid_option("--one", "expects a mesh path"))?;
-                settings.meshes.push(MeshSpec { path, subdivide: 1, retessellate: false });
+                settings.meshes.push(MeshSpec { path, subdivide: 1, retessellate: true });
             }
-            "--retessellate" => retessellate = true,
+            "--keep-triangulation" => retessellate = false,
             flag if flag.starts_with("--") => return Err(Error::invalid_option(flag, "unknown option")),
-            _ => settings.meshes.push(MeshSpec { path: arg, subdivide: 1, retessellate: false }),
+            _ => settings.meshes.push(MeshSpec { path: arg, subdivide: 1, retessellate: true }),
         }
     }
     if settings.one && settings.meshes.len() != 1 {

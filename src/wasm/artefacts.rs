@@ -3,8 +3,9 @@
 //!
 //! All per-vertex and per-face arrays refer to the *stage mesh*: the
 //! remeshed components' triangle meshes one after the other (vertex ids of
-//! component `k` are shifted by the vertex counts of components `0..k`). For
-//! a one-component input without small components that is the input itself.
+//! component `k` are shifted by the vertex counts of components `0..k`):
+//! stage 0's triangles, or with `retessellate: false` the input's own (for
+//! a one-component input without small components, the input itself).
 //!
 //! | array | type | stride | stage |
 //! |---|---|---|---|

@@ -21,9 +21,10 @@
 //! | `minComponentFaces` | integer ≥ 0 | `--min-component-faces K` | 20 |
 //! | `smallComponents` | "drop" \| "copy" | `--small-components` | "drop" |
 //! | `refineHausdorff` | number ≥ 0 | `--refine-hausdorff F` | 0.008 (0: never refine) |
+//! | `gridDeviation` | number ≥ 0 | `--grid-deviation F` | 0.0025 (0: a uniform grid) |
 //! | `retryCurvatureAlignment` | number ≥ 0 | `--retry-curvature-alignment W` | 0.1 (0: never retry) |
 //! | `retryDensities` | boolean | `--no-retry-densities` (negated) | true |
-//! | `retessellate` | boolean | `--retessellate` | false |
+//! | `retessellate` | boolean | `--keep-triangulation` (negated) | true |
 //! | `validate`     | boolean | `--no-validate` (negated) | true |
 //! | `compareCg`    | boolean | (none)            | false: no CG comparison (paper Fig. 9) |
 //!
@@ -56,6 +57,7 @@ const REMESH_KEYS: [&str; 11] = [
     "minComponentFaces",
     "smallComponents",
     "refineHausdorff",
+    "gridDeviation",
     "retryCurvatureAlignment",
     "retryDensities",
     "retessellate",
@@ -128,6 +130,8 @@ pub(super) struct RemeshJsOptions {
     pub small_components: Option<SmallComponents>,
     /// `--refine-hausdorff F` (already checked; `Some(None)`: never refine).
     pub refine_hausdorff: Option<Option<f64>>,
+    /// `--grid-deviation F` (already checked; `Some(None)`: a uniform grid).
+    pub grid_deviation: Option<Option<f64>>,
     /// `--retry-curvature-alignment W` (already checked; `Some(None)`: never retry).
     pub retry_curvature_alignment: Option<Option<f64>>,
     /// `!--no-retry-densities`; `None`: retry (the default).
@@ -195,8 +199,13 @@ impl RemeshJsOptions {
                 }
                 "refineHausdorff" => {
                     let limit = parse_non_negative("refineHausdorff", field)?;
-                    let limit = crate::pipeline::refine_limit(limit).map_err(|m| Error::invalid_option("refineHausdorff", m))?;
+                    let limit = crate::pipeline::fraction_or_off(limit).map_err(|m| Error::invalid_option("refineHausdorff", m))?;
                     options.refine_hausdorff = Some(limit);
+                }
+                "gridDeviation" => {
+                    let deviation = parse_non_negative("gridDeviation", field)?;
+                    let deviation = crate::pipeline::fraction_or_off(deviation).map_err(|m| Error::invalid_option("gridDeviation", m))?;
+                    options.grid_deviation = Some(deviation);
                 }
                 "retryCurvatureAlignment" => {
                     let weight = parse_non_negative("retryCurvatureAlignment", field)?;

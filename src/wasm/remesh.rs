@@ -29,10 +29,13 @@ export interface RemeshOptions extends MeshOptions {
   smallComponents?: "drop" | "copy";
   /** Refine the grid where the quads miss the input by more than this fraction of the bounding-box diagonal, rerunning the parameterization and extraction up to 3 times (CLI `--refine-hausdorff F`; result in `report.components[i].refinement`). Default 0.008; 0 never refines. */
   refineHausdorff?: number;
+  /** Size the grid up front so that a quad edge sags at most this fraction of the bounding-box diagonal over curved parts, with two quads across the strip between close feature curves; without `faces`, a component gets the quads this asks for (CLI `--grid-deviation F`; result in `report.components[i].grid`). Default 0.0025; 0 a uniform grid. */
+  gridDeviation?: number;
   /** When a component's quads still miss a quality bound after refinement, run the method once more from the cross field on with the field aligned to principal curvature at this weight, and keep the result that misses fewer bounds (CLI `--retry-curvature-alignment W`; result in `report.components[i].curvature_retry`). Default 0.1; 0 never retries. */
   retryCurvatureAlignment?: number;
   /** When a component's quads still miss a quality bound after the curvature retry, rerun the parameterization and extraction at 1.04, 1.08, 1.12, 1.16, 0.96 and 0.92 times the quad count until one meets every bound, and keep the result that misses fewer bounds (CLI: `--no-retry-densities` turns it off; result in `report.components[i].density_retry`). Default true. */
   retryDensities?: boolean;
+  /** Re-tessellate every component first (stage 0): isotropic triangles of about the quad edge length with the feature curves and boundaries kept, so that raw exports give the later stages good triangles (result in `report.components[i].retessellation`). `false` runs on the input's own triangles (CLI `--keep-triangulation`). Default true. */
   retessellate?: boolean;
   /** Check the output (all quads, manifold, genus, no T-junctions) and throw `code: "internal"` if it fails (CLI: `--no-validate` turns it off). Default true. */
   validate?: boolean;
@@ -74,7 +77,7 @@ pub fn remesh_js(
     let js_options = RemeshJsOptions::from_js(&options).map_err(to_js_error)?;
     let callback = progress_callback(&on_progress)?;
     let loaded = load(&input, &js_options.mesh).map_err(to_js_error)?;
-    let options = pipeline_options(&js_options, loaded.mesh.vertex_count());
+    let options = pipeline_options(&js_options);
 
     let mut thrown: Option<JsValue> = None;
     let mut report_progress = |p: &Progress| {
@@ -96,14 +99,16 @@ pub fn remesh_js(
 }
 
 /// The CLI's `remesh` defaults with the JS options applied.
-fn pipeline_options(js: &RemeshJsOptions, input_vertices: usize) -> RemeshOptions {
+fn pipeline_options(js: &RemeshJsOptions) -> RemeshOptions {
     let mut options = RemeshOptions::default();
     options.features = js.mesh.features.clone();
     if let Some(weight) = js.curvature_alignment {
         options.field = options.field.with_curvature_alignment(weight);
     }
-    // Default target, as the CLI: about as many quads as input vertices.
-    options.param = options.param.with_target_faces(js.faces.unwrap_or(input_vertices).max(1));
+    // As the CLI: without `faces` the pipeline sizes the grid from the geometry.
+    if let Some(faces) = js.faces {
+        options.param = options.param.with_target_faces(faces.max(1));
+    }
     if let Some(length) = js.edge_length {
         options.param = options.param.with_edge_length(length);
     }
@@ -116,6 +121,9 @@ fn pipeline_options(js: &RemeshJsOptions, input_vertices: usize) -> RemeshOption
     }
     if let Some(limit) = js.refine_hausdorff {
         options.refine_hausdorff = limit;
+    }
+    if let Some(deviation) = js.grid_deviation {
+        options.grid_deviation = deviation;
     }
     if let Some(weight) = js.retry_curvature_alignment {
         options.retry_curvature_alignment = weight;

@@ -79,7 +79,7 @@ async function openPage({ hash = '', viewport = { width: 1280, height: 800 } } =
  * Waits until the page has finished `runs` runs (successful or not) and
  * checks the last one ended in `state`, failing with the page's own error text.
  */
-async function waitForRun(page, { runs, state = 'ready', timeout = 90_000 }) {
+async function waitForRun(page, { runs, state = 'ready', timeout = 180_000 }) {
   await page.waitForFunction((runs) => Number(document.body.dataset.runs) >= runs, runs, { timeout, polling: POLLING });
   const outcome = await page.evaluate(() => ({ state: document.body.dataset.state, error: document.getElementById('error').textContent }));
   assert.equal(outcome.state, state, `run ended in state ${outcome.state}: ${outcome.error}`);
@@ -258,7 +258,7 @@ test('fandisk.off through the file input: the panel reads its counts, the canvas
     return;
   }
   const { page, problems } = await openPage();
-  await page.waitForFunction(() => Number(document.body.dataset.runs) >= 1, null, { timeout: 90_000, polling: POLLING });
+  await page.waitForFunction(() => Number(document.body.dataset.runs) >= 1, null, { timeout: 180_000, polling: POLLING });
   await waitForDrawn(page);
   // Long tasks from the upload until fandisk's result is drawn (issue 7).
   const runStart = await page.evaluate(() => performance.now());
@@ -338,11 +338,11 @@ test('settings live in the URL hash', async () => {
   await page.close();
 });
 
-test('the re-tessellation checkbox runs stage 0 and lives in the hash; the input view toggles to the file as read', async () => {
-  const { page, problems } = await openPage({ hash: '#model=torus.obj&faces=400&retess=1&stage=input' });
+test('stage 0 runs by default, the input view toggles to the file as read, and turning it off lives in the hash', async () => {
+  const { page, problems } = await openPage({ hash: '#model=torus.obj&faces=400&stage=input' });
   await waitForRun(page, { runs: 1 });
-  assert.equal(await page.isChecked('#retessellate'), true);
-  assert.match(page.url(), /retess=1/);
+  assert.equal(await page.isChecked('#retessellate'), true, 'on by default');
+  assert.doesNotMatch(page.url(), /retess=/, 'the default is not written to the hash');
   assert.match(await reportCell(page, 'retessellation'), /triangles, min angle/);
   // Stage 1: the re-tessellated triangles, then the file's own, each drawn.
   await waitForDrawn(page);
@@ -351,7 +351,7 @@ test('the re-tessellation checkbox runs stage 0 and lives in the hash; the input
   await waitForDrawn(page);
   assert.ok((await coverage(page)) > 0.05, 'the input as read is drawn');
   await page.uncheck('#retessellate');
-  assert.doesNotMatch(page.url(), /retess=1/, 'unticked, it leaves the hash');
+  assert.match(page.url(), /retess=0/, 'turned off, it is in the hash');
   await waitForRun(page, { runs: 2 });
   assert.equal(await reportCell(page, 'retessellation'), 'off (input triangles kept)');
   const quads = Number((await reportCell(page, 'quads')).replace(/,/g, ''));

@@ -31,10 +31,11 @@ commands:
       --stages DIR writes cut.obj, layout.obj and param.obj (uv per corner)
 
   remesh MESH -o OUT.obj [--faces N | --edge-length L] [--report REPORT.json] [--stages DIR]
-           [--curvature-alignment W] [--min-component-faces K] [--small-components drop|copy] [--refine-hausdorff F]
-           [--retry-curvature-alignment W] [--no-retry-densities] [--no-validate]
+           [--curvature-alignment W] [--min-component-faces K] [--small-components drop|copy] [--refine-hausdorff F] [--grid-deviation F]
+           [--retry-curvature-alignment W] [--no-retry-densities] [--keep-triangulation] [--no-validate]
            [input options]
-      the whole method: an all-quad mesh following the features; prints the report as JSON
+      the whole method: an all-quad mesh following the features; prints the report as JSON;
+      --keep-triangulation skips stage 0 (the feature-preserving re-tessellation) and runs on the input's own triangles
 
 formats: obj, off, stl, ply (by --format, else the file extension, else the content)";
 

@@ -6,7 +6,7 @@ use crate::args::Args;
 use crate::field;
 use crate::input;
 use crate::stages::write_stages;
-use ricciquad::pipeline::{refine_limit, remesh, retry_weight, RemeshOptions, SmallComponents};
+use ricciquad::pipeline::{fraction_or_off, remesh, retry_weight, RemeshOptions, SmallComponents};
 use ricciquad::Error;
 
 /// Options of `remesh` on top of the input options.
@@ -18,8 +18,10 @@ const REMESH_OPTIONS: &[&str] = &[
     "stages",
     "min-component-faces",
     "refine-hausdorff",
+    "grid-deviation",
     "retry-curvature-alignment",
     "no-retry-densities",
+    "keep-triangulation",
     "retessellate",
     "small-components",
     "no-validate",
@@ -27,7 +29,7 @@ const REMESH_OPTIONS: &[&str] = &[
 
 /// Runs the subcommand on the raw arguments after `remesh`.
 pub fn run(raw: &[String]) -> Result<serde_json::Value, Error> {
-    let switches: Vec<&str> = input::INPUT_SWITCHES.iter().copied().chain(["no-validate", "no-retry-densities", "retessellate"]).collect();
+    let switches: Vec<&str> = input::INPUT_SWITCHES.iter().copied().chain(["no-validate", "no-retry-densities", "keep-triangulation", "retessellate"]).collect();
     let args = Args::parse(raw, &switches)?;
     let known: Vec<&str> = input::INPUT_OPTIONS.iter().chain(REMESH_OPTIONS).chain(field::FIELD_OPTIONS).copied().collect();
     args.reject_unknown(&known)?;
@@ -37,9 +39,11 @@ pub fn run(raw: &[String]) -> Result<serde_json::Value, Error> {
     let mut options = RemeshOptions::default();
     options.features = input.feature_options.clone();
     options.field = field::field_options(&args)?;
-    // Default target: about as many quads as the input has vertices.
-    let faces = args.value::<usize>("faces")?.unwrap_or(input.mesh.vertex_count());
-    options.param = options.param.with_target_faces(faces);
+    // Without --faces the pipeline sizes the grid from the geometry (at
+    // least a quad per input vertex; RemeshOptions::grid_deviation).
+    if let Some(faces) = args.value::<usize>("faces")? {
+        options.param = options.param.with_target_faces(faces);
+    }
     if let Some(length) = args.value::<f64>("edge-length")? {
         options.param = options.param.with_edge_length(length);
     }
@@ -53,9 +57,17 @@ pub fn run(raw: &[String]) -> Result<serde_json::Value, Error> {
     };
     options.validate_output = !args.flag("no-validate");
     options.retry_densities = !args.flag("no-retry-densities");
-    options.retessellate = args.flag("retessellate");
+    // Stage 0 is the default; `--retessellate` (its switch when it was
+    // opt-in) is still accepted so that older scripts run unchanged.
+    if args.flag("keep-triangulation") && args.flag("retessellate") {
+        return Err(Error::invalid_option("--keep-triangulation", "contradicts --retessellate"));
+    }
+    options.retessellate = !args.flag("keep-triangulation");
     if let Some(limit) = args.value::<f64>("refine-hausdorff")? {
-        options.refine_hausdorff = refine_limit(limit).map_err(|message| Error::invalid_option("--refine-hausdorff", message))?;
+        options.refine_hausdorff = fraction_or_off(limit).map_err(|message| Error::invalid_option("--refine-hausdorff", message))?;
+    }
+    if let Some(deviation) = args.value::<f64>("grid-deviation")? {
+        options.grid_deviation = fraction_or_off(deviation).map_err(|message| Error::invalid_option("--grid-deviation", message))?;
     }
     if let Some(weight) = args.value::<f64>("retry-curvature-alignment")? {
         options.retry_curvature_alignment =
