@@ -28,6 +28,11 @@ pub enum Error {
     /// at the centre of a fan whose every face is fixed to a feature edge,
     /// or a boundary spike sharper than 45° (no quad corner there).
     ImpossibleCone { vertex: u32, target: f64, boundary: bool },
+    /// A point of an orientation stroke ([`crate::field::FieldOptions::strokes`])
+    /// lies farther from the surface than `tolerance` (5% of the bounding-box
+    /// diagonal): a stroke drawn in the wrong place or in other units.
+    /// `stroke` and `point` are 0-based indices.
+    StrokeOffSurface { stroke: usize, point: usize, distance: f64, tolerance: f64 },
     /// A stage's iteration did not reach its tolerance.
     NotConverged { stage: &'static str, iterations: usize, residual: f64 },
     /// A stage's result broke an invariant it guarantees; a bug, please file an issue.
@@ -54,6 +59,7 @@ impl Error {
             Error::InvalidOption { .. } => "invalid_option",
             Error::TooSmall { .. } => "too_small",
             Error::ImpossibleCone { .. } => "impossible_cone",
+            Error::StrokeOffSurface { .. } => "stroke_off_surface",
             Error::Linear(e) => e.code(),
             Error::NotConverged { .. } => "not_converged",
             Error::Internal { .. } => "internal",
@@ -63,9 +69,12 @@ impl Error {
     /// Which class this error belongs to.
     pub fn class(&self) -> ErrorClass {
         match self {
-            Error::Parse(_) | Error::Mesh(_) | Error::InvalidOption { .. } | Error::TooSmall { .. } | Error::ImpossibleCone { .. } => {
-                ErrorClass::Input
-            }
+            Error::Parse(_)
+            | Error::Mesh(_)
+            | Error::InvalidOption { .. }
+            | Error::TooSmall { .. }
+            | Error::ImpossibleCone { .. }
+            | Error::StrokeOffSurface { .. } => ErrorClass::Input,
             Error::Linear(_) | Error::NotConverged { .. } => ErrorClass::Numerical,
             Error::Internal { .. } => ErrorClass::Internal,
         }
@@ -104,6 +113,10 @@ impl fmt::Display for Error {
                     total - target / std::f64::consts::PI
                 )
             }
+            Error::StrokeOffSurface { stroke, point, distance, tolerance } => write!(
+                f,
+                "stroke {stroke}, point {point}: {distance:.6} from the surface, farther than {tolerance:.6} (5% of the bounding-box diagonal)"
+            ),
             Error::Linear(e) => write!(f, "linear solve failed: {e}"),
             Error::NotConverged { stage, iterations, residual } => write!(
                 f,

@@ -377,6 +377,7 @@ pub fn remesh(
     options: &RemeshOptions,
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<RemeshResult, Error> {
+    crate::field::check_strokes(mesh, &options.field.strokes)?;
     let clock = Stopwatch::start();
     let input_features = detect_features(mesh, &options.features)?;
     let input = mesh_info(mesh, &input_features);

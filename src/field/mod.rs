@@ -24,6 +24,12 @@
 //! - **Curvature alignment** (optional, [`FieldOptions::curvature_alignment`]
 //!   = λ > 0): adds λ Σ_f (A_f / Ā) |z_f − c_f|², c_f the 4th power of the
 //!   principal directions scaled by the anisotropy |κ1 − κ2|.
+//! - **Orientation strokes** (optional, [`FieldOptions::strokes`]): polylines
+//!   near the surface; each face a stroke crosses gets the stroke's tangent
+//!   as a target t̂_f ([`strokes`]), and the solve adds
+//!   λ_s Σ_{stroked f} (A_f / Ā) |z_f − t̂_f|², λ_s = [`FieldOptions::stroke_weight`].
+//!   Both soft terms are one list of per-face targets with weights
+//!   ([`solve`]); faces fixed to a feature keep their hard constraint.
 //! - **Matchings and indices**: period jumps p_e and vertex indices q_v in
 //!   integer quarters, so that Σ q_v = 4χ holds exactly ([`index`] docs).
 //!   The matching is the rounded field rotation, except across one feature
@@ -62,8 +68,10 @@ mod frames;
 mod index;
 mod sectors;
 mod solve;
+mod strokes;
 
 pub use frames::{face_frames, halfedge_angles, transport_angles};
+pub use strokes::{check_strokes, parse_strokes, OFF_SURFACE_FRACTION};
 
 use crate::error::Error;
 use crate::features::Features;
@@ -83,11 +91,29 @@ pub struct FieldOptions {
     /// Maximum inverse-iteration steps for the smoothest field of a surface
     /// part without features. Default 100; must be at least 1.
     pub max_eigen_iterations: usize,
+    /// Orientation strokes: polylines in space (model units) near the
+    /// surface, at least 2 points each, that the field should follow
+    /// ([`strokes`]). Default none. A point farther than
+    /// [`OFF_SURFACE_FRACTION`] of the bounding-box diagonal from the mesh
+    /// is skipped here (it may be near another component); [`check_strokes`]
+    /// rejects it for the whole input.
+    pub strokes: Vec<Vec<[f64; 3]>>,
+    /// Weight λ_s of the stroke alignment term, relative to the smoothness
+    /// energy. Default [`Self::DEFAULT_STROKE_WEIGHT`]; valid range [0, ∞).
+    pub stroke_weight: f64,
 }
 
 impl FieldOptions {
-    /// The defaults: no curvature alignment, 100 inverse-iteration steps.
-    pub const DEFAULT: FieldOptions = FieldOptions { curvature_alignment: 0.0, max_eigen_iterations: 100 };
+    /// Default [`Self::stroke_weight`]: 10.
+    pub const DEFAULT_STROKE_WEIGHT: f64 = 10.0;
+
+    /// The defaults: no curvature alignment, 100 inverse-iteration steps, no strokes.
+    pub const DEFAULT: FieldOptions = FieldOptions {
+        curvature_alignment: 0.0,
+        max_eigen_iterations: 100,
+        strokes: Vec::new(),
+        stroke_weight: Self::DEFAULT_STROKE_WEIGHT,
+    };
 
     /// Sets [`Self::curvature_alignment`].
     pub fn with_curvature_alignment(mut self, weight: f64) -> Self {
@@ -97,6 +123,16 @@ impl FieldOptions {
     /// Sets [`Self::max_eigen_iterations`].
     pub fn with_max_eigen_iterations(mut self, iterations: usize) -> Self {
         self.max_eigen_iterations = iterations;
+        self
+    }
+    /// Sets [`Self::strokes`].
+    pub fn with_strokes(mut self, strokes: Vec<Vec<[f64; 3]>>) -> Self {
+        self.strokes = strokes;
+        self
+    }
+    /// Sets [`Self::stroke_weight`].
+    pub fn with_stroke_weight(mut self, weight: f64) -> Self {
+        self.stroke_weight = weight;
         self
     }
 }
@@ -136,7 +172,7 @@ pub struct CrossField {
     /// Vertices with non-zero `vertex_index`, in id order.
     pub singularities: Vec<Singularity>,
     /// The smoothness energy Σ w_e |u_g − e^{4iρ_e} u_f|² of the unit power
-    /// field u_f = e^{4iθ_f} (the curvature term excluded).
+    /// field u_f = e^{4iθ_f} (the curvature and stroke terms excluded).
     pub energy: f64,
     /// Feature sectors narrower than 45° that the field crossed without
     /// turning, opened to a quarter turn by one matching each ([`sectors`]).
@@ -177,8 +213,9 @@ pub struct FieldSummary {
 /// [module docs](self) for the method.
 ///
 /// # Errors
-/// [`Error::InvalidOption`] for a negative or non-finite curvature weight, zero
-/// iterations, or `features` not made for this mesh; [`Error::Linear`] if
+/// [`Error::InvalidOption`] for a negative or non-finite curvature or stroke
+/// weight, zero iterations, a stroke of fewer than 2 points or with a
+/// non-finite coordinate, or `features` not made for this mesh; [`Error::Linear`] if
 /// the solve fails; [`Error::Internal`] if the result breaks an invariant.
 pub fn compute_cross_field(
     mesh: &SurfaceMesh,
@@ -189,6 +226,10 @@ pub fn compute_cross_field(
     if !(lambda >= 0.0 && lambda.is_finite()) {
         return Err(Error::invalid_option("curvature_alignment", "must be a finite number ≥ 0"));
     }
+    if !(options.stroke_weight >= 0.0 && options.stroke_weight.is_finite()) {
+        return Err(Error::invalid_option("stroke_weight", "must be a finite number ≥ 0"));
+    }
+    strokes::check_shapes(&options.strokes)?;
     if options.max_eigen_iterations == 0 {
         return Err(Error::invalid_option("max_eigen_iterations", "must be at least 1"));
     }
@@ -211,14 +252,26 @@ pub fn compute_cross_field(
             .collect(),
     );
     let fixed = constraints::feature_constraints(mesh, features, &angles, &lengths);
-    let targets = (lambda > 0.0).then(|| curvature::curvature_targets(mesh, &frames, &transport));
+    let mut soft = solve::SoftTargets::new(mesh.face_count());
+    if lambda > 0.0 {
+        let targets = curvature::curvature_targets(mesh, &frames, &transport);
+        for f in mesh.faces() {
+            soft.add(f, lambda * mass[f], targets[f]);
+        }
+    }
+    if options.stroke_weight > 0.0 && !options.strokes.is_empty() {
+        let targets = strokes::stroke_targets(mesh, &frames, &options.strokes);
+        for (f, t) in targets.iter().filter_map(|(f, t)| t.map(|t| (f, t))) {
+            soft.add(f, options.stroke_weight * mass[f], t);
+        }
+    }
     let problem = solve::PowerProblem {
         mesh,
         transport: &transport,
         weights: &weights,
         mass: &mass,
         fixed: &fixed,
-        curvature: targets.as_ref().map(|t| (lambda, t)),
+        soft: &soft,
         max_iterations: options.max_eigen_iterations,
     };
     let z = solve::solve_power_field(&problem)?;

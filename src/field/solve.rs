@@ -1,17 +1,19 @@
 //! The power-field system: minimize the smoothness energy of z_f = e^{4iθ_f}
 //!
-//!   E(z) = Σ_{interior e=(f,g)} w_e |z_g − r_e z_f|²  +  λ Σ_f m_f |z_f − c_f|²,
+//!   E(z) = Σ_{interior e=(f,g)} w_e |z_g − r_e z_f|²  +  Σ_f k_f |z_f − c_f|²,
 //!
 //! r_e = e^{4iρ_e} (transport, [`super::frames::transport_angles`]), over the
 //! free faces with the constrained faces fixed (Ray et al. 2008 §4; Knöppel
-//! et al. 2013 §5–6). Its normal equations A z = b have a Hermitian positive
+//! et al. 2013 §5–6). The second sum holds the soft alignment terms
+//! ([`SoftTargets`]): principal curvature, k_f = λ m_f, and orientation
+//! strokes, k_f = λ_s m_f on the faces a stroke crosses. Its normal equations A z = b have a Hermitian positive
 //! (semi)definite A, solved in the real form: each complex entry a becomes
 //! the 2×2 block [[Re a, −Im a], [Im a, Re a]], which makes the real matrix
 //! symmetric. Per connected set of free faces:
 //!
-//! - *driven* (it borders a fixed face, or the curvature term pulls it):
+//! - *driven* (it borders a fixed face, or a soft target pulls it):
 //!   A is positive definite and z = A⁻¹ b;
-//! - *undriven* (no features, no curvature): the smoothest unit field is the
+//! - *undriven* (no features, no soft target): the smoothest unit field is the
 //!   eigenvector of A z = μ M z with the smallest μ, found by inverse
 //!   iteration with A + εM (ε tiny, to make it definite) — the same
 //!   factorization as the driven solve, since the blocks are decoupled.
@@ -54,10 +56,39 @@ pub(crate) struct PowerProblem<'a> {
     pub mass: &'a FaceData<f64>,
     /// θ_f of the fixed faces.
     pub fixed: &'a FaceData<Option<f64>>,
-    /// λ and the targets c_f, when curvature alignment is on (λ > 0).
-    pub curvature: Option<(f64, &'a FaceData<Complex<f64>>)>,
+    /// The soft alignment terms (curvature, strokes).
+    pub soft: &'a SoftTargets,
     /// Maximum number of inverse iteration steps.
     pub max_iterations: usize,
+}
+
+/// The soft alignment terms Σ_f k_f |z_f − c_f|², held as what they add to
+/// the normal equations: k_f on the diagonal and k_f c_f on the right-hand
+/// side. Terms on one face add up to one of the same form,
+/// k|z − c|² + k'|z − c'|² = (k + k')|z − (kc + k'c')/(k + k')|² + const,
+/// so one weight and one pull per face hold every source of targets.
+pub(crate) struct SoftTargets {
+    weight: FaceData<f64>,
+    pull: FaceData<Complex<f64>>,
+}
+
+impl SoftTargets {
+    /// No soft term on any of `faces` faces.
+    pub fn new(faces: usize) -> Self {
+        SoftTargets { weight: FaceData::filled(faces, 0.0), pull: FaceData::filled(faces, Complex::new(0.0, 0.0)) }
+    }
+
+    /// Adds k |z_f − c|² (k ≥ 0).
+    pub fn add(&mut self, f: FaceId, k: f64, c: Complex<f64>) {
+        self.weight[f] += k;
+        self.pull[f] += c * k;
+    }
+
+    /// Whether the terms on `f` pull z_f away from 0 (a zero target only
+    /// damps, and leaves the smoothest field to the eigenproblem).
+    fn drives(&self, f: FaceId) -> bool {
+        self.pull[f].norm() > 0.0
+    }
 }
 
 /// Solves for z on every face (fixed faces get e^{4iθ}).
@@ -120,10 +151,9 @@ pub(crate) fn solve_power_field(p: &PowerProblem) -> Result<FaceData<Complex<f64
         }
     }
     for (i, &f) in free.iter().enumerate() {
-        if let Some((lambda, targets)) = p.curvature {
-            let k = lambda * p.mass[f];
-            add(i, i, Complex::new(k, 0.0));
-            rhs[i] += targets[f] * k;
+        if p.soft.weight[f] > 0.0 {
+            add(i, i, Complex::new(p.soft.weight[f], 0.0));
+            rhs[i] += p.soft.pull[f];
         }
         if !driven[component[i]] {
             add(i, i, Complex::new(EIGEN_SHIFT * p.mass[f], 0.0));
@@ -272,9 +302,7 @@ fn free_components(p: &PowerProblem, slot: &[Option<usize>], n: usize) -> (Vec<u
         label[s] = c;
         stack.push(seed);
         while let Some(f) = stack.pop() {
-            if let Some((lambda, targets)) = p.curvature {
-                is_driven |= lambda > 0.0 && targets[f].norm() > 0.0;
-            }
+            is_driven |= p.soft.drives(f);
             for h in mesh.face_halfedges(f) {
                 let Some(g) = mesh.face(mesh.twin(h)) else { continue };
                 match slot[g.idx()] {
