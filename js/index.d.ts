@@ -103,6 +103,16 @@ export interface RemeshOptions extends InputOptions {
    */
   curvatureAlignment?: number;
   /**
+   * Orientation strokes the cross field follows: polylines drawn near the
+   * surface, each flat `x y z` per point (at least 2 points, finite), in
+   * model units (CLI `--strokes FILE`). Each face a stroke crosses is pulled
+   * toward the stroke's tangent (a soft term, weight 10 against the
+   * smoothness); faces on features keep their feature direction. A point
+   * farther than 5% of the bounding-box diagonal from the surface throws
+   * `code: "stroke_off_surface"`. Default: none.
+   */
+  strokes?: (Float64Array | number[])[];
+  /**
    * Connected components with fewer faces are not remeshed
    * (CLI `--min-component-faces`). Default 20. Range: integer ≥ 0.
    */

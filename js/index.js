@@ -25,6 +25,7 @@ const OPTION_CHECKS = {
   faces: integer({ min: 1 }),
   edgeLength: number({ min: 0, exclusiveMin: true, unit: 'model units' }),
   curvatureAlignment: number({ min: 0 }),
+  strokes: strokes(),
   minComponentFaces: integer({ min: 0 }),
   smallComponents: oneOf(['drop', 'copy']),
   refineHausdorff: number({ min: 0, max: 1, exclusive: true, exclusiveMin: false, unit: 'of the bounding-box diagonal' }),
@@ -95,6 +96,25 @@ function integer({ min }) {
     if (!Number.isInteger(value) || value < min || value > 0xffffffff) {
       throw optionError(key, `expected an integer ≥ ${min}, got ${value}`, RangeError);
     }
+  };
+}
+
+/** Polylines as flat x y z: an array of Float64Array or number[], ≥ 2 finite points each. */
+function strokes() {
+  return (key, value) => {
+    if (!Array.isArray(value)) throw optionError(key, `expected an array of polylines, got ${typeName(value)}`, TypeError);
+    value.forEach((stroke, s) => {
+      if (!(stroke instanceof Float64Array) && !Array.isArray(stroke)) {
+        throw optionError(key, `stroke ${s}: expected a Float64Array or an array of numbers, got ${typeName(stroke)}`, TypeError);
+      }
+      if (stroke.length % 3 !== 0 || stroke.length < 6) {
+        throw optionError(key, `stroke ${s}: ${stroke.length} numbers, expected x y z for at least 2 points`, RangeError);
+      }
+      for (let i = 0; i < stroke.length; i++) {
+        if (typeof stroke[i] !== 'number') throw optionError(key, `stroke ${s}, value ${i}: expected a number, got ${typeName(stroke[i])}`, TypeError);
+        if (!Number.isFinite(stroke[i])) throw optionError(key, `stroke ${s}, point ${Math.floor(i / 3)}: non-finite coordinate`, RangeError);
+      }
+    });
   };
 }
 

@@ -155,3 +155,45 @@ fn bad_corpus_gets_its_expected_error_codes() {
     let files = std::fs::read_dir(&dir).unwrap().count() - 1;
     assert_eq!(checked, files, "every bad file has an expected code");
 }
+
+/// `--strokes FILE` for `field` and `remesh`: a good file runs, a point off
+/// the surface is `stroke_off_surface` (exit 2, the input class), a
+/// malformed line is `invalid_option` naming the line.
+#[test]
+fn strokes_file_is_read_checked_and_its_errors_name_the_place() {
+    let dir = tempdir("cli-strokes");
+    let sphere = dir.join("sphere.obj");
+    let mesh = ricciquad::mesh::shapes::sphere(3);
+    std::fs::write(&sphere, ricciquad::io::write_obj(&mesh.positions, &mesh.triangles)).unwrap();
+    let sphere = sphere.to_str().unwrap();
+    // The equator, 1% outside the unit sphere, as one closed polyline.
+    let equator: Vec<String> = (0..=32)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / 32.0;
+            format!("{} {} 0", 1.01 * a.cos(), 1.01 * a.sin())
+        })
+        .collect();
+    let good = dir.join("good.txt");
+    std::fs::write(&good, format!("# the equator\n\n{}\n", equator.join(" "))).unwrap();
+    let good = good.to_str().unwrap();
+    let field = ricciquad(&["field", sphere, "--strokes", good]);
+    assert!(field.status.success(), "{}", String::from_utf8_lossy(&field.stderr));
+    let out = dir.join("out.obj");
+    let remesh = ricciquad(&["remesh", sphere, "-o", out.to_str().unwrap(), "--strokes", good]);
+    assert!(remesh.status.success(), "{}", String::from_utf8_lossy(&remesh.stderr));
+
+    // The second stroke's third point is 0.3 outside: 10% of the diagonal 2√3.
+    let off = dir.join("off.txt");
+    std::fs::write(&off, format!("{}\n0 0 1.01 0.1 0 1.0 0 0 1.35\n", equator.join(" "))).unwrap();
+    let off = off.to_str().unwrap();
+    for args in [vec!["field", sphere, "--strokes", off], vec!["remesh", sphere, "-o", out.to_str().unwrap(), "--strokes", off]] {
+        let message = assert_clean_failure(&args);
+        assert!(message.starts_with("error [stroke_off_surface]"), "{args:?}: {message}");
+        assert!(message.contains("stroke 1, point 2"), "{args:?}: {message}");
+    }
+
+    let malformed = dir.join("malformed.txt");
+    std::fs::write(&malformed, format!("{}\n# fine so far\n0 0 1.01 0.1 0\n", equator.join(" "))).unwrap();
+    let message = assert_clean_failure(&["field", sphere, "--strokes", malformed.to_str().unwrap()]);
+    assert!(message.starts_with("error [invalid_option]") && message.contains("line 3"), "{message}");
+}

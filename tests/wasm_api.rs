@@ -399,3 +399,38 @@ fn cross_field_and_ricci_flow_give_their_stage_arrays() {
     assert!(residuals.len() >= 2 && residuals.last().unwrap() < &residuals[0], "Newton reduces the residual");
     assert_eq!(number(&ricci.summary().unwrap(), "iterations") as usize + 1, residuals.len().max(1));
 }
+
+/// `strokes` as an array of Float64Array or number arrays (flat x y z):
+/// taken by `crossField` and `remesh`; a bad shape is `invalid_option`, a
+/// point off the surface `stroke_off_surface`.
+#[wasm_bindgen_test]
+fn strokes_are_taken_as_typed_or_plain_arrays_and_checked() {
+    let obj = sphere_obj();
+    // The equator of the unit sphere, 1% outside it, once as each kind of array.
+    let equator: Vec<f64> = (0..=32)
+        .flat_map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / 32.0;
+            [1.01 * a.cos(), 1.01 * a.sin(), 0.0]
+        })
+        .collect();
+    let plain: Array = equator.iter().map(|&x| JsValue::from_f64(x)).collect();
+    let typed = js_sys::Float64Array::from(equator.as_slice());
+    let strokes: Array = [JsValue::from(plain), JsValue::from(typed)].into_iter().collect();
+    let field = cross_field_js(JsValue::from_str(&obj), options(&[("strokes", strokes.clone().into())])).unwrap();
+    assert_eq!(number(&field.summary().unwrap(), "index_sum"), 2.0);
+    remesh_js(JsValue::from_str(&obj), options(&[("strokes", strokes.into()), ("faces", 200.0.into())]), JsValue::UNDEFINED)
+        .unwrap();
+
+    let one_point: Array = [JsValue::from(js_sys::Float64Array::from(&[1.01, 0.0, 0.0][..]))].into_iter().collect();
+    let ragged: Array = [JsValue::from(js_sys::Float64Array::from(&[1.01, 0.0, 0.0, 0.0, 1.01][..]))].into_iter().collect();
+    for bad in [JsValue::from_f64(1.0), one_point.into(), ragged.into()] {
+        let thrown = cross_field_js(JsValue::from_str(&obj), options(&[("strokes", bad.clone())])).err().expect("an error");
+        assert_eq!(error_code(thrown), "invalid_option", "strokes {bad:?}");
+    }
+    let far: Array = [JsValue::from(js_sys::Float64Array::from(&[1.0, 0.0, 0.0, 2.0, 0.0, 0.0][..]))].into_iter().collect();
+    let far = options(&[("strokes", far.into())]);
+    let thrown = cross_field_js(JsValue::from_str(&obj), far.clone()).err().expect("an error");
+    assert_eq!(error_code(thrown), "stroke_off_surface");
+    let thrown = remesh_js(JsValue::from_str(&obj), far, JsValue::UNDEFINED).err().expect("an error");
+    assert_eq!(error_code(thrown), "stroke_off_surface");
+}

@@ -72,6 +72,9 @@ mod strokes;
 
 pub use frames::{face_frames, halfedge_angles, transport_angles};
 pub use strokes::{check_strokes, parse_strokes, OFF_SURFACE_FRACTION};
+// The JS options check the strokes' shapes before the mesh is loaded.
+#[cfg(all(target_arch = "wasm32", target_os = "unknown"))]
+pub(crate) use strokes::check_shapes as check_stroke_shapes;
 
 use crate::error::Error;
 use crate::features::Features;
@@ -104,7 +107,14 @@ pub struct FieldOptions {
 }
 
 impl FieldOptions {
-    /// Default [`Self::stroke_weight`]: 10.
+    /// Default [`Self::stroke_weight`]: 10. Measured (`tests/strokes.rs`):
+    /// a stroke along the diagonal of a cube face, 45° from the edges the
+    /// field is fixed to, turns the crosses near it (median 45° → 0°) from
+    /// λ_s = 3 on, not at 1; 10 keeps a margin while the term stays soft
+    /// (hand-drawn jitter is smoothed, not pinned). On a great circle of a
+    /// sphere, which transport does not fight, any λ_s ≥ 0.1 follows within
+    /// 0.1°. The term grows against the smoothness as the mesh is refined
+    /// (more stroked faces per unit length), so a coarse mesh is the worst case.
     pub const DEFAULT_STROKE_WEIGHT: f64 = 10.0;
 
     /// The defaults: no curvature alignment, 100 inverse-iteration steps, no strokes.

@@ -18,6 +18,7 @@
 //! | `faces`        | integer ≥ 1 | `--faces N`  | the input's vertex count |
 //! | `edgeLength`   | number > 0 | `--edge-length L` | none; overrides `faces` |
 //! | `curvatureAlignment` | number ≥ 0 | `--curvature-alignment W` | the field's default |
+//! | `strokes`      | array of `Float64Array` or `number[]` (flat x y z, ≥ 2 points each) | `--strokes FILE` | none |
 //! | `minComponentFaces` | integer ≥ 0 | `--min-component-faces K` | 20 |
 //! | `smallComponents` | "drop" \| "copy" | `--small-components` | "drop" |
 //! | `refineHausdorff` | number ≥ 0 | `--refine-hausdorff F` | 0.008 (0: never refine) |
@@ -49,10 +50,11 @@ const MESH_KEYS: [&str; 7] = [
 ];
 
 /// The keys `remesh` accepts on top of [`MESH_KEYS`].
-const REMESH_KEYS: [&str; 11] = [
+const REMESH_KEYS: [&str; 12] = [
     "faces",
     "edgeLength",
     "curvatureAlignment",
+    "strokes",
     "minComponentFaces",
     "smallComponents",
     "refineHausdorff",
@@ -122,6 +124,9 @@ pub(super) struct RemeshJsOptions {
     pub edge_length: Option<f64>,
     /// `--curvature-alignment W`.
     pub curvature_alignment: Option<f64>,
+    /// `--strokes FILE` (shapes already checked; the distance to the
+    /// surface is checked once the mesh is loaded).
+    pub strokes: Option<Vec<Vec<[f64; 3]>>>,
     /// `--min-component-faces K`.
     pub min_component_faces: Option<usize>,
     /// `--small-components drop|copy`.
@@ -145,18 +150,19 @@ impl RemeshJsOptions {
     ///
     /// # Errors
     /// As [`MeshOptions::from_js`], and for `faces` not a positive integer,
-    /// `edgeLength` not positive, `smallComponents` not "drop" or "copy".
+    /// `edgeLength` not positive, `smallComponents` not "drop" or "copy",
+    /// `strokes` not an array of polylines of at least 2 finite points.
     pub fn from_js(value: &JsValue) -> Result<Self, Error> {
         Self::parse(value, &REMESH_KEYS)
     }
 
-    /// The options of `crossField` and `ricciFlow`: the mesh options and
-    /// `curvatureAlignment` only.
+    /// The options of `crossField` and `ricciFlow`: the mesh options,
+    /// `curvatureAlignment` and `strokes` only.
     ///
     /// # Errors
     /// As [`Self::from_js`]; any other `remesh` key is unknown here.
     pub fn from_js_field_only(value: &JsValue) -> Result<Self, Error> {
-        Self::parse(value, &["curvatureAlignment"])
+        Self::parse(value, &["curvatureAlignment", "strokes"])
     }
 
     /// The mesh keys plus `extra` (a subset of [`REMESH_KEYS`]).
@@ -180,6 +186,7 @@ impl RemeshJsOptions {
                 }
                 "edgeLength" => options.edge_length = Some(parse_positive("edgeLength", field)?),
                 "curvatureAlignment" => options.curvature_alignment = Some(parse_non_negative("curvatureAlignment", field)?),
+                "strokes" => options.strokes = Some(parse_strokes(field)?),
                 "minComponentFaces" => options.min_component_faces = Some(parse_count("minComponentFaces", field)?),
                 "smallComponents" => {
                     options.small_components = Some(match expect_string("smallComponents", field)?.as_str() {
@@ -256,6 +263,42 @@ fn parse_format(value: &JsValue) -> Result<Format, Error> {
     let name = expect_string("format", value)?;
     Format::from_name(&name)
         .ok_or_else(|| Error::invalid_option("format", format!("unknown format {name:?} (known: obj, off, stl, ply)")))
+}
+
+/// `strokes`: an array of polylines, each a `Float64Array` or an array of
+/// numbers holding x y z per point, checked as `--strokes FILE` is.
+fn parse_strokes(value: &JsValue) -> Result<Vec<Vec<[f64; 3]>>, Error> {
+    let bad = |message: String| Error::invalid_option("strokes", message);
+    if !js_sys::Array::is_array(value) {
+        return Err(bad(format!("expected an array of polylines, got {}", js_type_name(value))));
+    }
+    let strokes = value
+        .unchecked_ref::<js_sys::Array>()
+        .iter()
+        .enumerate()
+        .map(|(s, stroke)| {
+            let flat: Vec<f64> = if let Some(typed) = stroke.dyn_ref::<js_sys::Float64Array>() {
+                typed.to_vec()
+            } else if js_sys::Array::is_array(&stroke) {
+                stroke
+                    .unchecked_ref::<js_sys::Array>()
+                    .iter()
+                    .enumerate()
+                    .map(|(i, x)| {
+                        x.as_f64().ok_or_else(|| bad(format!("stroke {s}, value {i}: expected a number, got {}", js_type_name(&x))))
+                    })
+                    .collect::<Result<_, _>>()?
+            } else {
+                return Err(bad(format!("stroke {s}: expected a Float64Array or an array of numbers, got {}", js_type_name(&stroke))));
+            };
+            if !flat.len().is_multiple_of(3) {
+                return Err(bad(format!("stroke {s}: {} numbers, not x y z per point", flat.len())));
+            }
+            Ok(flat.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect())
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    crate::field::check_stroke_shapes(&strokes)?;
+    Ok(strokes)
 }
 
 /// `featureAngle`: degrees strictly between 0 and 180.

@@ -6,7 +6,7 @@ use super::artefacts::Artefacts;
 use super::errors::{install_panic_hook, to_js_error};
 use super::options::RemeshJsOptions;
 use super::{json_to_js, load};
-use crate::field::{compute_cross_field, FieldOptions};
+use crate::field::{check_strokes, compute_cross_field, FieldOptions};
 use crate::pipeline::{remesh, Progress, RemeshOptions};
 use crate::quad::QuadMesh;
 use crate::ricci::{ricci_flow, CurvatureTargets, RicciOptions};
@@ -23,6 +23,8 @@ export interface RemeshOptions extends MeshOptions {
   edgeLength?: number;
   /** Weight of principal-curvature alignment of the cross field (CLI `--curvature-alignment W`). Default 0, ≥ 0. */
   curvatureAlignment?: number;
+  /** Orientation strokes the cross field follows: polylines near the surface, each flat x y z per point, at least 2 points (CLI `--strokes FILE`). A point farther than 5% of the bounding-box diagonal from the surface throws `code: "stroke_off_surface"`. Default none. */
+  strokes?: (Float64Array | number[])[];
   /** Components with fewer faces are not remeshed (CLI `--min-component-faces K`). Default 20. */
   minComponentFaces?: number;
   /** What happens to those: left out, or copied as triangles (CLI `--small-components`). Default "drop". */
@@ -102,6 +104,9 @@ fn pipeline_options(js: &RemeshJsOptions, input_vertices: usize) -> RemeshOption
     if let Some(weight) = js.curvature_alignment {
         options.field = options.field.with_curvature_alignment(weight);
     }
+    if let Some(strokes) = &js.strokes {
+        options.field = options.field.with_strokes(strokes.clone());
+    }
     // Default target, as the CLI: about as many quads as input vertices.
     options.param = options.param.with_target_faces(js.faces.unwrap_or(input_vertices).max(1));
     if let Some(length) = js.edge_length {
@@ -132,14 +137,14 @@ fn pipeline_options(js: &RemeshJsOptions, input_vertices: usize) -> RemeshOption
 
 /// Stages 1–2 only: features and the 4-RoSy cross field (paper §2.3, §3.2),
 /// with the glyph arrays and the field's summary (`summary`, the JSON of
-/// `ricciquad field`). Takes the mesh options plus `curvatureAlignment`.
+/// `ricciquad field`). Takes the mesh options plus `curvatureAlignment` and `strokes`.
 ///
 /// # Errors
 /// As `remesh`.
 #[wasm_bindgen(js_name = crossField)]
 pub fn cross_field_js(
     #[wasm_bindgen(unchecked_param_type = "Uint8Array | ArrayBuffer | string")] input: JsValue,
-    #[wasm_bindgen(unchecked_param_type = "MeshOptions & { curvatureAlignment?: number }")] options: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "MeshOptions & { curvatureAlignment?: number; strokes?: (Float64Array | number[])[] }")] options: JsValue,
 ) -> Result<StageOutput, JsValue> {
     install_panic_hook();
     let (loaded, field_options) = load_with_field_options(&input, &options)?;
@@ -158,7 +163,7 @@ pub fn cross_field_js(
 #[wasm_bindgen(js_name = ricciFlow)]
 pub fn ricci_flow_js(
     #[wasm_bindgen(unchecked_param_type = "Uint8Array | ArrayBuffer | string")] input: JsValue,
-    #[wasm_bindgen(unchecked_param_type = "MeshOptions & { curvatureAlignment?: number }")] options: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "MeshOptions & { curvatureAlignment?: number; strokes?: (Float64Array | number[])[] }")] options: JsValue,
 ) -> Result<StageOutput, JsValue> {
     install_panic_hook();
     let (loaded, field_options) = load_with_field_options(&input, &options)?;
@@ -171,13 +176,18 @@ pub fn ricci_flow_js(
     Ok(StageOutput { summary, artefacts })
 }
 
-/// Mesh options plus `curvatureAlignment`, nothing else.
+/// Mesh options plus `curvatureAlignment` and `strokes`, nothing else;
+/// the strokes are checked against the loaded mesh.
 fn load_with_field_options(input: &JsValue, options: &JsValue) -> Result<(super::Loaded, FieldOptions), JsValue> {
     let js = RemeshJsOptions::from_js_field_only(options).map_err(to_js_error)?;
     let loaded = load(input, &js.mesh).map_err(to_js_error)?;
     let mut field = FieldOptions::DEFAULT;
     if let Some(weight) = js.curvature_alignment {
         field = field.with_curvature_alignment(weight);
+    }
+    if let Some(strokes) = js.strokes {
+        check_strokes(&loaded.mesh, &strokes).map_err(to_js_error)?;
+        field = field.with_strokes(strokes);
     }
     Ok((loaded, field))
 }

@@ -2,19 +2,26 @@
 
 use crate::args::Args;
 use crate::input;
-use ricciquad::field::{compute_cross_field, FieldOptions};
+use ricciquad::field::{check_strokes, compute_cross_field, parse_strokes, FieldOptions};
 use ricciquad::Error;
 use std::time::Instant;
 
 /// Options of the cross field on top of the input options; shared by every
-/// subcommand that computes a field (`field`, `ricci`).
-pub const FIELD_OPTIONS: &[&str] = &["curvature-alignment"];
+/// subcommand that computes a field (`field`, `ricci`, `remesh`).
+pub const FIELD_OPTIONS: &[&str] = &["curvature-alignment", "strokes"];
 
-/// The [`FieldOptions`] given by [`FIELD_OPTIONS`] in `args`.
+/// The [`FieldOptions`] given by [`FIELD_OPTIONS`] in `args`; `--strokes
+/// FILE` is read and parsed here ([`parse_strokes`]), checked against the
+/// mesh by the caller ([`check_strokes`]).
 pub fn field_options(args: &Args) -> Result<FieldOptions, Error> {
     let mut options = FieldOptions::default();
     if let Some(weight) = args.value::<f64>("curvature-alignment")? {
         options = options.with_curvature_alignment(weight);
+    }
+    if let Some(file) = args.text("strokes") {
+        let text = std::fs::read_to_string(file)
+            .map_err(|e| Error::invalid_option("--strokes", format!("cannot read {file}: {e}")))?;
+        options = options.with_strokes(parse_strokes(&text)?);
     }
     Ok(options)
 }
@@ -27,6 +34,7 @@ pub fn run(raw: &[String]) -> Result<serde_json::Value, Error> {
     args.reject_unknown(&known)?;
     let input = input::load(&args)?;
     let options = field_options(&args)?;
+    check_strokes(&input.mesh, &options.strokes)?;
     let start = Instant::now();
     let field = compute_cross_field(&input.mesh, &input.features, &options)?;
     let ms = start.elapsed().as_secs_f64() * 1e3;

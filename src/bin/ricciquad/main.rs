@@ -21,9 +21,10 @@ commands:
   info MESH [--feature-angle DEG] [--features FILE [--replace-features]] [--min-curve-edges K] [--format F] [--repair]
        [--weld-tolerance F (default 1e-9 of the diagonal; 0: exact)] [--max-faces N (default 5000000)] [--max-vertices N (default 15000000)]
       counts, topology and features of a mesh, as JSON
-  field MESH [--curvature-alignment W] [input options as for info]
-      the feature-aligned cross field: singularities with their indices, counts, energy, time
-  ricci MESH [input options] [--curvature-alignment W] [--cones field|farthest | --no-cones] [--no-flips] [--tolerance T]
+  field MESH [--curvature-alignment W] [--strokes FILE] [input options as for info]
+      the feature-aligned cross field: singularities with their indices, counts, energy, time;
+      --strokes FILE: orientation strokes the field follows, one polyline per line as x y z x y z … (# comments)
+  ricci MESH [input options] [--curvature-alignment W] [--strokes FILE] [--cones field|farthest | --no-cones] [--no-flips] [--tolerance T]
            [--max-iterations N] [--gauge zero-mean|unit-area|pin:V]
       flat metric with cones by dynamic Ricci flow (exit code 3 if it does not converge), as JSON
   param MESH [input options] [--faces N | --edge-length L] [--curvature-alignment W] [--no-quantize] [--stages DIR]
@@ -31,7 +32,7 @@ commands:
       --stages DIR writes cut.obj, layout.obj and param.obj (uv per corner)
 
   remesh MESH -o OUT.obj [--faces N | --edge-length L] [--report REPORT.json] [--stages DIR]
-           [--curvature-alignment W] [--min-component-faces K] [--small-components drop|copy] [--refine-hausdorff F]
+           [--curvature-alignment W] [--strokes FILE] [--min-component-faces K] [--small-components drop|copy] [--refine-hausdorff F]
            [--retry-curvature-alignment W] [--no-retry-densities] [--no-validate]
            [input options]
       the whole method: an all-quad mesh following the features; prints the report as JSON

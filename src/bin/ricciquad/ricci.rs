@@ -12,7 +12,7 @@ use crate::args::Args;
 use crate::field::{field_options, FIELD_OPTIONS};
 use crate::input;
 use ricciquad::clock::Stopwatch;
-use ricciquad::field::compute_cross_field;
+use ricciquad::field::{check_strokes, compute_cross_field};
 use ricciquad::mesh::VertexId;
 use ricciquad::ricci::{farthest_quarter_cones, ricci_flow, CurvatureTargets, Gauge, RicciOptions};
 use ricciquad::Error;
@@ -62,6 +62,7 @@ pub fn run(raw: &[String]) -> Result<serde_json::Value, Error> {
         (true, Some(_)) => return Err(Error::invalid_option("--no-cones", "cannot be combined with --cones")),
         (true, None) => ("none", CurvatureTargets::no_cones(mesh, &lengths)),
         (false, None | Some("field")) => {
+            check_strokes(mesh, &field_options.strokes)?;
             let clock = Stopwatch::start();
             let field = compute_cross_field(mesh, &input.features, &field_options)?;
             field_ms = Some(clock.elapsed_ms());
