@@ -5,7 +5,8 @@
 //! ([`PrimitiveGrid`] over the faces). Each segment a → b is walked in steps
 //! of [`STEP_FRACTION`] of the smallest altitude of the face the current
 //! point projects onto, so the projected path cannot jump over a face of
-//! ordinary shape (it could only miss the tip of a corner it clips). Every
+//! ordinary shape (it could only miss the tip of a corner it clips); never
+//! less than [`MIN_STEP_FRACTION`] of the mean step (needles). Every
 //! sample gives the face it lands on the segment's direction d = (b − a)/|b − a|
 //! projected into the face's tangent plane, w = (d·e1) + i(d·e2) in the frame
 //! of [`super::face_frames`], as the 4th power w⁴/|w|³ = |w|·e^{4iφ} (the
@@ -39,6 +40,10 @@ pub const OFF_SURFACE_FRACTION: f64 = 0.05;
 /// the face under the current point: below 1, consecutive samples on a
 /// straight projected path fall in the same or adjacent faces.
 const STEP_FRACTION: f64 = 0.5;
+/// Smallest step, as a fraction of the mean step over the faces: a needle
+/// lying along the stroke would otherwise stall the walk in steps of its
+/// tiny altitude.
+const MIN_STEP_FRACTION: f64 = 1.0 / 16.0;
 
 /// Checks the strokes' shapes (at least 2 points each, finite coordinates)
 /// and that every point is within [`OFF_SURFACE_FRACTION`] of the
@@ -145,8 +150,8 @@ pub(crate) fn stroke_targets(
     }
     let surface = SurfaceGrid::new(mesh);
     let step = step_lengths(mesh);
-    // Where a sample is off this component, walk on at the mean step.
     let mean_step = step.as_slice().iter().sum::<f64>() / step.len().max(1) as f64;
+    let min_step = MIN_STEP_FRACTION * mean_step;
     for stroke in strokes {
         for pair in stroke.windows(2) {
             let (a, b) = (Vec3::from(pair[0]), Vec3::from(pair[1]));
@@ -154,20 +159,30 @@ pub(crate) fn stroke_targets(
             let Some(d) = (b - a).try_normalize(0.0) else { continue };
             let mut t = 0.0;
             while t < chord {
-                let hit = surface.grid.closest(&(a + d * t)).filter(|c| c.distance <= surface.tolerance);
-                let advance = hit.map_or(mean_step, |c| step[FaceId(c.index as u32)]).min(chord - t);
-                if let Some(c) = hit {
-                    let f = FaceId(c.index as u32);
+                let Some(closest) = surface.grid.closest(&(a + d * t)) else { break };
+                let on_surface = closest.distance <= surface.tolerance;
+                // Off this component the distance to it is 1-Lipschitz along
+                // the stroke: the next (distance − tolerance) cannot be within
+                // the tolerance, so skip it (a stroke on another component).
+                let rest = chord - t;
+                let advance = match on_surface {
+                    true => step[FaceId(closest.index as u32)],
+                    false => closest.distance - surface.tolerance,
+                }
+                .max(min_step);
+                if on_surface {
+                    let f = FaceId(closest.index as u32);
                     let [e1, e2] = frames[f];
                     let w = Complex::new(d.dot(&e1), d.dot(&e2));
                     let norm = w.norm();
                     if norm > 0.0 {
                         // |w|·e^{4iφ} = w⁴/|w|³.
-                        sum[f] += w.powi(4) / (norm * norm * norm) * advance;
+                        sum[f] += w.powi(4) / (norm * norm * norm) * advance.min(rest);
                     }
-                    length[f] += advance;
+                    length[f] += advance.min(rest);
                 }
-                t += advance;
+                // Exactly `chord` at the end, so rounding cannot add a step.
+                t = if advance >= rest { chord } else { t + advance };
             }
         }
     }
