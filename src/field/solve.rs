@@ -6,8 +6,8 @@
 //! free faces with the constrained faces fixed (Ray et al. 2008 §4; Knöppel
 //! et al. 2013 §5–6). The second sum holds the soft alignment terms
 //! ([`SoftTargets`]): principal curvature, k_f = λ m_f, and orientation
-//! strokes, k_f = λ_s m_f on the faces a stroke crosses. Its normal equations A z = b have a Hermitian positive
-//! (semi)definite A, solved in the real form: each complex entry a becomes
+//! strokes, k_f = λ_s m_f on the faces a stroke crosses. Its normal
+//! equations A z = b have a Hermitian positive (semi)definite A, solved in the real form: each complex entry a becomes
 //! the 2×2 block [[Re a, −Im a], [Im a, Re a]], which makes the real matrix
 //! symmetric. Per connected set of free faces:
 //!
