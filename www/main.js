@@ -11,8 +11,16 @@
 //
 // The 3D views share one canvas and camera; the 2D views (flat disk, uv
 // domain) have their own canvas that pans and zooms.
+//
+// Live editing (issue 19): the edit tools (add feature, erase feature,
+// stroke) turn presses on the 3D view into edits of the input mesh. The
+// edit worker (edit-worker.js) picks and finds paths and curves; the page
+// keeps the edits and their history (edits.js), has the renderer draw them
+// over every stage, and has the pipeline worker re-solve the open mesh
+// with them ('solve', see worker.js) after every change.
 
 import { listen } from './controls.js';
+import { EditHistory } from './edits.js';
 import { drawPlots } from './plot.js';
 import { Renderer } from './renderer.js';
 import { POINT_COLORS as rgb } from './scenes.js';
@@ -107,22 +115,58 @@ const ui = {
   jacobian: $('show-jacobian'),
   original: $('show-original'),
   resetView: $('reset-view'),
+  tools: [...document.querySelectorAll('[data-tool]')],
+  toolHint: $('tool-hint'),
+  undo: $('undo'),
+  redo: $('redo'),
+  clearEdits: $('clear-edits'),
+  editSummary: $('edit-summary'),
+  showEdits: $('show-edits'),
+  downloadFeatures: $('download-features'),
+  downloadStrokes: $('download-strokes'),
 };
 
-/** Runs jobs on a pipeline worker, replacing the worker after a crash or a cancel. */
+/** What each edit tool does, for the hint line. */
+const TOOL_HINTS = {
+  view: 'View: drag to orbit, right or Shift+drag to pan, wheel to zoom. Pick a tool to edit the features or draw strokes; every edit re-solves.',
+  feature: 'Add feature: click two vertices, or drag along the surface: the shortest edge path becomes a feature curve. Right-drag orbits.',
+  erase: 'Erase feature: click a feature curve (or drag across several) to remove its edges. Right-drag orbits.',
+  stroke: 'Stroke: drag across the surface; the cross field turns to follow the line. Right-drag orbits.',
+};
+
+/**
+ * Runs jobs on a pipeline worker, replacing the worker after a crash or a
+ * cancel, or when a new job comes while one runs (wasm cannot be
+ * interrupted, and a stale solve is not worth waiting for). A job opens a
+ * file and solves it (`run`), or re-solves the open file with new options
+ * or edits (`solve`); a fresh worker is sent the open file first.
+ */
 class Pipeline {
   constructor(handlers) {
     this.handlers = handlers;
     this.current = 0;
+    this.busy = false;
+    this.session = null; // { name, bytes, options } of the open file
     this.#spawn();
   }
 
-  /** Starts a job; earlier jobs' messages are ignored from now on. */
-  run(name, bytes, options) {
+  /** Opens a file and solves it; earlier jobs' messages are ignored from now on. */
+  run(name, bytes, options, edits) {
     const id = ++this.current;
-    // A copy goes to the worker (transferred), the caller keeps its bytes for re-runs.
-    const copy = bytes.slice(0);
-    this.worker.postMessage({ type: 'run', id, name, bytes: copy, options }, [copy]);
+    if (this.busy) this.#respawn();
+    this.session = { name, bytes, options };
+    this.#open(id, true);
+    this.#solve(id, options, edits);
+    return id;
+  }
+
+  /** Solves the open file again with `options` and `edits` (see worker.js). */
+  solve(options, edits) {
+    if (!this.session) return 0;
+    const id = ++this.current;
+    if (this.busy) this.#respawn();
+    if (!this.opened) this.#open(id, false);
+    this.#solve(id, options, edits);
     return id;
   }
 
@@ -132,11 +176,27 @@ class Pipeline {
     this.#respawn();
   }
 
+  #open(id, announce) {
+    const { name, bytes, options } = this.session;
+    // A copy goes to the worker (transferred), the page keeps its bytes for re-runs.
+    const copy = bytes.slice(0);
+    this.worker.postMessage({ type: 'open', id, name, bytes: copy, options, announce }, [copy]);
+    this.opened = true;
+  }
+
+  #solve(id, options, edits) {
+    this.busy = true;
+    this.worker.postMessage({ type: 'solve', id, options, edits });
+  }
+
   #spawn() {
+    this.opened = false;
+    this.busy = false;
     this.worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
     this.worker.onmessage = ({ data }) => {
       if (data.type === 'ready') this.handlers.ready?.(data);
       if (data.id !== this.current) return;
+      if (data.type === 'result' || data.type === 'error') this.busy = false;
       if (data.type === 'error' && data.panic) this.#respawn();
       this.handlers[data.type]?.(data);
     };
@@ -151,6 +211,62 @@ class Pipeline {
   #respawn() {
     this.worker.terminate();
     this.#spawn();
+  }
+}
+
+/**
+ * The edit tools' worker (edit-worker.js, which lists the messages). Pointer
+ * moves are coalesced: at most one waits for its reply, later ones replace
+ * each other, so a slow pick never queues up a drag.
+ */
+class EditTools {
+  constructor(handlers) {
+    this.handlers = handlers;
+    this.waiting = 0; // begin/extend messages without their preview yet
+    this.queued = null;
+    this.worker = new Worker(new URL('./edit-worker.js', import.meta.url), { type: 'module' });
+    this.worker.onmessage = ({ data }) => {
+      if (data.type === 'preview' && this.waiting > 0) {
+        this.waiting -= 1;
+        if (this.queued && !this.waiting) this.#send(this.queued);
+        this.queued = null;
+      }
+      this.handlers[data.type]?.(data);
+    };
+  }
+
+  mesh(positions, triangles) {
+    this.worker.postMessage({ type: 'mesh', positions, triangles }, [positions.buffer, triangles.buffer]);
+  }
+
+  features(edges) {
+    this.worker.postMessage({ type: 'features', edges }, [edges.buffer]);
+  }
+
+  begin(tool, x, y, camera) {
+    this.queued = null;
+    this.#send({ type: 'begin', tool, x, y, camera });
+  }
+
+  drag(x, y, camera) {
+    const message = { type: 'extend', x, y, camera };
+    if (this.waiting) this.queued = message;
+    else this.#send(message);
+  }
+
+  end(x, y, camera, dragged) {
+    this.queued = null;
+    this.worker.postMessage({ type: 'end', x, y, camera, dragged });
+  }
+
+  cancel() {
+    this.queued = null;
+    this.worker.postMessage({ type: 'cancel' });
+  }
+
+  #send(message) {
+    this.waiting += 1;
+    this.worker.postMessage(message);
   }
 }
 
@@ -179,6 +295,9 @@ const renderer = startRenderer({
   drawn({ seq }) {
     ui.views.dataset.drawn = String(seq); // tests wait for drawn = shown
   },
+  camera({ camera }) {
+    state.camera = camera; // what the edit tools unproject the pointer with
+  },
   png({ blob }) {
     download(`${baseName()}-${state.tab}.png`, blob);
   },
@@ -201,7 +320,13 @@ const state = {
   lastStep: '',
   residual: null,
   ticker: 0,
+  keepEdits: false, // the run in flight is of the same mesh: its edits stay
+  camera: null, // the 3D view's last drawn camera
+  tool: 'view',
+  anchor: false, // the add-feature tool has its first vertex
+  edited: 0, // edit gestures finished (tests wait on this)
 };
+const edits = new EditHistory();
 let runs = 0; // finished runs, successful or not (tests wait on this)
 
 const pipeline = new Pipeline({
@@ -215,7 +340,12 @@ const pipeline = new Pipeline({
   },
   input({ positions, triangles, featureEdges, corners, info }) {
     const mesh = { positions, triangles, featureEdges, corners };
+    // The edit tools get their own copy of the mesh; the renderer the arrays.
+    editTools.mesh(positions.slice(), triangles.slice());
+    if (state.keepEdits) edits.setDetected(featureEdges);
+    else edits.reset(positions.length / 3, featureEdges);
     renderer.post({ type: 'mesh', mesh }, buffers(mesh));
+    editsChanged({ solve: false });
     state.mesh = { info };
     state.result = null;
     showInfo(info);
@@ -232,7 +362,8 @@ const pipeline = new Pipeline({
     renderer.post({ type: 'result', result: { arrays, patchCount, conformalRange } }, buffers(moved));
     state.result = { ...result, arrays: Object.fromEntries(PAGE_ARRAYS.map((name) => [name, arrays[name]])) };
     setBusy(false);
-    ui.modelName.textContent = `${state.input.name} · ${(result.elapsedMs / 1000).toFixed(1)} s · ${grouped(result.report.quad.quads)} quads`;
+    const edited = edits.isEmpty ? '' : ' · edited';
+    ui.modelName.textContent = `${state.input.name} · ${(result.elapsedMs / 1000).toFixed(1)} s · ${grouped(result.report.quad.quads)} quads${edited}`;
     fillReport(result.report);
     showTab(state.tab);
     setDownloads();
@@ -250,6 +381,32 @@ const pipeline = new Pipeline({
   },
 });
 
+const editTools = new EditTools({
+  preview({ points, segments, anchor }) {
+    state.anchor = !!anchor;
+    if (state.tool === 'feature') showHint();
+    renderer.post({ type: 'preview', points, segments, anchor }, [points.buffer]);
+  },
+  commit({ tool, edges, stroke }) {
+    renderer.post({ type: 'preview', points: new Float32Array(0), anchor: null });
+    state.anchor = false;
+    const changed = tool === 'feature' ? edits.addFeatures(edges) : tool === 'erase' ? edits.eraseFeatures(edges) : edits.addStroke(stroke);
+    endGesture(changed ? 'commit' : 'none: nothing changed');
+    if (changed) editsChanged();
+  },
+  none({ message }) {
+    renderer.post({ type: 'preview', points: new Float32Array(0), anchor: null });
+    endGesture(`none: ${message}`);
+  },
+});
+
+/** Marks an edit gesture finished (tests wait on `data-edited`). */
+function endGesture(outcome) {
+  document.body.dataset.editOutcome = outcome;
+  document.body.dataset.edited = String(++state.edited);
+  showHint(outcome.startsWith('none') && outcome !== 'none: nothing changed' ? outcome.slice(6) : null);
+}
+
 /** The ArrayBuffers of an object's typed arrays, to move them to a worker. */
 function buffers(arrays) {
   return Object.values(arrays).map((a) => a.buffer);
@@ -262,8 +419,17 @@ function finish(outcome) {
   if (state.input) document.body.dataset.model = state.input.name;
 }
 
-/** Runs the pipeline on a file's bytes with the current options. */
-function run(name, bytes) {
+/**
+ * Runs the pipeline on a file's bytes with the current options. A new file
+ * drops the edits; `keepEdits` (the same file again: Remesh, stage 0) keeps
+ * them, and a new feature angle re-detects the features they edit.
+ */
+function run(name, bytes, { keepEdits = false } = {}) {
+  state.keepEdits = keepEdits && state.input?.bytes === bytes;
+  if (!state.keepEdits) {
+    edits.reset(0, []);
+    setTool(state.tool); // drops a half-done gesture
+  }
   state.input = { name, bytes };
   state.mesh = null;
   state.residual = null;
@@ -271,7 +437,19 @@ function run(name, bytes) {
   showError(null);
   setBusy(true);
   document.body.dataset.state = 'loading';
-  pipeline.run(name, bytes, currentOptions(name));
+  pipeline.run(name, bytes, currentOptions(name), edits.payload());
+  writeHash();
+}
+
+/** Solves the open mesh again with the current options and edits (an edit, the density slider). */
+function resolve() {
+  if (!state.input || !state.mesh) return;
+  state.residual = null;
+  state.lastStep = 'Solving with the edits…';
+  showError(null);
+  setBusy(true);
+  document.body.dataset.state = 'loading';
+  pipeline.solve(currentOptions(state.input.name), edits.payload());
   writeHash();
 }
 
@@ -402,6 +580,57 @@ function fillReport(report) {
 function setDownloads() {
   ui.downloadObj.disabled = !state.result;
   ui.downloadReport.disabled = !state.result;
+  ui.downloadFeatures.disabled = !state.mesh;
+  ui.downloadStrokes.disabled = !edits.current.strokes.length;
+}
+
+// ---- edits ------------------------------------------------------------------
+
+/**
+ * After the edits changed (an edit, undo, redo, clear, a new mesh): the
+ * overlay, the edit tools' feature set, the buttons and, with `solve`, a
+ * new solve of the open mesh.
+ */
+function editsChanged({ solve = true } = {}) {
+  renderer.post({ type: 'edits', features: edits.addedEdges(), strokes: edits.current.strokes.map((s) => Float32Array.from(s)) });
+  const features = edits.featureEdges();
+  const body = document.body.dataset;
+  body.featureEdges = String(features.length / 2);
+  body.addedEdges = String(edits.current.added.size);
+  body.erasedEdges = String(edits.current.removed.size);
+  body.strokes = String(edits.current.strokes.length);
+  editTools.features(features);
+  ui.undo.disabled = !edits.canUndo;
+  ui.redo.disabled = !edits.canRedo;
+  ui.clearEdits.disabled = edits.isEmpty;
+  ui.editSummary.textContent = edits.summary();
+  setDownloads();
+  showLegend(state.tab);
+  if (solve) resolve();
+}
+
+function setTool(tool) {
+  if (!TOOL_HINTS[tool]) return;
+  state.tool = tool;
+  state.anchor = false;
+  for (const button of ui.tools) button.setAttribute('aria-pressed', String(button.dataset.tool === tool));
+  ui.views.dataset.tool = tool;
+  editTools.cancel();
+  showHint();
+}
+
+/** The active tool's hint, or `message` (why the last gesture did nothing). */
+function showHint(message = null) {
+  const text = state.tool === 'feature' && state.anchor ? 'Add feature: now click the vertex where the curve ends (Esc cancels).' : TOOL_HINTS[state.tool];
+  ui.toolHint.textContent = message ? `${text} (${message.replace(/^./, (c) => c.toUpperCase())}.)` : text;
+}
+
+function undo() {
+  if (edits.undo()) editsChanged();
+}
+
+function redo() {
+  if (edits.redo()) editsChanged();
 }
 
 // ---- tabs -------------------------------------------------------------------
@@ -492,6 +721,10 @@ function plotPanels(stage) {
 function showLegend(stage) {
   const dot = (color, text) => `<span class="dot" style="background:rgb(${color.map((c) => Math.round(c * 255)).join(',')})"></span>${text}`;
   const a = state.result?.arrays;
+  const mine = [
+    edits.current.added.size ? '<span class="swatch" style="background:#ff4dd9"></span>your features' : '',
+    edits.current.strokes.length ? '<span class="swatch" style="background:#33f2f2"></span>strokes' : '',
+  ].filter(Boolean).join(' · ');
   const legends = {
     input: state.mesh ? `<span class="swatch" style="background:#ff7a29"></span>features · ${dot(rgb.corner, 'corners')}` : '',
     field: a ? `${dot(rgb.valence3, `+¼ (${count(a.singularityIndices, 1)})`)} ${dot(rgb.valence5, `−¼ (${count(a.singularityIndices, -1)})`)} ${dot(rgb.other, 'other')}` : '',
@@ -501,8 +734,9 @@ function showLegend(stage) {
     motorcycle: a ? `${state.result.patchCount} patches · ${a.motorcycleOffsets.length - 1} separatrices` : '',
     quad: a ? `${dot(rgb.valence3, 'valence 3')} ${dot(rgb.valence5, 'valence 5')} ${dot(rgb.other, 'other')}` : '',
   };
-  ui.legend.innerHTML = legends[stage] ?? '';
-  ui.legend.hidden = !legends[stage];
+  const legend = [legends[stage], mine].filter(Boolean).join(' · ');
+  ui.legend.innerHTML = legend;
+  ui.legend.hidden = !legend;
 }
 
 const count = (array, value) => array.reduce((n, x) => n + (x === value ? 1 : 0), 0);
@@ -570,6 +804,12 @@ ui.downloadReport.addEventListener('click', () => {
   if (state.result) download(`${baseName()}-report.json`, new Blob([JSON.stringify(state.result.report, null, 2)], { type: 'application/json' }));
 });
 ui.downloadPng.addEventListener('click', () => renderer.post({ type: 'png' }));
+ui.downloadFeatures.addEventListener('click', () => {
+  if (state.mesh) download(`${baseName()}-features.txt`, new Blob([edits.featuresText(state.input?.name)], { type: 'text/plain' }));
+});
+ui.downloadStrokes.addEventListener('click', () => {
+  if (edits.current.strokes.length) download(`${baseName()}-strokes.txt`, new Blob([edits.strokesText(state.input?.name)], { type: 'text/plain' }));
+});
 
 // ---- controls ---------------------------------------------------------------
 
@@ -581,7 +821,7 @@ ui.fileInput.addEventListener('change', () => {
 ui.defaultModel.addEventListener('click', () => runModel(DEFAULT_MODEL));
 ui.model.addEventListener('change', () => runModel(ui.model.value));
 ui.remesh.addEventListener('click', () => {
-  if (state.input) run(state.input.name, state.input.bytes);
+  if (state.input) run(state.input.name, state.input.bytes, { keepEdits: true });
   else runModel(ui.model.value);
 });
 ui.cancel.addEventListener('click', () => {
@@ -592,6 +832,10 @@ ui.cancel.addEventListener('click', () => {
 });
 ui.facesRange.addEventListener('input', () => {
   ui.faces.value = ui.facesRange.value;
+});
+// Letting go of the density slider solves again (the same mesh and edits).
+ui.facesRange.addEventListener('change', () => {
+  if (state.mesh) resolve();
 });
 ui.faces.addEventListener('input', () => {
   if (ui.faces.value) ui.facesRange.value = ui.faces.value;
@@ -604,10 +848,11 @@ for (const control of [ui.faces, ui.featureAngle]) {
 ui.validate.addEventListener('change', writeHash);
 // Stage 0 changes every later stage: run again, as for the repair.
 ui.retessellate.addEventListener('change', () => {
-  if (state.input) run(state.input.name, state.input.bytes);
+  if (state.input) run(state.input.name, state.input.bytes, { keepEdits: true });
   else writeHash();
 });
-// Repair changes what is read at all: re-run at once, as the error message suggests.
+// Repair changes what is read at all (and the vertex ids the edits name):
+// re-run at once, as the error message suggests, without the edits.
 ui.repair.addEventListener('change', () => {
   if (state.input) run(state.input.name, state.input.bytes);
 });
@@ -627,9 +872,39 @@ ui.resetView.addEventListener('click', () => {
 });
 // The canvases' events drive the renderer's cameras, and it is told their
 // sizes in CSS pixels (ResizeObservers run after layout: no layout forced).
-for (const canvas of [ui.canvas, ui.canvas2d]) {
-  listen(canvas, (op, ...args) => renderer.post({ type: 'camera', view: canvas.id, op, args }));
-}
+listen(ui.canvas2d, (op, ...args) => renderer.post({ type: 'camera', view: 'view2d', op, args }));
+// The 3D view also takes the edit tools' presses.
+listen(ui.canvas, (op, ...args) => renderer.post({ type: 'camera', view: 'view', op, args }), {
+  active: () => state.tool !== 'view' && !!state.mesh && !!state.camera,
+  down: (x, y) => editTools.begin(state.tool, x, y, state.camera),
+  drag: (x, y) => editTools.drag(x, y, state.camera),
+  up: (x, y, dragged) => editTools.end(x, y, state.camera, dragged),
+});
+ui.showEdits.addEventListener('change', () => renderer.post({ type: 'options', options: { edits: ui.showEdits.checked } }));
+for (const button of ui.tools) button.addEventListener('click', () => setTool(button.dataset.tool));
+ui.undo.addEventListener('click', undo);
+ui.redo.addEventListener('click', redo);
+ui.clearEdits.addEventListener('click', () => {
+  if (edits.clear()) editsChanged();
+});
+// Shortcuts: Ctrl+Z / Ctrl+Shift+Z (or Ctrl+Y) undo and redo the edits;
+// V, F, E, S pick a tool; Esc drops a half-done gesture. Not while typing.
+const TOOL_KEYS = { v: 'view', f: 'feature', e: 'erase', s: 'stroke' };
+document.addEventListener('keydown', (e) => {
+  const typing = e.target instanceof HTMLElement && (e.target.isContentEditable || ['INPUT', 'SELECT', 'TEXTAREA'].includes(e.target.tagName) && e.target.type !== 'checkbox');
+  if (typing) return;
+  const key = e.key.toLowerCase();
+  if ((e.ctrlKey || e.metaKey) && !e.altKey && (key === 'z' || key === 'y')) {
+    e.preventDefault();
+    if (key === 'y' || e.shiftKey) redo();
+    else undo();
+  } else if (!e.ctrlKey && !e.metaKey && !e.altKey && TOOL_KEYS[key]) {
+    setTool(TOOL_KEYS[key]);
+  } else if (e.key === 'Escape' && state.tool !== 'view') {
+    if (state.anchor) setTool(state.tool);
+    else setTool('view');
+  }
+});
 const canvasSizes = new ResizeObserver((entries) => {
   for (const { target, contentRect } of entries) {
     const size = { width: contentRect.width, height: contentRect.height, dpr: window.devicePixelRatio || 1 };
@@ -670,5 +945,7 @@ window.addEventListener('drop', (e) => {
 });
 
 const initialModel = readHash(); // before showTab, which writes the hash
+setTool('view');
+editsChanged({ solve: false });
 showTab(state.tab);
 runModel(initialModel);

@@ -22,19 +22,31 @@
 //   { type: 'camera', view, op, args }   op: 'orbit', 'pan', 'zoom', 'frame'
 //   { type: 'options', options }    { wireframe, highlight, points }
 //   { type: 'png' }                 the 3D view as a PNG
+//   { type: 'edits', features, strokes }  the page's edits, drawn over every 3D
+//                                   scene: features, vertex pairs of the input
+//                                   mesh (Uint32Array); strokes, flat xyz polylines
+//   { type: 'preview', points, segments, anchor }  the edit gesture going on:
+//                                   a polyline (or segment pairs with `segments`),
+//                                   flat xyz, and a marked point [x, y, z] or null
 // renderer → page:
 //   { type: 'drawn', seq }          show `seq` is on screen (both views)
+//   { type: 'camera', camera }      after each 3D frame: { modelView, proj, width,
+//                                   height }, what the page's picking unprojects with
 //   { type: 'png', blob }
 //   { type: 'error', message }      nothing can be drawn (no WebGL2)
 //
 // Scenes are built lazily, the first time their stage is shown, and kept
-// until the next mesh, so switching tabs costs one redraw.
+// until the next mesh or result, so switching tabs costs one redraw. The
+// edits overlay is separate from the scenes: it stays over every stage.
 
 import { Viewer, nextFrame } from './viewer.js';
 import { buildFlatScene, buildScene } from './scenes.js';
 
 /** The stages with a flat view next to the 3D one. */
 const FLAT_STAGES = ['cut', 'param'];
+
+/** Overlay colours: user feature edges, strokes, the gesture going on. */
+const EDIT_COLORS = { feature: [1.0, 0.3, 0.85], stroke: [0.2, 0.95, 0.95], preview: [1.0, 1.0, 0.55] };
 
 export class Renderer {
   /**
@@ -48,10 +60,14 @@ export class Renderer {
     this.flatScenes = new Map(); // stage → 2D scene
     this.retired = []; // scenes of the previous mesh, freed at the next show
     this.viewers = null;
+    this.edits = { features: new Uint32Array(0), strokes: [] };
+    this.preview = null;
     try {
       // The flat view is first needed after a run: its pipelines compile then,
       // not at start, where they would compete with the first run for the CPU.
       this.viewers = { view: new Viewer(canvases.view), view2d: new Viewer(canvases.view2d, { flat: true, warmUp: false }) };
+      this.viewers.view.onDraw = ({ modelView, proj, width, height }) =>
+        post({ type: 'camera', camera: { modelView: Array.from(modelView), proj: Array.from(proj), width, height } });
     } catch (error) {
       post({ type: 'error', message: error.message });
     }
@@ -64,9 +80,22 @@ export class Renderer {
       case 'mesh':
         this.#retireScenes();
         this.data = { mesh: message.mesh, result: null };
+        this.edits = { features: new Uint32Array(0), strokes: [] };
+        this.preview = null;
+        this.#overlay();
         break;
       case 'result':
+        // A re-solve of the same mesh (an edit) replaces every stage's scene.
+        this.#retireScenes();
         this.data.result = message.result;
+        break;
+      case 'edits':
+        this.edits = { features: message.features, strokes: message.strokes };
+        this.#overlay();
+        break;
+      case 'preview':
+        this.preview = message.points?.length || message.anchor ? message : null;
+        this.#overlay();
         break;
       case 'show':
         this.#show(message);
@@ -130,6 +159,34 @@ export class Renderer {
     return this.flatScenes.get(stage);
   }
 
+  /** Rebuilds the 3D view's overlay from the edits and the preview. */
+  #overlay() {
+    const { view } = this.viewers;
+    const positions = this.data.mesh?.positions;
+    if (!positions) {
+      view.setOverlay(null);
+      return;
+    }
+    const lines = [];
+    const points = [];
+    const add = (segments, vertices, color, size) => {
+      if (segments.length) lines.push(view.createLines(segments, color));
+      if (vertices.length) points.push(view.createPoints(vertices, fill(vertices.length / 3, color), size));
+    };
+    const f = this.edits.features;
+    const segments = new Float32Array(f.length * 3);
+    for (let i = 0; i < f.length; i++) segments.set(positions.subarray(3 * f[i], 3 * f[i] + 3), 3 * i);
+    add(segments, segments, EDIT_COLORS.feature, 4);
+    for (const s of this.edits.strokes) add(polylineSegments(s), Float32Array.from(s), EDIT_COLORS.stroke, 4);
+    const p = this.preview;
+    if (p) {
+      const pts = Float32Array.from(p.points ?? []);
+      add(p.segments ? pts : polylineSegments(pts), pts, EDIT_COLORS.preview, 5);
+      if (p.anchor) points.push(view.createPoints(Float32Array.from(p.anchor), Float32Array.from(EDIT_COLORS.preview), 11));
+    }
+    view.setOverlay(lines.length || points.length ? { lines, points } : null);
+  }
+
   #retireScenes() {
     const { view, view2d } = this.viewers;
     for (const scene of this.scenes.values()) this.retired.push({ viewer: view, scene });
@@ -156,4 +213,21 @@ export class Renderer {
       : await new Promise((resolve) => canvas.toBlob(resolve, 'image/png'));
     this.post({ type: 'png', blob });
   }
+}
+
+/** A polyline's segments (2 endpoints each), flat xyz. */
+function polylineSegments(points) {
+  const n = points.length / 3;
+  const out = new Float32Array(Math.max(0, n - 1) * 6);
+  for (let i = 0; i + 1 < n; i++) {
+    for (let k = 0; k < 6; k++) out[6 * i + k] = points[3 * i + k];
+  }
+  return out;
+}
+
+/** `count` copies of an rgb colour, flat. */
+function fill(count, color) {
+  const out = new Float32Array(count * 3);
+  for (let i = 0; i < count; i++) out.set(color, 3 * i);
+  return out;
 }

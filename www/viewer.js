@@ -14,6 +14,8 @@
 //     a quad mesh drawn as triangle pairs hides its diagonals that way.
 //   - lines: GL line segments of one colour (cross glyphs, uv feature lines);
 //   - points: round points, one colour each (corners, cones, irregular vertices).
+// An *overlay* ({ lines?: [], points?: [] }, `setOverlay`) is drawn over
+// every scene: the page's edits (user features, strokes, the gesture going on).
 //
 // Camera (3D): orbit, pan and zoom, driven by `orbit`, `pan`, `zoom` and
 // `frameScene` (controls.js turns pointer, wheel and key events into these).
@@ -188,8 +190,11 @@ export class Viewer {
     this.surfaceProgram = program(gl, SURFACE_VS, SURFACE_FS);
     this.pointProgram = program(gl, POINT_VS, POINT_FS);
     this.lineProgram = program(gl, LINE_VS, LINE_FS);
-    this.options = { wireframe: false, highlight: true, points: true };
+    this.options = { wireframe: false, highlight: true, points: true, edits: true };
     this.scene = null;
+    this.overlay = null;
+    /** Called after each frame drawn with its camera: ({ modelView, proj, width, height }) in CSS pixels. */
+    this.onDraw = null;
     this.camera = { target: [0, 0, 0], distance: 3, yaw: flat ? 0 : DEFAULT_YAW, pitch: flat ? 0 : DEFAULT_PITCH, radius: 1 };
     this.fitted = false; // the camera is where frameScene put it: no orbit, pan or zoom since
     // CSS pixels and device pixels per CSS pixel, until `resize` says otherwise.
@@ -301,7 +306,15 @@ export class Viewer {
     else if (changed) this.redraw();
   }
 
-  /** Changes display options ({ wireframe, highlight, points }) and redraws. */
+  /** Shows `overlay` ({ lines?, points? }) over every scene, freeing the previous one; null: none. */
+  setOverlay(overlay) {
+    if (this.overlay === overlay) return;
+    this.disposeScene(this.overlay);
+    this.overlay = overlay;
+    this.redraw();
+  }
+
+  /** Changes display options ({ wireframe, highlight, points, edits }) and redraws. */
   setOptions(options) {
     Object.assign(this.options, options);
     this.redraw();
@@ -394,15 +407,27 @@ export class Viewer {
       gl.bindVertexArray(l.vao);
       gl.drawArrays(gl.LINES, 0, l.count);
     }
-    if (this.options.points) {
-      for (const pts of scene.points ?? []) {
+    const drawPoints = (list) => {
+      for (const pts of list ?? []) {
         const p = use(this.pointProgram);
         gl.uniform1f(p.uniform('uSize'), pts.size * dpr);
         gl.bindVertexArray(pts.vao);
         gl.drawArrays(gl.POINTS, 0, pts.count);
       }
+    };
+    if (this.options.points) drawPoints(scene.points);
+    const overlay = this.options.edits ? this.overlay : null;
+    if (overlay) {
+      for (const l of overlay.lines ?? []) {
+        const p = use(this.lineProgram);
+        gl.uniform3fv(p.uniform('uColor'), l.color);
+        gl.bindVertexArray(l.vao);
+        gl.drawArrays(gl.LINES, 0, l.count);
+      }
+      drawPoints(overlay.points);
     }
     gl.bindVertexArray(null);
+    this.onDraw?.({ modelView, proj, width: this.size.width, height: this.size.height });
   }
 
   #modelView() {
