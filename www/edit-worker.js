@@ -98,10 +98,10 @@ function step(h) {
 
 function end(message) {
   const g = gesture;
-  gesture = null;
   if (!g) return reply({ type: 'none', message: 'no gesture' });
   const h = hit(message);
   if (h && message.dragged) step(h);
+  gesture = null;
   if (g.tool === 'stroke') {
     if (g.points.length < 6) return reply({ type: 'none', message: 'a stroke needs a drag across the surface' });
     return reply({ type: 'commit', tool: 'stroke', stroke: Float64Array.from(g.points) });

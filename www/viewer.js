@@ -138,10 +138,11 @@ layout(location = 1) in vec3 aColor;
 uniform mat4 uModelView;
 uniform mat4 uProj;
 uniform float uSize;
+uniform float uLift;
 out vec3 vColor;
 void main() {
   gl_Position = uProj * (uModelView * vec4(aPos, 1.0));
-  gl_Position.z -= 0.003 * gl_Position.w;  // in front of the surface it sits on
+  gl_Position.z -= uLift * gl_Position.w;  // in front of the surface it sits on
   gl_PointSize = uSize;
   vColor = aColor;
 }`;
@@ -160,9 +161,10 @@ const LINE_VS = `#version 300 es
 layout(location = 0) in vec3 aPos;
 uniform mat4 uModelView;
 uniform mat4 uProj;
+uniform float uLift;
 void main() {
   gl_Position = uProj * (uModelView * vec4(aPos, 1.0));
-  gl_Position.z -= 0.0015 * gl_Position.w;
+  gl_Position.z -= uLift * gl_Position.w;
 }`;
 
 const LINE_FS = `#version 300 es
@@ -403,28 +405,33 @@ export class Viewer {
     if (this.flat) gl.disable(gl.DEPTH_TEST);
     for (const l of scene.lines ?? []) {
       const p = use(this.lineProgram);
+      gl.uniform1f(p.uniform('uLift'), 0.0015);
       gl.uniform3fv(p.uniform('uColor'), l.color);
       gl.bindVertexArray(l.vao);
       gl.drawArrays(gl.LINES, 0, l.count);
     }
-    const drawPoints = (list) => {
+    const drawPoints = (list, lift) => {
       for (const pts of list ?? []) {
         const p = use(this.pointProgram);
+        gl.uniform1f(p.uniform('uLift'), lift);
         gl.uniform1f(p.uniform('uSize'), pts.size * dpr);
         gl.bindVertexArray(pts.vao);
         gl.drawArrays(gl.POINTS, 0, pts.count);
       }
     };
-    if (this.options.points) drawPoints(scene.points);
+    if (this.options.points) drawPoints(scene.points, 0.003);
     const overlay = this.options.edits ? this.overlay : null;
     if (overlay) {
+      // Lifted further: the overlay lies on the input mesh, which the stage
+      // surfaces (re-tessellated, quads) only approximate.
       for (const l of overlay.lines ?? []) {
         const p = use(this.lineProgram);
+        gl.uniform1f(p.uniform('uLift'), 0.006);
         gl.uniform3fv(p.uniform('uColor'), l.color);
         gl.bindVertexArray(l.vao);
         gl.drawArrays(gl.LINES, 0, l.count);
       }
-      drawPoints(overlay.points);
+      drawPoints(overlay.points, 0.008);
     }
     gl.bindVertexArray(null);
     this.onDraw?.({ modelView, proj, width: this.size.width, height: this.size.height });
