@@ -891,7 +891,8 @@ ui.clearEdits.addEventListener('click', () => {
 // V, F, E, S pick a tool; Esc drops a half-done gesture. Not while typing.
 const TOOL_KEYS = { v: 'view', f: 'feature', e: 'erase', s: 'stroke' };
 document.addEventListener('keydown', (e) => {
-  const typing = e.target instanceof HTMLElement && (e.target.isContentEditable || ['INPUT', 'SELECT', 'TEXTAREA'].includes(e.target.tagName) && e.target.type !== 'checkbox');
+  const t = e.target;
+  const typing = t instanceof HTMLElement && (t.isContentEditable || ['SELECT', 'TEXTAREA'].includes(t.tagName) || (t.tagName === 'INPUT' && !['checkbox', 'range', 'file'].includes(t.type)));
   if (typing) return;
   const key = e.key.toLowerCase();
   if ((e.ctrlKey || e.metaKey) && !e.altKey && (key === 'z' || key === 'y')) {
