@@ -18,7 +18,7 @@ use crate::clock::Stopwatch;
 use crate::error::Error;
 use crate::features::{detect_features, FeatureOptions, Features};
 use crate::field::{compute_cross_field, CrossField, FieldOptions, FieldSummary};
-use crate::mesh::{collapse_needles, flip_caps, topology, EdgeData, EdgeId, FaceData, SurfaceMesh, VertexId};
+use crate::mesh::{collapse_needles, flip_caps, MAX_COLLAPSE_DEVIATION, topology, EdgeData, EdgeId, FaceData, SurfaceMesh, VertexId};
 use crate::param::sizing::{grid_sizing, refine};
 use crate::param::{parameterize_refined, ParamDiagnostics, ParamOptions, Parameterization};
 use crate::quad::{ExtractionDefects, 
@@ -615,7 +615,8 @@ fn clean_triangulation(part: SurfaceMesh, original_vertices: Vec<VertexId>, feat
     for &v in in_part.user_edges.iter().flatten().flatten() {
         fixed[v as usize] = true;
     }
-    let collapse = collapse_needles(part, &fixed);
+    let max_deviation = MAX_COLLAPSE_DEVIATION * part.bbox_diagonal();
+    let collapse = collapse_needles(part, &fixed, max_deviation);
     let feature_options = in_part.renumbered(|i| Some(collapse.new_index[i as usize]));
     let (mesh, flipped_caps) = flip_caps(collapse.mesh, feature_options.user_edges.as_deref().unwrap_or(&[]));
     CleanComponent {

@@ -29,7 +29,7 @@ pub mod shapes;
 mod topology;
 
 pub use caps::{flip_caps, CAP_ANGLE};
-pub use needles::{collapse_needles, NeedleCollapse, FOLDED_NEEDLE_RATIO, FOLD_ANGLE, KINKED_NEEDLE_RATIO, KINK_ANGLE};
+pub use needles::{collapse_needles, NeedleCollapse, FOLDED_NEEDLE_RATIO, MAX_COLLAPSE_DEVIATION, FOLD_ANGLE, KINKED_NEEDLE_RATIO, KINK_ANGLE};
 pub use error::MeshError;
 pub use geometry::*;
 pub use halfedge::{HalfedgeMesh, Outgoing};

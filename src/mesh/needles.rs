@@ -48,6 +48,14 @@ pub const KINK_ANGLE: f64 = 35.0 * std::f64::consts::PI / 180.0;
 /// it moves onto the survivor.
 const MAX_NORMAL_TURN: f64 = 30.0 * std::f64::consts::PI / 180.0;
 
+/// The most a collapse may move the surface, as a fraction of the bounding
+/// box diagonal: stage 0's deviation budget (`RetessOptions::max_deviation`).
+/// block.obj's doubled rims move it by up to 0.09%; groups.obj's needles
+/// are long kinks in a coarse fan whose collapse would move it by up to 1%
+/// (2% after several nearby ones), which the quality report would then not
+/// see, measuring against the collapsed mesh.
+pub const MAX_COLLAPSE_DEVIATION: f64 = 0.001;
+
 /// Passes over the faces at most (a collapse locks its neighbourhood for the
 /// rest of its pass).
 const MAX_PASSES: usize = 4;
@@ -74,14 +82,14 @@ pub struct NeedleCollapse {
 /// The survivor keeps its position; it is the end that turns its faces
 /// least, and a vertex with `fixed[v]` (the end of a user's feature edge) is
 /// never removed.
-pub fn collapse_needles(mesh: SurfaceMesh, fixed: &[bool]) -> NeedleCollapse {
+pub fn collapse_needles(mesh: SurfaceMesh, fixed: &[bool], max_deviation: f64) -> NeedleCollapse {
     let unchanged = |mesh: SurfaceMesh| {
         let n = mesh.vertex_count() as u32;
         NeedleCollapse { mesh, collapses: 0, new_index: (0..n).collect(), kept: (0..n).map(VertexId).collect() }
     };
     let mut current = unchanged(mesh);
     for _ in 0..MAX_PASSES {
-        let merges = needle_merges(&current.mesh, |v| fixed[current.kept[v.0 as usize].0 as usize]);
+        let merges = needle_merges(&current.mesh, |v| fixed[current.kept[v.0 as usize].0 as usize], max_deviation);
         if merges.is_empty() {
             break;
         }
@@ -98,7 +106,7 @@ pub fn collapse_needles(mesh: SurfaceMesh, fixed: &[bool]) -> NeedleCollapse {
 
 /// One pass: (removed, survivor) pairs, no two touching the same
 /// neighbourhood, so that every check holds for all of them together.
-fn needle_merges(mesh: &SurfaceMesh, is_fixed: impl Fn(VertexId) -> bool) -> Vec<(VertexId, VertexId)> {
+fn needle_merges(mesh: &SurfaceMesh, is_fixed: impl Fn(VertexId) -> bool, max_deviation: f64) -> Vec<(VertexId, VertexId)> {
     let normals = mesh.face_normals();
     let lengths = mesh.edge_lengths();
     let mut locked = vec![false; mesh.vertex_count()];
@@ -124,8 +132,9 @@ fn needle_merges(mesh: &SurfaceMesh, is_fixed: impl Fn(VertexId) -> bool) -> Vec
         }
         let candidates = [(b, a), (a, b)].into_iter().filter(|&(removed, _)| !is_fixed(removed));
         let best = candidates
-            .filter_map(|(removed, survivor)| largest_turn(mesh, &normals, removed, survivor).map(|t| (t, removed, survivor)))
-            .filter(|&(turn, _, _)| turn < MAX_NORMAL_TURN)
+            .filter_map(|(removed, survivor)| collapse_effect(mesh, &normals, removed, survivor).map(|t| (t, removed, survivor)))
+            .filter(|&(effect, _, _)| effect.turn < MAX_NORMAL_TURN && effect.deviation <= max_deviation)
+            .map(|(effect, removed, survivor)| (effect.turn, removed, survivor))
             .min_by(|x, y| x.0.total_cmp(&y.0));
         if let Some((_, removed, survivor)) = best {
             for v in [removed, survivor].into_iter().chain(mesh.vertex_neighbors(removed)).chain(mesh.vertex_neighbors(survivor)) {
@@ -144,27 +153,45 @@ fn satisfies_link_condition(mesh: &SurfaceMesh, h: HalfedgeId) -> bool {
     mesh.vertex_neighbors(a).filter(|&v| mesh.vertex_neighbors(b).any(|w| w == v)).all(|v| apexes.contains(&v))
 }
 
-/// The largest angle by which a face around `removed` that stays (one
-/// without `survivor`) turns when `removed` moves onto `survivor`; `None`
-/// when one would become degenerate.
-fn largest_turn(
+/// What moving `removed` onto `survivor` does to the faces around it that
+/// stay (those without `survivor`).
+#[derive(Clone, Copy, Debug)]
+struct CollapseEffect {
+    /// The largest angle by which one of them turns.
+    turn: f64,
+    /// How far the removed vertex's old position lies from them: the most
+    /// the surface moves (it is piecewise linear, and every other vertex
+    /// stays).
+    deviation: f64,
+}
+
+/// The [`CollapseEffect`] of moving `removed` onto `survivor`; `None` when
+/// a face would become degenerate.
+fn collapse_effect(
     mesh: &SurfaceMesh,
     normals: &super::FaceData<Vec3>,
     removed: VertexId,
     survivor: VertexId,
-) -> Option<f64> {
+) -> Option<CollapseEffect> {
     let p = mesh.positions();
-    let mut largest: f64 = 0.0;
+    let mut effect = CollapseEffect { turn: 0.0, deviation: f64::INFINITY };
     for f in mesh.vertex_faces(removed) {
         let corners = mesh.face_vertices(f);
         if corners.contains(&survivor) {
             continue;
         }
-        let [x, y, z] = corners.map(|v| if v == removed { p[survivor] } else { p[v] });
-        let moved = (y - x).cross(&(z - x)).try_normalize(1e-300)?;
-        largest = largest.max(moved.angle(&normals[f]));
+        let moved = corners.map(|v| if v == removed { p[survivor] } else { p[v] });
+        let [x, y, z] = moved;
+        let normal = (y - x).cross(&(z - x)).try_normalize(1e-300)?;
+        effect.turn = effect.turn.max(normal.angle(&normals[f]));
+        let closest = crate::quad::closest_on_triangle(&p[removed], &moved);
+        effect.deviation = effect.deviation.min((closest - p[removed]).norm());
     }
-    Some(largest)
+    // No face stays: the removed vertex's fan was only the two needles.
+    if effect.deviation.is_infinite() {
+        effect.deviation = (p[removed] - p[survivor]).norm();
+    }
+    Some(effect)
 }
 
 /// `mesh` with every `(removed, survivor)` pair merged and the removed
@@ -239,7 +266,7 @@ mod tests {
         let mesh = doubled_crease();
         assert_eq!(interior_sharp_edges(&mesh), 4);
         assert!(largest_dihedral(&mesh) > FOLD_ANGLE);
-        let collapsed = collapse_needles(mesh, &[false; 6]);
+        let collapsed = collapse_needles(mesh, &[false; 6], f64::INFINITY);
         assert_eq!(collapsed.collapses, 1);
         assert_eq!((collapsed.mesh.vertex_count(), collapsed.mesh.face_count()), (5, 4));
         assert_eq!(interior_sharp_edges(&collapsed.mesh), 2);
@@ -271,21 +298,30 @@ mod tests {
         let ridge = crate::features::find_edge(&mesh, 0, 1).unwrap();
         assert!(dihedral_angles(mesh.connectivity(), &mesh.face_normals())[ridge] > KINK_ANGLE);
         assert!(largest_dihedral(&mesh) < FOLD_ANGLE, "kinked, not folded");
-        let collapsed = collapse_needles(mesh, &[false; 6]);
+        let collapsed = collapse_needles(mesh, &[false; 6], f64::INFINITY);
         assert_eq!(collapsed.collapses, 1);
         assert_eq!((collapsed.mesh.vertex_count(), collapsed.mesh.face_count()), (5, 4));
         assert_eq!(collapsed.new_index[0], collapsed.new_index[1]);
+    }
+
+    /// Moving P onto Q moves the surface by P's distance to Q's new fan
+    /// (about 0.02, Q's offset from the crease): a budget below that keeps
+    /// the needle, one above it collapses it.
+    #[test]
+    fn a_collapse_that_would_move_the_surface_too_far_is_not_made() {
+        assert_eq!(collapse_needles(doubled_crease(), &[false; 6], 0.01).collapses, 0);
+        assert_eq!(collapse_needles(doubled_crease(), &[false; 6], 0.03).collapses, 1);
     }
 
     #[test]
     fn a_fixed_vertex_survives_and_a_clean_mesh_comes_back_unchanged() {
         let mut fixed = [false; 6];
         fixed[4] = true;
-        let collapsed = collapse_needles(doubled_crease(), &fixed);
+        let collapsed = collapse_needles(doubled_crease(), &fixed, f64::INFINITY);
         assert_eq!(collapsed.collapses, 1);
         assert_eq!(collapsed.kept[collapsed.new_index[5] as usize], VertexId(4));
         let triangles = collapsed.mesh.connectivity().triangles();
-        let again = collapse_needles(collapsed.mesh, &[false; 5]);
+        let again = collapse_needles(collapsed.mesh, &[false; 5], f64::INFINITY);
         assert_eq!((again.collapses, again.mesh.connectivity().triangles()), (0, triangles));
         assert_eq!(again.new_index, (0..5).collect::<Vec<u32>>());
     }

@@ -51,7 +51,7 @@ const MESH_KEYS: [&str; 7] = [
 ];
 
 /// The keys `remesh` accepts on top of [`MESH_KEYS`].
-const REMESH_KEYS: [&str; 12] = [
+const REMESH_KEYS: [&str; 13] = [
     "faces",
     "edgeLength",
     "curvatureAlignment",
