@@ -33,6 +33,10 @@ pub enum Error {
     /// diagonal): a stroke drawn in the wrong place or in other units.
     /// `stroke` and `point` are 0-based indices.
     StrokeOffSurface { stroke: usize, point: usize, distance: f64, tolerance: f64 },
+    /// A feature edge given as a vertex-index pair (user feature edges, a
+    /// session's feature edits) whose two vertices are not joined by an edge
+    /// of the input.
+    NotAnEdge { vertices: [u32; 2] },
     /// A stage's iteration did not reach its tolerance.
     NotConverged { stage: &'static str, iterations: usize, residual: f64 },
     /// A stage's result broke an invariant it guarantees; a bug, please file an issue.
@@ -60,6 +64,7 @@ impl Error {
             Error::TooSmall { .. } => "too_small",
             Error::ImpossibleCone { .. } => "impossible_cone",
             Error::StrokeOffSurface { .. } => "stroke_off_surface",
+            Error::NotAnEdge { .. } => "not_an_edge",
             Error::Linear(e) => e.code(),
             Error::NotConverged { .. } => "not_converged",
             Error::Internal { .. } => "internal",
@@ -74,7 +79,8 @@ impl Error {
             | Error::InvalidOption { .. }
             | Error::TooSmall { .. }
             | Error::ImpossibleCone { .. }
-            | Error::StrokeOffSurface { .. } => ErrorClass::Input,
+            | Error::StrokeOffSurface { .. }
+            | Error::NotAnEdge { .. } => ErrorClass::Input,
             Error::Linear(_) | Error::NotConverged { .. } => ErrorClass::Numerical,
             Error::Internal { .. } => ErrorClass::Internal,
         }
@@ -117,6 +123,9 @@ impl fmt::Display for Error {
                 f,
                 "stroke {stroke}, point {point}: {distance:.6} from the surface, farther than {tolerance:.6} (5% of the bounding-box diagonal)"
             ),
+            Error::NotAnEdge { vertices: [i, j] } => {
+                write!(f, "feature edge [{i}, {j}]: vertices {i} and {j} are not joined by an edge of the input")
+            }
             Error::Linear(e) => write!(f, "linear solve failed: {e}"),
             Error::NotConverged { stage, iterations, residual } => write!(
                 f,

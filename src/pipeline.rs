@@ -1,6 +1,9 @@
 //! The whole method in one call: [`remesh`] runs every stage on every
 //! connected component, times each stage, validates the output, and keeps
-//! each stage's result for the viewer.
+//! each stage's result for the viewer. A [`Session`] runs it again and
+//! again on one mesh, redoing only the stages whose inputs changed;
+//! `remesh` is a session used once, and this file holds the stage
+//! functions both call.
 //!
 //! ```text
 //!  SurfaceMesh ─┬─ component 0 ─► features ─► field ─► ricci ─► param ─► extraction ─► report ─┐
@@ -16,8 +19,8 @@
 
 use crate::clock::Stopwatch;
 use crate::error::Error;
-use crate::features::{detect_features, FeatureOptions, Features};
-use crate::field::{compute_cross_field, CrossField, FieldOptions, FieldSummary};
+use crate::features::{FeatureOptions, Features};
+use crate::field::{CrossField, FieldOptions, FieldSummary};
 use crate::mesh::{collapse_needles, flip_caps, topology, EdgeData, EdgeId, FaceData, SurfaceMesh, VertexId};
 use crate::param::sizing::{grid_sizing, refine};
 use crate::param::{parameterize_refined, ParamDiagnostics, ParamOptions, Parameterization};
@@ -28,9 +31,11 @@ use crate::quad::{ExtractionDefects,
 use crate::repair::RepairReport;
 use crate::retess::{retessellate, RetessOptions, RetessReport};
 use crate::ricci::{ricci_flow, ConformalMetric, CurvatureTargets, RicciDiagnostics, RicciOptions};
-use crate::summary::{mesh_info, MeshInfo};
+use crate::summary::MeshInfo;
 use serde::Serialize;
-use std::collections::HashMap;
+
+mod session;
+pub use session::{Session, SESSION_RETESS_TOLERANCE};
 
 /// What to do with components below [`RemeshOptions::min_component_faces`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -103,6 +108,13 @@ pub struct RemeshOptions {
     /// rims at about 30 quads each) decides which rims it follows; a grid 8%
     /// finer lands differently. Default true.
     pub retry_densities: bool,
+    /// Stage 0's target edge length in model units. `None` (the default):
+    /// the quad edge length the density asks for. A [`Session`] re-run keeps
+    /// stage 0's triangles while the density's edge length stays within
+    /// [`SESSION_RETESS_TOLERANCE`] of the one they were made at; a fresh
+    /// run with this set to that length
+    /// ([`crate::retess::RetessReport::edge_length`]) is the same run.
+    pub retess_edge_length: Option<f64>,
 }
 
 /// Quad-count factors of [`RemeshOptions::retry_densities`], in the
@@ -125,6 +137,7 @@ impl RemeshOptions {
         grid_deviation: Some(0.0025),
         retry_curvature_alignment: Some(0.1),
         retry_densities: true,
+        retess_edge_length: None,
     };
 }
 
@@ -159,35 +172,79 @@ pub struct Progress {
 }
 
 /// Milliseconds per stage. Parameterization sub-steps come from its own timer.
+/// A stage that did not run (stage 0 turned off; in a [`Session`], a stage
+/// whose result was reused) has no entry, and none in the JSON report.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct StageTimings {
-    pub features: f64,
-    pub retessellation: f64,
-    pub cross_field: f64,
-    pub ricci: f64,
-    pub cut: f64,
-    pub layout: f64,
-    pub poisson: f64,
-    pub quantization: f64,
-    pub param: f64,
-    pub extraction: f64,
-    pub report: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub features: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub retessellation: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cross_field: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ricci: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cut: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub layout: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub poisson: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub quantization: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub param: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub extraction: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub report: Option<f64>,
+    /// Wall time of the whole run (always there).
     pub total: f64,
 }
 
 impl StageTimings {
+    /// The JSON names of the entries, in the pipeline's order (`total` last).
+    pub const NAMES: [&'static str; 12] = [
+        "features",
+        "retessellation",
+        "cross_field",
+        "ricci",
+        "cut",
+        "layout",
+        "poisson",
+        "quantization",
+        "param",
+        "extraction",
+        "report",
+        "total",
+    ];
+
+    /// The stage entries in the order of [`Self::NAMES`] (without `total`).
+    fn stages_mut(&mut self) -> [&mut Option<f64>; 11] {
+        [
+            &mut self.features,
+            &mut self.retessellation,
+            &mut self.cross_field,
+            &mut self.ricci,
+            &mut self.cut,
+            &mut self.layout,
+            &mut self.poisson,
+            &mut self.quantization,
+            &mut self.param,
+            &mut self.extraction,
+            &mut self.report,
+        ]
+    }
+
+    /// Adds `other`'s times: a stage that ran in either ran in the sum.
     fn add(&mut self, other: &StageTimings) {
-        self.features += other.features;
-        self.retessellation += other.retessellation;
-        self.cross_field += other.cross_field;
-        self.ricci += other.ricci;
-        self.cut += other.cut;
-        self.layout += other.layout;
-        self.poisson += other.poisson;
-        self.quantization += other.quantization;
-        self.param += other.param;
-        self.extraction += other.extraction;
-        self.report += other.report;
+        let mut other = *other;
+        for (mine, theirs) in self.stages_mut().into_iter().zip(other.stages_mut()) {
+            *mine = match (*mine, *theirs) {
+                (Some(a), Some(b)) => Some(a + b),
+                (a, b) => a.or(b),
+            };
+        }
         self.total += other.total;
     }
 }
@@ -390,9 +447,9 @@ pub struct RemeshResult {
     /// Per remeshed component, every stage's output.
     pub stages: Vec<ComponentStages>,
 }
-
 /// Runs the whole method on `mesh`; `progress` is called after every stage
-/// of every component.
+/// of every component. This is a [`Session`] used once, so that a session's
+/// re-run and a fresh run are the same code.
 ///
 /// # Errors
 /// The first stage error of any component (invalid options, a field or
@@ -404,226 +461,63 @@ pub fn remesh(
     options: &RemeshOptions,
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<RemeshResult, Error> {
-    crate::field::check_strokes(mesh, &options.field.strokes)?;
-    let clock = Stopwatch::start();
-    let input_features = detect_features(mesh, &options.features)?;
-    let input = mesh_info(mesh, &input_features);
-    let parts = mesh.split_components();
-    let total_area: f64 = parts.iter().map(|(m, _)| surface_area(m)).sum();
-    let (large, small): (Vec<_>, Vec<_>) =
-        parts.into_iter().partition(|(m, _)| m.face_count() >= options.min_component_faces);
-    if large.is_empty() {
-        let largest_faces = small.iter().map(|(m, _)| m.face_count()).max().unwrap_or(0);
-        return Err(Error::TooSmall { largest_faces, min_faces: options.min_component_faces });
-    }
-
-    let count = large.len();
-    let mut merged = QuadMesh::default();
-    let mut stages = Vec::with_capacity(count);
-    let mut reports = Vec::with_capacity(count);
-    let mut timings = StageTimings::default();
-    for (index, (part, original_vertices)) in large.into_iter().enumerate() {
-        let mut param_options = options.param.clone();
-        if param_options.edge_length.is_none() {
-            // Resolved here, on the input: the default (a quad per input
-            // vertex) would otherwise count the re-tessellated vertices.
-            let target = param_options.target_faces.unwrap_or(mesh.vertex_count());
-            let share = surface_area(&part) / total_area;
-            // A small part next to a huge one would get a share of a few
-            // quads and extract none: give every component a floor.
-            let floor = MIN_COMPONENT_TARGET_FACES.min(target);
-            param_options = param_options.with_target_faces(((target as f64 * share).round() as usize).max(floor));
-        }
-        let mut report_stage = |stage: &'static str, residual: Option<f64>| {
-            let done = index * STAGES.len() + STAGES.iter().position(|s| *s == stage).unwrap_or(0) + 1;
-            progress(&Progress {
-                stage,
-                component: index,
-                components: count,
-                fraction: done as f64 / (count * STAGES.len()) as f64,
-                elapsed_ms: clock.elapsed_ms(),
-                residual,
-            });
-        };
-        let (component, report) = remesh_component(part, original_vertices, options, &param_options, &mut report_stage)?;
-        if options.validate_output {
-            validate_quads(&component.extraction.mesh, &component.mesh, &report.quad)?;
-        }
-        timings.add(&report.timings_ms);
-        let offset = append(&mut merged, &component.extraction.mesh);
-        stages.push(ComponentStages { quad_vertex_offset: offset, ..component });
-        reports.push(report);
-    }
-    let mut skipped = Vec::new();
-    for (part, _) in small {
-        if options.small_components == SmallComponents::Copy {
-            append(&mut merged, &QuadMesh::from_triangles(&part));
-        }
-        skipped.push(SkippedComponent { faces: part.face_count(), action: options.small_components });
-    }
-
-    let report_clock = Stopwatch::start();
-    let quad = if count == 1 && skipped.is_empty() {
-        reports[0].quad.clone()
-    } else {
-        quality_report(&merged, mesh, &input_features.edges)
-    };
-    if count > 1 || !skipped.is_empty() {
-        timings.report += report_clock.elapsed_ms();
-    }
-    timings.total = clock.elapsed_ms();
-    let report = RemeshReport {
-        input,
-        repair: None,
-        stages: reports[0].stages.clone(),
-        quad,
-        timings_ms: timings,
-        components: reports,
-        skipped_components: skipped,
-    };
-    Ok(RemeshResult { quad_mesh: merged, report, stages })
-}
-
-/// Stages 0–6 on one connected component.
-fn remesh_component(
-    input: SurfaceMesh,
-    original_vertices: Vec<VertexId>,
-    options: &RemeshOptions,
-    param_options: &ParamOptions,
-    report_stage: &mut dyn FnMut(&'static str, Option<f64>),
-) -> Result<(ComponentStages, ComponentReport), Error> {
-    let clock = Stopwatch::start();
-    let input_faces = input.face_count();
-    let CleanComponent { mesh: input, original_vertices, feature_options, collapsed_needles, flipped_caps } =
-        clean_triangulation(input, original_vertices, &options.features);
-    let input_features = detect_features(&input, &feature_options)?;
-    let features_ms = clock.elapsed_ms();
-
-    let lap = Stopwatch::start();
-    let retessellation = match options.retessellate {
-        true => {
-            let retess_options = RetessOptions::with_edge_length(quad_edge_length(&input, param_options))
-                .with_crease_degrees(feature_options.angle_degrees);
-            Some(retessellate(&input, &input_features, &retess_options)?)
-        }
-        false => None,
-    };
-    let retessellation_ms = lap.elapsed_ms();
-    report_stage("features", None);
-    let (mesh, features, retess_report) = match retessellation {
-        Some(r) => (r.mesh, r.features, Some(r.report)),
-        None => (input.clone(), input_features.clone(), None),
-    };
-    let reference = Reference { mesh: &input, feature_edges: &input_features.edges };
-    let grid = size_grid(&mesh, &features, options, param_options, input.bbox_diagonal());
-
-    let mut chosen = field_onwards(&mesh, &features, &options.field, options, &grid, &reference, report_stage)?;
-    let mut curvature_retry = None;
-    let retry_weight = options.retry_curvature_alignment.filter(|&w| w != options.field.curvature_alignment);
-    if let (Some(weight), false) = (retry_weight, chosen.pass.is_acceptable()) {
-        let mut retry = CurvatureRetry {
-            curvature_alignment: weight,
-            missed_before: chosen.pass.missed_bounds(),
-            missed_after: None,
-            error: None,
-            kept: false,
-        };
-        // Like a refinement pass, the retry reports no stage of its own.
-        let mut silent = |_: &'static str, _: Option<f64>| {};
-        let field_options = options.field.clone().with_curvature_alignment(weight);
-        match field_onwards(&mesh, &features, &field_options, options, &grid, &reference, &mut silent) {
-            Ok(second) => {
-                retry.missed_after = Some(second.pass.missed_bounds());
-                retry.kept = second.pass.improves_on(&chosen.pass);
-                let mut spent = chosen.timings;
-                spent.add(&second.timings);
-                if retry.kept {
-                    chosen = second;
-                }
-                chosen.timings = spent;
-            }
-            Err(error) => retry.error = Some(error.to_string()),
-        }
-        curvature_retry = Some(retry);
-    }
-    let mut density_retry = None;
-    if options.retry_densities && !chosen.pass.is_acceptable() {
-        density_retry = Some(retry_densities(&mesh, &features, &mut chosen, options, &grid, &reference));
-    }
-    report_stage("report", None);
-    let FieldOnwards { field, metric, pass, refinement, timings: spent } = chosen;
-    let QuadPass { param, extraction, motorcycle, quad, .. } = pass;
-    let timings =
-        StageTimings { features: features_ms, retessellation: retessellation_ms, total: clock.elapsed_ms(), ..spent };
-
-    let report = ComponentReport {
-        input_faces,
-        collapsed_needles,
-        flipped_caps,
-        retessellation: retess_report,
-        stages: StageReports {
-            features: FeatureSummary::of(&features),
-            cross_field: field.summary(),
-            ricci: metric.diagnostics.clone(),
-            param: param.diagnostics.clone(),
-        },
-        grid: grid.report,
-        quad,
-        extraction: extraction.defects.clone(),
-        refinement,
-        curvature_retry,
-        density_retry,
-        timings_ms: timings,
-    };
-    let stages = ComponentStages {
-        input,
-        original_vertices,
-        input_features,
-        mesh,
-        features,
-        field,
-        metric,
-        param,
-        extraction,
-        motorcycle,
-        quad_vertex_offset: 0,
-    };
-    Ok((stages, report))
+    Session::new(mesh.clone()).remesh_with_progress(options, progress)
 }
 
 /// A component ready for feature detection.
+#[derive(Clone, Debug)]
 struct CleanComponent {
     mesh: SurfaceMesh,
     /// The input vertex of each of its vertices.
     original_vertices: Vec<VertexId>,
-    /// The user's feature edges in its numbering.
+    /// The user's feature edges (added and removed) in its numbering.
     feature_options: FeatureOptions,
     collapsed_needles: usize,
     flipped_caps: usize,
 }
 
-/// `part` (vertex `i` is input vertex `original_vertices[i]`) with the two
-/// triangulation defects that double a crease removed: needles on a crease
-/// are collapsed ([`crate::mesh::collapse_needles`]), then caps flipped
-/// ([`crate::mesh::flip_caps`]). The ends of a user's feature edge are never
-/// removed and its edges never flipped, so every user edge of the component
-/// is still an edge afterwards.
-fn clean_triangulation(part: SurfaceMesh, original_vertices: Vec<VertexId>, features: &FeatureOptions) -> CleanComponent {
-    let local: HashMap<u32, u32> = original_vertices.iter().enumerate().map(|(i, v)| (v.0, i as u32)).collect();
-    let in_part = features.renumbered(|i| local.get(&i).copied());
+/// `part` with the two triangulation defects that double a crease
+/// removed: needles on a crease are collapsed
+/// ([`crate::mesh::collapse_needles`]), then caps flipped
+/// ([`crate::mesh::flip_caps`]). `in_part` are the feature options in the
+/// part's own numbering (vertex `i` is input vertex
+/// `original_vertices[i]`). The ends of a user's (or a removed) feature
+/// edge are never removed and its edges never flipped, so every edited edge
+/// of the component is still an edge afterwards.
+fn clean_triangulation(part: SurfaceMesh, original_vertices: &[VertexId], in_part: &FeatureOptions) -> CleanComponent {
     let mut fixed = vec![false; part.vertex_count()];
-    for &v in in_part.user_edges.iter().flatten().flatten() {
+    for &v in in_part.edited_edges().flatten() {
         fixed[v as usize] = true;
     }
     let collapse = collapse_needles(part, &fixed);
     let feature_options = in_part.renumbered(|i| Some(collapse.new_index[i as usize]));
-    let (mesh, flipped_caps) = flip_caps(collapse.mesh, feature_options.user_edges.as_deref().unwrap_or(&[]));
+    let kept_edges: Vec<[u32; 2]> = feature_options.edited_edges().copied().collect();
+    let (mesh, flipped_caps) = flip_caps(collapse.mesh, &kept_edges);
     CleanComponent {
         mesh,
         original_vertices: collapse.kept.iter().map(|v| original_vertices[v.0 as usize]).collect(),
         feature_options,
         collapsed_needles: collapse.collapses,
         flipped_caps,
+    }
+}
+
+/// Stage 0 of a component: `input` re-tessellated at `edge_length` with its
+/// features kept (creases over `crease_degrees` constrained too), or with
+/// `None` the input itself. Returns the mesh and features stages 2–6 run on.
+fn stage0(
+    input: &SurfaceMesh,
+    input_features: &Features,
+    crease_degrees: f64,
+    edge_length: Option<f64>,
+) -> Result<(SurfaceMesh, Features, Option<RetessReport>), Error> {
+    match edge_length {
+        Some(length) => {
+            let retess_options = RetessOptions::with_edge_length(length).with_crease_degrees(crease_degrees);
+            let r = retessellate(input, input_features, &retess_options)?;
+            Ok((r.mesh, r.features, Some(r.report)))
+        }
+        None => Ok((input.clone(), input_features.clone(), None)),
     }
 }
 
@@ -686,45 +580,34 @@ struct Reference<'a> {
     feature_edges: &'a [EdgeId],
 }
 
-/// Stages 2–6 of one component with one field: what the curvature retry
-/// redoes.
-struct FieldOnwards {
-    field: CrossField,
-    metric: ConformalMetric,
-    /// The best quad pass: the first or a kept refinement.
-    pass: QuadPass,
-    refinement: Vec<Refinement>,
-    /// The field's, Ricci flow's and every quad pass's entries.
-    timings: StageTimings,
+/// Stage 3 on `field`'s cones (the field itself is stage 2,
+/// [`crate::field::compute_cross_field`]), with its time.
+fn metric_of(mesh: &SurfaceMesh, field: &CrossField, ricci_options: &RicciOptions) -> Result<(ConformalMetric, f64), Error> {
+    let lap = Stopwatch::start();
+    // Paper §3.2: cone curvature K̄_v = q_v·π/2 from the field's quarter indices.
+    let targets = CurvatureTargets::from_quarter_indices(mesh.connectivity(), &field.vertex_index);
+    let metric = ricci_flow(mesh, &targets, ricci_options)?;
+    Ok((metric, lap.elapsed_ms()))
 }
 
-/// The cross field, Ricci flow and quad passes (the first, then refinement
-/// passes while the quads miss the input by more than
-/// [`RemeshOptions::refine_hausdorff`]).
-fn field_onwards(
+/// Stages 4–6 of one component on one field and metric: the first quad
+/// pass, then refinement passes while the quads miss the input by more
+/// than [`RemeshOptions::refine_hausdorff`]. The returned pass is the best
+/// one; its timings are those of every pass.
+#[allow(clippy::too_many_arguments)]
+fn quad_passes(
     mesh: &SurfaceMesh,
     features: &Features,
-    field_options: &FieldOptions,
+    field: &CrossField,
+    metric: &ConformalMetric,
     options: &RemeshOptions,
     grid: &Grid,
     reference: &Reference,
     report_stage: &mut dyn FnMut(&'static str, Option<f64>),
-) -> Result<FieldOnwards, Error> {
+) -> Result<(QuadPass, Vec<Refinement>), Error> {
     let param_options = &grid.options;
-    let mut lap = Stopwatch::start();
-    let field = compute_cross_field(mesh, features, field_options)?;
-    let field_ms = lap.elapsed_ms();
-    report_stage("cross_field", None);
-
-    lap = Stopwatch::start();
-    // Paper §3.2: cone curvature K̄_v = q_v·π/2 from the field's quarter indices.
-    let targets = CurvatureTargets::from_quarter_indices(mesh.connectivity(), &field.vertex_index);
-    let metric = ricci_flow(mesh, &targets, &options.ricci)?;
-    let ricci_ms = lap.elapsed_ms();
-    report_stage("ricci", metric.diagnostics.residuals.last().copied());
-
     let sizing = &grid.factors;
-    let mut pass = quad_pass(mesh, features, &field, &metric, options, param_options, Some(sizing), reference, report_stage)?;
+    let mut pass = quad_pass(mesh, features, field, metric, options, param_options, Some(sizing), reference, report_stage)?;
     // Distances are relative to the input's diagonal, as in the quality report.
     let diagonal = reference.mesh.bbox_diagonal();
     // Where the quads cut across a thin or sharply bent part, more passes
@@ -747,7 +630,7 @@ fn field_onwards(
             // A refinement pass reports no stage of its own: progress stays
             // at "extraction" until the final report is chosen.
             let mut silent = |_: &'static str, _: Option<f64>| {};
-            if let Ok(next) = quad_pass(mesh, features, &field, &metric, options, param_options, Some(&combined), reference, &mut silent) {
+            if let Ok(next) = quad_pass(mesh, features, field, metric, options, param_options, Some(&combined), reference, &mut silent) {
                 summary.hausdorff_after = Some(next.quad.hausdorff.input_to_quad / diagonal);
                 pass.timings.add(&next.timings);
                 summary.kept = next.improves_on(&pass);
@@ -760,25 +643,29 @@ fn field_onwards(
             refinement.push(summary);
         }
     }
-    let timings = StageTimings { cross_field: field_ms, ricci: ricci_ms, ..pass.timings };
-    Ok(FieldOnwards { field, metric, pass, refinement, timings })
+    Ok((pass, refinement))
 }
 
 /// The density retry ([`RemeshOptions::retry_densities`]): stages 5–6 on
-/// `chosen`'s field and metric at each of [`RETRY_DENSITIES`] times the
+/// the chosen `field` and `metric` at each of [`RETRY_DENSITIES`] times the
 /// target quad count (or the target edge length over its square root),
 /// stopping at the first result that meets every bound; a try replaces
-/// `chosen.pass` when it improves on it ([`QuadPass::improves_on`]).
+/// `chosen` when it improves on it ([`QuadPass::improves_on`]). Every try's
+/// time is added to `spent`.
+#[allow(clippy::too_many_arguments)]
 fn retry_densities(
     mesh: &SurfaceMesh,
     features: &Features,
-    chosen: &mut FieldOnwards,
+    field: &CrossField,
+    metric: &ConformalMetric,
+    chosen: &mut QuadPass,
+    spent: &mut StageTimings,
     options: &RemeshOptions,
     grid: &Grid,
     reference: &Reference,
 ) -> DensityRetry {
     let param_options = &grid.options;
-    let mut retry = DensityRetry { missed_before: chosen.pass.missed_bounds(), tries: Vec::new(), kept: None };
+    let mut retry = DensityRetry { missed_before: chosen.missed_bounds(), tries: Vec::new(), kept: None };
     let target = param_options.target_faces.unwrap_or(mesh.vertex_count());
     let diagonal = reference.mesh.bbox_diagonal();
     // Like a refinement pass, a try reports no stage of its own.
@@ -788,7 +675,7 @@ fn retry_densities(
             Some(length) => param_options.clone().with_edge_length(length / factor.sqrt()),
             None => param_options.clone().with_target_faces(((target as f64 * factor).round() as usize).max(1)),
         };
-        match quad_pass(mesh, features, &chosen.field, &chosen.metric, options, &scaled, Some(&grid.factors), reference, &mut silent) {
+        match quad_pass(mesh, features, field, metric, options, &scaled, Some(&grid.factors), reference, &mut silent) {
             Ok(pass) => {
                 retry.tries.push(DensityTry {
                     factor,
@@ -796,15 +683,15 @@ fn retry_densities(
                     hausdorff: Some(pass.quad.hausdorff.input_to_quad / diagonal),
                     error: None,
                 });
-                chosen.timings.add(&pass.timings);
-                if pass.improves_on(&chosen.pass) {
+                spent.add(&pass.timings);
+                if pass.improves_on(chosen) {
                     retry.kept = Some(factor);
-                    chosen.pass = pass;
+                    *chosen = pass;
                 }
             }
             Err(error) => retry.tries.push(DensityTry { factor, missed: None, hausdorff: None, error: Some(error.to_string()) }),
         }
-        if chosen.pass.is_acceptable() {
+        if chosen.is_acceptable() {
             break;
         }
     }
@@ -932,10 +819,10 @@ fn quad_pass(
         // iso-values, to 1e-9), so a violation is reported where it arises.
         param.validate(mesh)?;
     }
-    timings.param = split();
+    timings.param = Some(split());
     let sub = &param.diagnostics.timings;
     (timings.cut, timings.layout, timings.poisson, timings.quantization) =
-        (sub.cut_ms, sub.layout_ms, sub.solve_ms, sub.quantize_ms + sub.stiffen_ms);
+        (Some(sub.cut_ms), Some(sub.layout_ms), Some(sub.solve_ms), Some(sub.quantize_ms + sub.stiffen_ms));
     report_stage("param", None);
 
     let map = GridMap {
@@ -948,14 +835,14 @@ fn quad_pass(
     let boundary = EdgeData::from_vec(mesh.edges().map(|e| mesh.is_boundary_edge(e)).collect());
     extraction.make_all_quads(&features.is_feature, &boundary);
     extraction.relax_bad_quads(mesh, &features.is_feature, &features.corners);
-    timings.extraction = split();
+    timings.extraction = Some(split());
     report_stage("extraction", None);
 
     let feature_quad_edges = extraction.quad_edges_along(&features.is_feature);
     let motorcycle = motorcycle_graph(&extraction.mesh, &feature_quad_edges);
     let quad = quality_report(&extraction.mesh, reference.mesh, reference.feature_edges);
     let valid = validate_quads(&extraction.mesh, mesh, &quad).is_ok();
-    timings.report = split();
+    timings.report = Some(split());
     Ok(QuadPass { param, extraction, motorcycle, quad, valid, timings })
 }
 

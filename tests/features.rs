@@ -102,7 +102,7 @@ fn bad_feature_input_is_an_error() {
     let mesh = SurfaceMesh::new(&shapes::cube(1)).unwrap();
     assert!(parse_feature_edges("1 2\nthree four\n").unwrap_err().to_string().contains("line 2"));
     let far = FeatureOptions::default().with_user_edges(vec![[0, 999]], false);
-    assert_eq!(detect_features(&mesh, &far).unwrap_err().code(), "invalid_option");
+    assert_eq!(detect_features(&mesh, &far).unwrap_err().code(), "not_an_edge");
     for angle in [0.0, 180.0, f64::NAN, -5.0] {
         let bad = FeatureOptions::default().with_angle_degrees(angle);
         assert_eq!(detect_features(&mesh, &bad).unwrap_err().code(), "invalid_option");

@@ -148,7 +148,7 @@ fn the_pipeline_runs_on_the_retessellated_mesh_and_reports_against_the_input() {
     assert_ne!(result.stages[0].mesh.face_count(), mesh.face_count());
     assert!(result.quad_mesh.polygons.is_empty() && !result.quad_mesh.quads.is_empty());
     assert!(result.report.quad.hausdorff.relative < 0.01, "{:?}", result.report.quad.hausdorff);
-    assert!(result.report.timings_ms.retessellation > 0.0);
+    assert!(result.report.timings_ms.retessellation.is_some_and(|ms| ms > 0.0));
     options.retessellate = false;
     let off = remesh(&mesh, &options, &mut |_| {}).unwrap();
     assert!(off.report.components[0].retessellation.is_none());

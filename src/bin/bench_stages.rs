@@ -25,7 +25,7 @@
 
 use ricciquad::io::{read_mesh, Format};
 use ricciquad::mesh::{shapes, topology, SurfaceMesh};
-use ricciquad::pipeline::{remesh, RemeshOptions, RemeshResult, STAGES};
+use ricciquad::pipeline::{remesh, RemeshOptions, RemeshResult, StageTimings, STAGES};
 use ricciquad::Error;
 use serde_json::{json, Map, Value};
 
@@ -62,16 +62,9 @@ struct Settings {
     one: bool,
 }
 
-/// The stage names in the pipeline's order: the fields of `StageTimings`
-/// in declaration order (serde writes a struct's fields in that order; a
-/// `serde_json::Value` would sort them).
+/// The stage names in the pipeline's order ([`StageTimings::NAMES`]).
 fn stage_names() -> Vec<String> {
-    let text = serde_json::to_string(&ricciquad::pipeline::StageTimings::default()).expect("plain record");
-    text.trim_matches(|c| c == '{' || c == '}')
-        .split(',')
-        .filter_map(|field| field.split(':').next())
-        .map(|name| name.trim_matches('"').to_string())
-        .collect()
+    StageTimings::NAMES.iter().map(|name| name.to_string()).collect()
 }
 
 fn median(mut samples: Vec<f64>) -> f64 {
@@ -179,8 +172,9 @@ fn measure(spec: &MeshSpec, runs: usize, warmup: usize) -> Value {
             Ok(result) => {
                 if run >= warmup {
                     let timings = serde_json::to_value(result.report.timings_ms).expect("plain record");
+                    // A stage that did not run (stage 0 turned off) has no entry.
                     for (name, column) in names.iter().zip(&mut samples) {
-                        column.push(timings[name].as_f64().unwrap_or(f64::NAN));
+                        column.extend(timings[name].as_f64());
                     }
                 }
                 last = Some(result);

@@ -57,12 +57,23 @@ pub struct FeatureOptions {
     /// With `user_edges`: true replaces detected sharp edges, false adds to them.
     /// Boundary edges are features either way. Default false.
     pub replace_detected: bool,
+    /// Edges (vertex-index pairs, 0-based) that are not features even when
+    /// sharp or in `user_edges`: a session's removed edges
+    /// ([`crate::pipeline::Session::edit_features`]). A boundary edge stays
+    /// a feature. Default none.
+    pub removed_edges: Vec<[u32; 2]>,
 }
 
 impl FeatureOptions {
     /// The defaults: 35°, curves of fewer than 6 edges dropped, no user edges.
     pub const DEFAULT: FeatureOptions =
-        FeatureOptions { angle_degrees: 35.0, min_curve_edges: 6, user_edges: None, replace_detected: false };
+        FeatureOptions {
+            angle_degrees: 35.0,
+            min_curve_edges: 6,
+            user_edges: None,
+            replace_detected: false,
+            removed_edges: Vec::new(),
+        };
 
     /// Sets [`Self::angle_degrees`].
     pub fn with_angle_degrees(mut self, degrees: f64) -> Self {
@@ -81,14 +92,25 @@ impl FeatureOptions {
         self
     }
     /// These options for a mesh whose vertices are renumbered (a component
-    /// of the input, a mesh with collapsed edges): user edge `[i, j]`
-    /// becomes `[new_index(i), new_index(j)]`, and is left out where an end
-    /// is not in that mesh or both ends became one vertex.
+    /// of the input, a mesh with collapsed edges): user (and removed) edge
+    /// `[i, j]` becomes `[new_index(i), new_index(j)]`, and is left out where
+    /// an end is not in that mesh or both ends became one vertex.
     pub fn renumbered(&self, new_index: impl Fn(u32) -> Option<u32>) -> FeatureOptions {
-        let user_edges = self.user_edges.as_ref().map(|edges| {
+        let renumber = |edges: &[[u32; 2]]| -> Vec<[u32; 2]> {
             edges.iter().filter_map(|&[i, j]| Some([new_index(i)?, new_index(j)?])).filter(|[i, j]| i != j).collect()
-        });
-        FeatureOptions { user_edges, ..self.clone() }
+        };
+        FeatureOptions {
+            user_edges: self.user_edges.as_deref().map(renumber),
+            removed_edges: renumber(&self.removed_edges),
+            ..self.clone()
+        }
+    }
+
+    /// The user's and the removed edges: the edges whose ends a cleaning
+    /// step must keep and that it must not flip, so that each is still an
+    /// edge when the features are detected.
+    pub fn edited_edges(&self) -> impl Iterator<Item = &[u32; 2]> {
+        self.user_edges.iter().flatten().chain(&self.removed_edges)
     }
 }
 
@@ -161,8 +183,9 @@ pub fn parse_feature_edges(text: &str) -> Result<Vec<[u32; 2]>, Error> {
 /// Finds the feature edges, corners and curves of `mesh`.
 ///
 /// # Errors
-/// [`Error::InvalidOption`] for an angle outside (0°, 180°) or a user edge
-/// that is not an edge of the mesh.
+/// [`Error::InvalidOption`] for an angle outside (0°, 180°);
+/// [`Error::NotAnEdge`] for a user or removed edge that is not an edge of
+/// the mesh.
 pub fn detect_features(mesh: &SurfaceMesh, options: &FeatureOptions) -> Result<Features, Error> {
     if !(options.angle_degrees > 0.0 && options.angle_degrees < 180.0) {
         return Err(Error::invalid_option("feature_angle", "must be between 0 and 180 degrees"));
@@ -174,16 +197,19 @@ pub fn detect_features(mesh: &SurfaceMesh, options: &FeatureOptions) -> Result<F
         mesh.edges().map(|e| detect_sharp && !mesh.is_boundary_edge(e) && dihedral[e] > threshold).collect(),
     );
     let mut is_user = EdgeData::filled(mesh.edge_count(), false);
-    if let Some(user) = &options.user_edges {
-        for &[i, j] in user {
-            let e = find_edge(mesh, i, j).ok_or_else(|| {
-                Error::invalid_option("features", format!("vertices {i} and {j} are not joined by an edge"))
-            })?;
-            if !mesh.is_boundary_edge(e) {
-                is_sharp[e] = true;
-                is_user[e] = true;
-            }
+    let edge = |&[i, j]: &[u32; 2]| find_edge(mesh, i, j).ok_or(Error::NotAnEdge { vertices: [i, j] });
+    for e in options.user_edges.iter().flatten().map(edge) {
+        let e = e?;
+        if !mesh.is_boundary_edge(e) {
+            is_sharp[e] = true;
+            is_user[e] = true;
         }
+    }
+    // After the user edges: a removed edge is no feature whoever added it.
+    for e in options.removed_edges.iter().map(edge) {
+        let e = e?;
+        is_sharp[e] = false;
+        is_user[e] = false;
     }
     let is_boundary = EdgeData::from_vec(mesh.edges().map(|e| mesh.is_boundary_edge(e)).collect());
     let mut is_feature = EdgeData::from_vec(mesh.edges().map(|e| is_sharp[e] || is_boundary[e]).collect());
