@@ -1,4 +1,4 @@
-//! `bench_stages [--runs N] [--warmup W] [--keep-triangulation] [--scaling] [MESH ...]`: the median
+//! `bench_stages [--runs N] [--warmup W] [--keep-triangulation] [--scaling] [--session] [MESH ...]`: the median
 //! time of every pipeline stage and the peak memory, per mesh (default: all
 //! shared meshes in `../shared/meshes`), as a table on stderr and one JSON
 //! object on stdout. See `bench/README.md`.
@@ -22,10 +22,16 @@
 //! triangles for fandisk), `--scaling-runs` times (default 3) after
 //! `--scaling-warmup` untimed runs (default 1), and prints the fitted exponent per stage (least
 //! squares of ln t against ln F).
+//!
+//! `--session` instead times a [`Session`] on the first mesh given (default
+//! fandisk): a first `remesh` at the default density, then a density-only
+//! one at 1.5× the first run's quad count, `--runs` times each in a fresh
+//! session; it prints both median times, their ratio (issue 19 asks ≤ 35%)
+//! and the density-only run's stage times, which say what dominates it.
 
 use ricciquad::io::{read_mesh, Format};
 use ricciquad::mesh::{shapes, topology, SurfaceMesh};
-use ricciquad::pipeline::{remesh, RemeshOptions, RemeshResult, StageTimings, STAGES};
+use ricciquad::pipeline::{remesh, RemeshOptions, RemeshResult, Session, StageTimings, STAGES};
 use ricciquad::Error;
 use serde_json::{json, Map, Value};
 
@@ -60,6 +66,8 @@ struct Settings {
     scaling: Vec<MeshSpec>,
     /// `--one`: measure `meshes[0]` in this process and print one JSON line.
     one: bool,
+    /// `--session`: time a session's first and density-only runs on `meshes[0]`.
+    session: bool,
 }
 
 /// The stage names in the pipeline's order ([`StageTimings::NAMES`]).
@@ -212,6 +220,68 @@ fn measure(spec: &MeshSpec, runs: usize, warmup: usize) -> Value {
     out
 }
 
+/// `--session`: per run a fresh [`Session`] on the mesh of `spec`, a first
+/// `remesh` with the bench's options (the grid sizing's quad count), then a
+/// density-only one at 1.5× the quads the first returned. Medians of both
+/// wall times, their ratio and the second run's stage times.
+fn measure_session(spec: &MeshSpec, runs: usize, warmup: usize) -> Result<Value, Error> {
+    let mesh = load(spec)?;
+    let mut options = RemeshOptions::default();
+    options.validate_output = false;
+    options.retessellate = spec.retessellate;
+    let names = stage_names();
+    let (mut first_ms, mut second_ms) = (Vec::new(), Vec::new());
+    let mut first_stages: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+    let mut second_stages: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+    let mut quads = (0, 0);
+    let mut retries = Value::Null;
+    for run in 0..warmup + runs {
+        let mut session = Session::new(mesh.clone());
+        let first = session.remesh(&options)?;
+        let mut denser = options.clone();
+        let target = (1.5 * first.quad_mesh.quads.len() as f64).round() as usize;
+        denser.param = denser.param.with_target_faces(target);
+        let second = session.remesh(&denser)?;
+        if run < warmup {
+            continue;
+        }
+        first_ms.push(first.report.timings_ms.total);
+        second_ms.push(second.report.timings_ms.total);
+        for (result, columns) in [(&first, &mut first_stages), (&second, &mut second_stages)] {
+            let timings = serde_json::to_value(result.report.timings_ms).expect("plain record");
+            for (name, column) in names.iter().zip(columns.iter_mut()) {
+                column.extend(timings[name].as_f64());
+            }
+        }
+        quads = (first.quad_mesh.quads.len(), second.quad_mesh.quads.len());
+        let c = &second.report.components[0];
+        retries = json!({ "refinement_passes": c.refinement.len(), "curvature_retry": c.curvature_retry.is_some(),
+            "density_tries": c.density_retry.as_ref().map_or(0, |d| d.tries.len()),
+            "missed_bounds_first_pass": c.curvature_retry.as_ref().map(|r| r.missed_before) });
+    }
+    let (first, second) = (median(first_ms), median(second_ms));
+    let medians = |columns: Vec<Vec<f64>>| -> Map<String, Value> {
+        names
+            .iter()
+            .zip(columns)
+            .filter(|(_, column)| !column.is_empty())
+            .map(|(name, column)| (name.clone(), json!(median(column))))
+            .collect()
+    };
+    let (first_stages, stages) = (medians(first_stages), medians(second_stages));
+    let breakdown = |stages: &Map<String, Value>| -> String {
+        stages.iter().map(|(name, ms)| format!(" {}={:.0}", short(name), ms.as_f64().unwrap_or(f64::NAN))).collect()
+    };
+    eprintln!("{}: session, {runs} runs after {warmup} warm-up (median ms)", spec.name());
+    eprintln!("  first remesh          {first:>9.1}  ({} quads)", quads.0);
+    eprintln!("  density-only (1.5×)   {second:>9.1}  ({} quads)  ratio {:.1}%", quads.1, 100.0 * second / first);
+    eprintln!("  first stages:       {}", breakdown(&first_stages));
+    eprintln!("  density-only stages:{}", breakdown(&stages));
+    eprintln!("  density-only second tries: {retries}");
+    Ok(json!({ "mesh": spec.name(), "runs": runs, "first_ms": first, "density_only_ms": second, "ratio": second / first,
+        "quads": [quads.0, quads.1], "first_stages_ms": first_stages, "density_only_stages_ms": stages, "density_only_tries": retries }))
+}
+
 /// Measures one mesh in a fresh child process (so its peak memory is its
 /// own); under wasm, where there are none, in this process.
 fn measure_isolated(spec: &MeshSpec, runs: usize, warmup: usize) -> Value {
@@ -346,7 +416,7 @@ fn default_meshes() -> Vec<MeshSpec> {
 }
 
 fn parse_args() -> Result<Settings, Error> {
-    let mut settings = Settings { runs: 5, warmup: 1, scaling_runs: 3, scaling_warmup: 1, meshes: Vec::new(), scaling: Vec::new(), one: false };
+    let mut settings = Settings { runs: 5, warmup: 1, scaling_runs: 3, scaling_warmup: 1, meshes: Vec::new(), scaling: Vec::new(), one: false, session: false };
     let mut scaling = false;
     let mut scaling_mesh = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/meshes/fandisk.off").to_string();
     let mut levels = vec![1, 2, 3, 5];
@@ -384,12 +454,17 @@ fn parse_args() -> Result<Settings, Error> {
                 settings.meshes.push(MeshSpec { path, subdivide: 1, retessellate: true });
             }
             "--keep-triangulation" => retessellate = false,
+            "--session" => settings.session = true,
             flag if flag.starts_with("--") => return Err(Error::invalid_option(flag, "unknown option")),
             _ => settings.meshes.push(MeshSpec { path: arg, subdivide: 1, retessellate: true }),
         }
     }
     if settings.one && settings.meshes.len() != 1 {
         return Err(Error::invalid_option("--one", "takes exactly one mesh"));
+    }
+    if settings.session && settings.meshes.is_empty() {
+        let fandisk = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/meshes/fandisk.off").to_string();
+        settings.meshes.push(MeshSpec { path: fandisk, subdivide: 1, retessellate: true });
     }
     if settings.meshes.is_empty() && !scaling {
         settings.meshes = default_meshes();
@@ -411,6 +486,16 @@ fn main() {
     });
     if settings.one {
         println!("{}", measure(&settings.meshes[0], settings.runs, settings.warmup));
+        return;
+    }
+    if settings.session {
+        match measure_session(&settings.meshes[0], settings.runs, settings.warmup) {
+            Ok(out) => println!("{out}"),
+            Err(e) => {
+                eprintln!("error [{}]: {e}", e.code());
+                std::process::exit(e.exit_code());
+            }
+        }
         return;
     }
     let names = stage_names();
