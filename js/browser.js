@@ -7,7 +7,7 @@ import initGlue, * as glue from '../dist/ricciquad.js';
 import { bindApi } from './index.js';
 import { runOnWorker } from './job-client.js';
 
-export { RemeshResult } from './index.js';
+export { RemeshResult, Session } from './index.js';
 
 // Written as `new URL('…', import.meta.url)` so that Vite, webpack and
 // Parcel see the asset and copy it into the build.
@@ -86,7 +86,7 @@ function reinstantiate() {
   glue.initSync({ module });
 }
 
-export const { remesh, meshInfo, version, __testPanic } = bindApi(glue, ensure, reinstantiate);
+export const { remesh, createSession, meshInfo, version, __testPanic } = bindApi(glue, ensure, reinstantiate);
 
 /**
  * `remesh` in a module worker: the page stays responsive, `onProgress`

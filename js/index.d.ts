@@ -542,21 +542,28 @@ export interface QualityReport {
   bbox_diagonal: number;
 }
 
-/** Milliseconds per stage (summed over components), and the total. */
+/**
+ * Milliseconds per stage (summed over components), and the total. A stage
+ * that did not run has no entry: stage 0 when `retessellate` is false, and
+ * in a {@link Session} every stage whose cached result was reused (a
+ * density-only re-run has no `features`, `retessellation`, `cross_field`
+ * or `ricci`).
+ */
 export interface StageTimings {
-  features: number;
-  /** Stage 0, 0 when it did not run. */
-  retessellation: number;
-  cross_field: number;
-  ricci: number;
-  cut: number;
-  layout: number;
-  poisson: number;
-  quantization: number;
-  param: number;
-  extraction: number;
-  report: number;
-  /** Wall time of the whole run. */
+  /** Needle collapses, cap flips and feature detection. */
+  features?: number;
+  /** Stage 0. */
+  retessellation?: number;
+  cross_field?: number;
+  ricci?: number;
+  cut?: number;
+  layout?: number;
+  poisson?: number;
+  quantization?: number;
+  param?: number;
+  extraction?: number;
+  report?: number;
+  /** Wall time of the whole run (always there). */
   total: number;
 }
 
@@ -665,8 +672,10 @@ export declare class RemeshResult implements Disposable {
 export interface RicciquadError extends Error {
   /**
    * Stable code: `"invalid_option"`, `"parse_error"`, `"non_manifold_edge"`,
-   * `"not_converged"`, `"internal"`, `"not_initialized"`, … (the command
-   * line's codes, plus `"not_initialized"` for a browser call before `init()`).
+   * `"not_an_edge"`, `"stroke_off_surface"`, `"not_converged"`, `"internal"`,
+   * `"not_initialized"`, … (the command line's codes, plus
+   * `"not_initialized"` for a browser call before `init()` and
+   * `"session_freed"` for a call on a freed session).
    */
   code: string;
   /** For `"invalid_option"`: the offending key (`"faces"`, `"input.indices"`, …). */
@@ -674,6 +683,67 @@ export interface RicciquadError extends Error {
   /** True when a Rust panic trapped the instance (a bug; please report it). */
   panic?: boolean;
 }
+
+/** The options of {@link Session.remesh}: those of `remesh` without the reading ones (given to `createSession`) and without `strokes` (see {@link Session.setStrokes}). */
+export type SessionRemeshOptions = Omit<RemeshOptions, keyof InputOptions | 'strokes'>;
+
+/** A feature edge as a pair of 0-based input vertex indices (after the load's weld, as `features` counts them). */
+export type VertexPair = readonly [number, number];
+
+/** What {@link Session.editFeatures} changes. */
+export interface FeatureEdits {
+  /** Edges that become features. */
+  add?: readonly VertexPair[];
+  /** Edges that stop being features (boundary edges always stay features). An edge in `add` and `remove` ends removed. */
+  remove?: readonly VertexPair[];
+  /** Forget every earlier edit first. Default false. */
+  clear?: boolean;
+}
+
+/**
+ * A remeshing session ({@link createSession}): one mesh, read, welded and
+ * with its features detected once, remeshed again and again. Every stage's
+ * result is kept per component, and a `remesh` re-runs only from the first
+ * stage an input change affects: feature edits → from the features;
+ * `retessellate` → from stage 0; `curvatureAlignment` or strokes → from the
+ * cross field; the density (`faces`, `edgeLength`, `gridDeviation`, …) →
+ * the parameterization and extraction only (stage 0 keeps its triangles
+ * while the quad edge length stays within √2 of the one they were made
+ * at). The result is the one a fresh `remesh` with the same inputs gives;
+ * `report.timings_ms` lists only the stages that ran. Holds wasm memory:
+ * call `free()` or use `using`.
+ */
+export declare class Session implements Disposable {
+  private constructor();
+  /**
+   * Remeshes. `options` omitted: the last call's (the defaults the first time).
+   * @throws {RicciquadError} as `remesh`; `"session_freed"` after `free()`.
+   */
+  remesh(options?: SessionRemeshOptions, onProgress?: (event: ProgressEvent) => void): RemeshResult;
+  /**
+   * Edits the features for the next `remesh`, on top of the detected ones and of earlier edits.
+   * @throws {RicciquadError} `"not_an_edge"` naming the first pair that is not an edge of the input (then nothing changes); `"invalid_option"` for a malformed pair.
+   */
+  editFeatures(edits: FeatureEdits): void;
+  /**
+   * Sets the orientation strokes (replacing earlier ones; `[]`: none), as the `strokes` option of `remesh`.
+   * @throws {RicciquadError} `"stroke_off_surface"` for a point farther than 5% of the bounding-box diagonal from the surface, `"invalid_option"` for a malformed stroke; the strokes are then unchanged.
+   */
+  setStrokes(strokes: (Float64Array | number[])[]): void;
+  /** Releases the session's wasm memory; its results stay usable. Safe to call twice. */
+  free(): void;
+  /** Same as `free()`, for `using session = createSession(…)`. */
+  [Symbol.dispose](): void;
+}
+
+/**
+ * Reads a mesh (welded, validated) and detects its features, returning a
+ * {@link Session} that remeshes it again and again. Takes the
+ * {@link InputOptions}; the remeshing options go to {@link Session.remesh}.
+ *
+ * @throws {RicciquadError} as `meshInfo` (`"not_an_edge"` for a `features` pair that is not an edge).
+ */
+export function createSession(input: MeshInput, options?: InputOptions): Session;
 
 /**
  * Where the wasm module comes from in a browser: a URL (string, `URL` or

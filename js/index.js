@@ -37,8 +37,14 @@ const OPTION_CHECKS = {
   compareCg: boolean(),
 };
 
-/** The keys of `meshInfo` options (a subset of the remesh ones). */
+/** The keys of `meshInfo` options (a subset of the remesh ones), also those of `createSession`. */
 const INFO_KEYS = ['format', 'featureAngle', 'features', 'replaceFeatures', 'minCurveEdges', 'repair', 'weldTolerance'];
+
+/**
+ * The keys of a session's `remesh`: those of `remesh` without the reading
+ * ones (given to `createSession`) and without `strokes` (`setStrokes`).
+ */
+const SESSION_KEYS = Object.keys(OPTION_CHECKS).filter((key) => !INFO_KEYS.includes(key) && key !== 'strokes');
 
 /**
  * An `Error` of the same shape as the wasm's: `code` "invalid_option" and
@@ -311,6 +317,93 @@ export class RemeshResult {
 }
 
 /**
+ * Feature edge pairs (`[[i, j], ...]`, 0-based input vertex indices) as the
+ * flat Uint32Array the wasm takes.
+ */
+function flatPairs(key, pairs) {
+  if (pairs === undefined || pairs === null) return new Uint32Array(0);
+  if (!Array.isArray(pairs)) throw optionError(key, `expected an array of [i, j] vertex pairs, got ${typeName(pairs)}`, TypeError);
+  const flat = new Uint32Array(2 * pairs.length);
+  pairs.forEach((pair, k) => {
+    if (!isNumberArray(pair) || pair.length !== 2) throw optionError(key, `pair ${k}: expected [i, j], got ${typeName(pair)}${pair?.length !== undefined ? ` of length ${pair.length}` : ''}`, TypeError);
+    for (const i of pair) {
+      if (!Number.isInteger(i) || i < 0 || i > 0xffffffff) throw optionError(key, `pair ${k}: expected vertex indices (integers ≥ 0), got ${i}`, RangeError);
+    }
+    flat.set(pair, 2 * k);
+  });
+  return flat;
+}
+
+/**
+ * A remeshing session (`createSession`): one mesh, read once, remeshed
+ * again and again; each `remesh` re-runs only the stages whose inputs
+ * changed. Holds wasm memory until `free()` (or `using`).
+ */
+export class Session {
+  #raw;
+  #run;
+  constructor(raw, run) {
+    this.#raw = raw;
+    this.#run = run;
+  }
+
+  /** The wasm session, or a clear error once it is gone. */
+  #live() {
+    if (this.#raw) return this.#raw;
+    const error = new Error('ricciquad: this session was freed (or its wasm instance trapped); create a new one');
+    error.code = 'session_freed';
+    throw error;
+  }
+
+  /**
+   * Remeshes with `options` (those of `remesh` without the reading ones and
+   * `strokes`; omitted: the last call's, or the defaults).
+   */
+  remesh(options, onProgress) {
+    if (onProgress !== undefined && typeof onProgress !== 'function') {
+      throw optionError('onProgress', `expected a function, got ${typeName(onProgress)}`, TypeError);
+    }
+    const checked = options === undefined || options === null ? undefined : checkOptions(options, SESSION_KEYS);
+    const callback = onProgress ? (event) => onProgress(progressEvent(event)) : undefined;
+    const raw = this.#live();
+    return this.#run((wrap) => wrap(raw.remesh(checked, callback)));
+  }
+
+  /** `{add, remove}`: `[i, j]` input vertex pairs that become features and that stop being ones; `clear: true` forgets earlier edits first. */
+  editFeatures({ add, remove, clear = false } = {}) {
+    if (typeof clear !== 'boolean') throw optionError('clear', `expected a boolean, got ${typeName(clear)}`, TypeError);
+    const flat = [flatPairs('add', add), flatPairs('remove', remove)];
+    const raw = this.#live();
+    this.#run(() => raw.editFeatures(flat[0], flat[1], clear));
+  }
+
+  /** Orientation strokes (replacing earlier ones; `[]`: none), as the `strokes` option of `remesh`. */
+  setStrokes(strokes) {
+    OPTION_CHECKS.strokes('strokes', strokes);
+    const raw = this.#live();
+    this.#run(() => raw.setStrokes(strokes));
+  }
+
+  /** Releases the session's wasm memory (results stay usable). Idempotent. */
+  free() {
+    const raw = this.#raw;
+    this.#raw = null;
+    raw?.free();
+  }
+
+  [DISPOSE]() {
+    this.free();
+  }
+
+  /** As `RemeshResult`'s: its instance trapped, forget the pointer without freeing it. */
+  [DETACH]() {
+    const raw = this.#raw;
+    this.#raw = null;
+    raw?.__destroy_into_raw?.();
+  }
+}
+
+/**
  * The progress event handed to `onProgress`, from the wasm's: camelCase
  * keys whichever spelling the wasm used.
  */
@@ -369,27 +462,43 @@ export function bindApi(glue, ensure, reinstantiate) {
     }
   }
 
+  /** A wasm `RemeshOutput` as a tracked `RemeshResult` (freed if reading it fails). */
+  function wrap(raw) {
+    try {
+      return track(new RemeshResult(raw, readOutput(raw)));
+    } catch (error) {
+      if (!(error instanceof WebAssembly.RuntimeError)) raw.free();
+      throw error;
+    }
+  }
+
+  /** Throws the `internal` error of a build without the export `name`. */
+  function requireExport(name) {
+    if (typeof glue[name] !== 'function') {
+      const error = new Error(`ricciquad: this build of the wasm module has no ${name} export`);
+      error.code = 'internal';
+      throw error;
+    }
+  }
+
   function remesh(input, options, onProgress) {
     if (onProgress !== undefined && typeof onProgress !== 'function') {
       throw optionError('onProgress', `expected a function, got ${typeName(onProgress)}`, TypeError);
     }
     const checked = normalizeInput(input, checkOptions(options));
     ensure();
-    if (typeof glue.remesh !== 'function') {
-      const error = new Error('ricciquad: this build of the wasm module has no remesh export');
-      error.code = 'internal';
-      throw error;
-    }
+    requireExport('remesh');
     const callback = onProgress ? (event) => onProgress(progressEvent(event)) : undefined;
-    return guarded(() => {
-      const raw = glue.remesh(checked.data, checked.options, callback);
-      try {
-        return track(new RemeshResult(raw, readOutput(raw)));
-      } catch (error) {
-        if (!(error instanceof WebAssembly.RuntimeError)) raw.free();
-        throw error;
-      }
-    });
+    return guarded(() => wrap(glue.remesh(checked.data, checked.options, callback)));
+  }
+
+  function createSession(input, options) {
+    const checked = normalizeInput(input, checkInfoOptions(options));
+    ensure();
+    requireExport('createSession');
+    // Every session call runs guarded, as the exports do; its results are tracked.
+    const run = (call) => guarded(() => call(wrap));
+    return guarded(() => track(new Session(glue.createSession(checked.data, checked.options), run)));
   }
 
   function meshInfo(input, options) {
@@ -413,5 +522,5 @@ export function bindApi(glue, ensure, reinstantiate) {
     return guarded(() => glue.__testPanic());
   }
 
-  return { remesh, meshInfo, version, __testPanic };
+  return { remesh, createSession, meshInfo, version, __testPanic };
 }

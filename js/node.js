@@ -8,7 +8,7 @@ import { bindApi } from './index.js';
 import * as glue from '../dist/ricciquad.js';
 import { runInNodeWorker } from './node-worker-client.js';
 
-export { RemeshResult } from './index.js';
+export { RemeshResult, Session } from './index.js';
 
 const WASM = new URL('../dist/ricciquad_bg.wasm', import.meta.url);
 let compiled = null;
@@ -39,7 +39,7 @@ export async function init(_wasm) {
   ensure();
 }
 
-export const { remesh, meshInfo, version, __testPanic } = bindApi(glue, ensure, reinstantiate);
+export const { remesh, createSession, meshInfo, version, __testPanic } = bindApi(glue, ensure, reinstantiate);
 
 /**
  * `remesh` on a `worker_threads` worker, with the browser helper's contract.

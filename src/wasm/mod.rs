@@ -17,6 +17,10 @@
 //! - `crossField(input, options?)`, `ricciFlow(input, options?)` → a
 //!   [`StageOutput`]: the first two or three stages alone, their JSON
 //!   `summary` and the same arrays (later stages' empty).
+//! - `createSession(input, options?)` → a [`RemeshSession`] (the options of
+//!   `meshInfo`): `remesh(options?, onProgress?)` → a [`RemeshOutput`] as
+//!   `remesh` gives, re-running only the stages whose inputs changed;
+//!   `editFeatures(add, remove, clear)` (flat vertex pairs), `setStrokes`.
 //! - `takePanicMessage()` → the message of the last Rust panic, if any.
 //! - `__testPanic()` panics (test only, undeclared): the npm package's test of
 //!   the recovery from a trap.
@@ -41,6 +45,7 @@ mod artefacts;
 mod errors;
 mod options;
 mod remesh;
+mod session;
 
 use crate::features::{detect_features, Features};
 use crate::mesh::SurfaceMesh;
@@ -55,6 +60,7 @@ use wasm_bindgen::JsCast;
 
 pub use errors::take_panic_message;
 pub use remesh::{cross_field_js, remesh_js, ricci_flow_js, RemeshOutput, StageOutput};
+pub use session::{create_session_js, RemeshSession};
 
 #[wasm_bindgen(typescript_custom_section)]
 const TS_TYPES: &'static str = r#"

@@ -51,7 +51,7 @@ const MESH_KEYS: [&str; 7] = [
 ];
 
 /// The keys `remesh` accepts on top of [`MESH_KEYS`].
-const REMESH_KEYS: [&str; 12] = [
+const REMESH_KEYS: [&str; 13] = [
     "faces",
     "edgeLength",
     "curvatureAlignment",
@@ -157,7 +157,18 @@ impl RemeshJsOptions {
     /// `edgeLength` not positive, `smallComponents` not "drop" or "copy",
     /// `strokes` not an array of polylines of at least 2 finite points.
     pub fn from_js(value: &JsValue) -> Result<Self, Error> {
-        Self::parse(value, &REMESH_KEYS)
+        Self::parse(value, &MESH_KEYS, &REMESH_KEYS)
+    }
+
+    /// The options of a session's `remesh`: the `remesh` keys without the
+    /// mesh ones (the session read the mesh and detected its features) and
+    /// without `strokes` (the session's `setStrokes`).
+    ///
+    /// # Errors
+    /// As [`Self::from_js`]; a mesh key or `strokes` is unknown here.
+    pub fn from_js_session(value: &JsValue) -> Result<Self, Error> {
+        let keys: Vec<&str> = REMESH_KEYS.into_iter().filter(|&k| k != "strokes").collect();
+        Self::parse(value, &[], &keys)
     }
 
     /// The options of `crossField` and `ricciFlow`: the mesh options,
@@ -166,15 +177,16 @@ impl RemeshJsOptions {
     /// # Errors
     /// As [`Self::from_js`]; any other `remesh` key is unknown here.
     pub fn from_js_field_only(value: &JsValue) -> Result<Self, Error> {
-        Self::parse(value, &["curvatureAlignment", "strokes"])
+        Self::parse(value, &MESH_KEYS, &["curvatureAlignment", "strokes"])
     }
 
-    /// The mesh keys plus `extra` (a subset of [`REMESH_KEYS`]).
-    fn parse(value: &JsValue, extra: &[&str]) -> Result<Self, Error> {
+    /// The keys `mesh` (a subset of [`MESH_KEYS`]) plus `extra` (a subset
+    /// of [`REMESH_KEYS`]).
+    fn parse(value: &JsValue, mesh: &[&str], extra: &[&str]) -> Result<Self, Error> {
         let mut options = RemeshJsOptions::default();
-        let known: Vec<&str> = MESH_KEYS.iter().chain(extra).copied().collect();
+        let known: Vec<&str> = mesh.iter().chain(extra).copied().collect();
         for_each_option(value, &known, |key, field| {
-            if options.mesh.set(key, field)? {
+            if mesh.contains(&key) && options.mesh.set(key, field)? {
                 return Ok(true);
             }
             if !extra.contains(&key) {
@@ -276,7 +288,7 @@ fn parse_format(value: &JsValue) -> Result<Format, Error> {
 
 /// `strokes`: an array of polylines, each a `Float64Array` or an array of
 /// numbers holding x y z per point, checked as `--strokes FILE` is.
-fn parse_strokes(value: &JsValue) -> Result<Vec<Vec<[f64; 3]>>, Error> {
+pub(super) fn parse_strokes(value: &JsValue) -> Result<Vec<Vec<[f64; 3]>>, Error> {
     let bad = |message: String| Error::invalid_option("strokes", message);
     if !js_sys::Array::is_array(value) {
         return Err(bad(format!("expected an array of polylines, got {}", js_type_name(value))));

@@ -7,7 +7,8 @@ use super::errors::{install_panic_hook, to_js_error};
 use super::options::RemeshJsOptions;
 use super::{json_to_js, load};
 use crate::field::{check_strokes, compute_cross_field, FieldOptions};
-use crate::pipeline::{remesh, Progress, RemeshOptions};
+use crate::pipeline::{remesh, Progress, RemeshOptions, RemeshResult};
+use crate::repair::{RepairReport, WeldReport};
 use crate::quad::QuadMesh;
 use crate::ricci::{ricci_flow, CurvatureTargets, RicciOptions};
 use js_sys::{Function, Object, Reflect};
@@ -80,28 +81,41 @@ pub fn remesh_js(
     let callback = progress_callback(&on_progress)?;
     let loaded = load(&input, &js_options.mesh).map_err(to_js_error)?;
     let options = pipeline_options(&js_options);
+    let (weld, repair) = (loaded.weld.clone(), loaded.repair.clone());
+    run_with_progress(callback.as_ref(), weld, repair, |progress| remesh(&loaded.mesh, &options, progress))
+}
 
+/// Runs `run` with a progress observer that calls `callback` (the first
+/// exception it throws is rethrown after the run), then wraps its result
+/// with the load's `weld` and `repair` reports: the path of `remesh` and of
+/// a session's `remesh`.
+pub(super) fn run_with_progress(
+    callback: Option<&Function>,
+    weld: WeldReport,
+    repair: Option<RepairReport>,
+    run: impl FnOnce(&mut dyn FnMut(&Progress)) -> Result<RemeshResult, crate::Error>,
+) -> Result<RemeshOutput, JsValue> {
     let mut thrown: Option<JsValue> = None;
     let mut report_progress = |p: &Progress| {
-        if let (Some(f), None) = (&callback, &thrown) {
+        if let (Some(f), None) = (callback, &thrown) {
             if let Err(e) = f.call1(&JsValue::UNDEFINED, &progress_to_js(p)) {
                 thrown = Some(e);
             }
         }
     };
-    let mut result = remesh(&loaded.mesh, &options, &mut report_progress).map_err(to_js_error)?;
+    let mut result = run(&mut report_progress).map_err(to_js_error)?;
     if let Some(e) = thrown {
         return Err(e);
     }
-    result.report.input.weld = Some(loaded.weld);
-    result.report.repair = loaded.repair;
+    result.report.input.weld = Some(weld);
+    result.report.repair = repair;
     let report = serde_json::to_value(&result.report).map_err(|e| to_js_error(internal(e)))?;
     let artefacts = Artefacts::of_remesh(&result.stages, &result.quad_mesh);
     Ok(RemeshOutput { quad_mesh: result.quad_mesh, report, artefacts })
 }
 
 /// The CLI's `remesh` defaults with the JS options applied.
-fn pipeline_options(js: &RemeshJsOptions) -> RemeshOptions {
+pub(super) fn pipeline_options(js: &RemeshJsOptions) -> RemeshOptions {
     let mut options = RemeshOptions::default();
     options.features = js.mesh.features.clone();
     if let Some(weight) = js.curvature_alignment {
@@ -205,7 +219,7 @@ fn internal(e: serde_json::Error) -> crate::Error {
 }
 
 /// The callback, or `None` for `undefined`/`null`.
-fn progress_callback(value: &JsValue) -> Result<Option<Function>, JsValue> {
+pub(super) fn progress_callback(value: &JsValue) -> Result<Option<Function>, JsValue> {
     if value.is_undefined() || value.is_null() {
         return Ok(None);
     }

@@ -30,6 +30,8 @@ const ISSUE_MESH = existsSync(SHARED_FANDISK)
   ? { path: SHARED_FANDISK, file: 'fandisk.off', format: 'off', faces: 7000 }
   : { path: join(ROOT, 'www', 'models', 'spot.obj'), file: 'spot.obj', format: 'obj', faces: 3000 };
 if (ISSUE_MESH.file !== 'fandisk.off') console.log('note: ../shared/meshes is missing; the issue contract runs on www/models/spot.obj');
+// The session test's mesh (issue 19): skipped when the shared meshes are absent.
+const SHARED_SPHERE = join(ROOT, '..', 'shared', 'meshes', 'sphere.obj');
 // Generated, so it needs no shared files; a clean genus-1 mesh of 2304 vertices.
 const MESH = { file: 'torus.off', format: 'off', faces: 2000 };
 
@@ -251,6 +253,178 @@ console.log(JSON.stringify(out));
   assert.equal(out.disposedOBJFaces, out.disposableQuads, 'toOBJ still works from the arrays after dispose');
 });
 
+test('(a) Node: a session on sphere.obj: a stroke and a feature loop along a great circle, re-runs and errors (issue 19)', { skip: !existsSync(SHARED_SPHERE) && 'no ../shared/meshes/sphere.obj' }, () => {
+  copyFileSync(SHARED_SPHERE, join(scratch, 'sphere.obj'));
+  const script = `
+import { readFileSync } from 'node:fs';
+import { init, createSession, Session } from 'ricciquad';
+await init();
+const text = readFileSync('sphere.obj', 'utf8');
+// The input as the session numbers it (a clean file: the weld merges nothing).
+const points = [], faces = [];
+for (const line of text.split('\\n')) {
+  const f = line.trim().split(/\\s+/);
+  if (f[0] === 'v') points.push(f.slice(1, 4).map(Number));
+  if (f[0] === 'f') faces.push(f.slice(1).map((c) => parseInt(c, 10) - 1));
+}
+const sub = (a, b) => [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+const dot = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+const cross = (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+const scale = (a, s) => [a[0] * s, a[1] * s, a[2] * s];
+const norm = (a) => Math.sqrt(dot(a, a));
+const unit = (a) => scale(a, 1 / norm(a));
+const lo = [0, 1, 2].map((k) => Math.min(...points.map((p) => p[k])));
+const hi = [0, 1, 2].map((k) => Math.max(...points.map((p) => p[k])));
+const diagonal = norm(sub(hi, lo));
+const centre = scale([0, 1, 2].map((k) => lo[k] + hi[k]), 0.5);
+const radius = points.reduce((s, p) => s + norm(sub(p, centre)), 0) / points.length;
+// The great circle in the plane with normal (1,1,1)/√3.
+const n = unit([1, 1, 1]), u = unit([1, -1, 0]), v = cross(n, u);
+const at = (a) => [0, 1, 2].map((k) => centre[k] + radius * (u[k] * Math.cos(a) + v[k] * Math.sin(a)));
+const samples = Array.from({ length: 257 }, (_, k) => at((2 * Math.PI * k) / 256));
+const stroke = Float64Array.from(samples.flat());
+function distanceToCircle(p) {
+  const d = sub(p, centre), h = dot(d, n), r = norm(sub(d, scale(n, h)));
+  return Math.hypot(h, r - radius);
+}
+function tangent(p) {
+  const d = sub(p, centre);
+  return unit(cross(n, sub(d, scale(n, dot(d, n)))));
+}
+/** Median angle (degrees, in [0°, 45°]) between the circle and the quad edges whose midpoint is within 0.1·radius of it, in the sphere's tangent plane: the nearest of the quads' two directions. */
+function medianAngle(result) {
+  const P = (i) => [result.positions[3 * i], result.positions[3 * i + 1], result.positions[3 * i + 2]];
+  const angles = [];
+  for (const [a, b] of quadEdges(result)) {
+    const m = scale([0, 1, 2].map((k) => P(a)[k] + P(b)[k]), 0.5);
+    if (distanceToCircle(m) >= 0.1 * radius) continue;
+    const normal = unit(sub(m, centre));
+    const flat = (d) => unit(sub(d, scale(normal, dot(d, normal))));
+    const angle = (Math.acos(Math.min(1, Math.abs(dot(flat(sub(P(b), P(a))), flat(tangent(m)))))) * 180) / Math.PI;
+    angles.push(Math.min(angle, 90 - angle));
+  }
+  angles.sort((x, y) => x - y);
+  return angles[Math.floor(angles.length / 2)];
+}
+function quadEdges(result) {
+  const seen = new Set(), edges = [];
+  for (let q = 0; q < result.quads.length; q += 4) {
+    for (let k = 0; k < 4; k++) {
+      const a = result.quads[q + k], b = result.quads[q + ((k + 1) % 4)];
+      const key = Math.min(a, b) * 1e7 + Math.max(a, b);
+      if (!seen.has(key)) { seen.add(key); edges.push([a, b]); }
+    }
+  }
+  return edges;
+}
+// The shortest edge path (Dijkstra on edge lengths) through the input vertices nearest to the circle's samples.
+const neighbours = points.map(() => new Map());
+for (const face of faces) face.forEach((a, k) => { const b = face[(k + 1) % face.length]; const l = norm(sub(points[a], points[b])); neighbours[a].set(b, l); neighbours[b].set(a, l); });
+const nearest = (p) => points.reduce((best, q, i) => (norm(sub(q, p)) < norm(sub(points[best], p)) ? i : best), 0);
+function shortestPath(from, to) {
+  const dist = new Map([[from, 0]]), previous = new Map(), done = new Set();
+  while (!done.has(to)) {
+    let best = -1;
+    for (const [i, d] of dist) if (!done.has(i) && (best < 0 || d < dist.get(best))) best = i;
+    done.add(best);
+    for (const [j, l] of neighbours[best]) if (!dist.has(j) || dist.get(best) + l < dist.get(j)) { dist.set(j, dist.get(best) + l); previous.set(j, best); }
+  }
+  const path = [to];
+  while (path[0] !== from) path.unshift(previous.get(path[0]));
+  return path;
+}
+const waypoints = samples.map(nearest).filter((w, k, all) => k === 0 || w !== all[k - 1]);
+const loop = [waypoints[0]];
+for (let k = 1; k < waypoints.length; k++) loop.push(...shortestPath(waypoints[k - 1], waypoints[k]).slice(1));
+const pairs = [];
+const pairKeys = new Set();
+for (let k = 1; k < loop.length; k++) {
+  const [a, b] = [loop[k - 1], loop[k]], key = Math.min(a, b) * 1e7 + Math.max(a, b);
+  if (a !== b && !pairKeys.has(key)) { pairKeys.add(key); pairs.push([a, b]); }
+}
+/** Share of the loop's length within 0.5% of the diagonal of a quad edge (10 samples per edge). */
+function featureShare(result) {
+  const P = (i) => [result.positions[3 * i], result.positions[3 * i + 1], result.positions[3 * i + 2]];
+  const segments = quadEdges(result).map(([a, b]) => [P(a), P(b)]);
+  const toSegment = (p, [a, b]) => { const d = sub(b, a); const t = Math.max(0, Math.min(1, dot(sub(p, a), d) / dot(d, d))); return norm(sub(p, [0, 1, 2].map((k) => a[k] + t * d[k]))); };
+  let near = 0, total = 0;
+  for (const [a, b] of pairs) {
+    const l = norm(sub(points[b], points[a]));
+    for (let s = 0; s < 10; s++) {
+      const t = (s + 0.5) / 10, p = [0, 1, 2].map((k) => points[a][k] + t * (points[b][k] - points[a][k]));
+      total += l / 10;
+      if (segments.some((seg) => toSegment(p, seg) < 0.005 * diagonal)) near += l / 10;
+    }
+  }
+  return near / total;
+}
+function failure(f) {
+  try { f(); return null; } catch (e) { return { name: e.name, code: e.code, message: e.message }; }
+}
+const ran = (result) => Object.keys(result.report.timings_ms).filter((k) => k !== 'total');
+const out = { radius, diagonal, loopEdges: pairs.length };
+const session = createSession(readFileSync('sphere.obj'), { format: 'obj' });
+out.isSession = session instanceof Session;
+const plain = session.remesh({ faces: 1500 });
+out.plain = { quads: plain.quadCount, ran: ran(plain), median: medianAngle(plain) };
+const denser = session.remesh({ faces: 2250 });
+out.denser = { quads: denser.quadCount, ran: ran(denser) };
+session.remesh({ faces: 1500 }).free();
+session.setStrokes([stroke]);
+const stroked = session.remesh();
+out.stroked = { quads: stroked.quadCount, ran: ran(stroked), median: medianAngle(stroked) };
+session.setStrokes([]);
+session.editFeatures({ add: pairs });
+const featured = session.remesh();
+out.featured = { quads: featured.quadCount, ran: ran(featured), share: featureShare(featured), reportShare: featured.report.quad.feature_preservation.fraction, featureEdges: featured.report.input.feature_edges };
+out.notAnEdge = failure(() => session.editFeatures({ add: [[0, points.length + 5]] }));
+// Vertex 0 and the vertex farthest from it: no edge joins them.
+const far = [0, points.reduce((best, p, i) => (norm(sub(p, points[0])) > norm(sub(points[best], points[0])) ? i : best), 0)];
+out.notAnEdgeApart = failure(() => session.editFeatures({ remove: [far] }));
+out.offSurface = failure(() => session.setStrokes([Float64Array.of(0, 0, 10 * radius, 0, 0.1, 10 * radius)]));
+out.badPair = failure(() => session.editFeatures({ add: [[1, 2, 3]] }));
+out.strokesKey = failure(() => session.remesh({ strokes: [stroke] }));
+out.readingKey = failure(() => session.remesh({ format: 'obj' }));
+const again = session.remesh();
+out.afterErrors = { quads: again.quadCount, sameAsFeatured: again.quadCount === featured.quadCount && again.positions.every((x, i) => x === featured.positions[i]) };
+session.editFeatures({ clear: true });
+const cleared = session.remesh();
+out.cleared = { sameAsPlain: cleared.quadCount === plain.quadCount && cleared.positions.every((x, i) => x === plain.positions[i]) };
+session.free();
+session[Symbol.dispose]();
+out.freed = failure(() => session.remesh());
+out.resultAfterFree = featured.quads.length / 4 === out.featured.quads;
+console.log(JSON.stringify(out));
+`;
+  writeFileSync(join(scratch, 'session.mjs'), script);
+  const out = JSON.parse(run('node', ['session.mjs'], scratch).trim().split('\n').pop());
+  console.log(`sphere.obj (radius ${out.radius.toFixed(3)}), ${out.plain.quads} quads: median stroke-to-quad-edge angle ${out.stroked.median.toFixed(2)}° with the stroke, ${out.plain.median.toFixed(2)}° without`);
+  console.log(`feature loop of ${out.loopEdges} input edges: ${(100 * out.featured.share).toFixed(1)}% of its length within 0.5% of the diagonal of a quad edge (report: ${(100 * out.featured.reportShare).toFixed(1)}% of all features), ${out.featured.quads} quads`);
+  console.log(`stages run: first ${out.plain.ran.join(' ')}; density ${out.denser.ran.join(' ')}; stroke ${out.stroked.ran.join(' ')}; features ${out.featured.ran.join(' ')}`);
+  assert.ok(out.isSession, 'createSession returns a Session');
+  assert.ok(out.stroked.median < 8, `with the stroke the median angle is under 8°: ${out.stroked.median}`);
+  assert.ok(out.plain.median > 16, `without it the quads ignore the circle: ${out.plain.median}`);
+  assert.ok(out.featured.share >= 0.95, `the feature loop lies on quad edges: ${out.featured.share}`);
+  assert.ok(out.featured.featureEdges >= out.loopEdges, 'the report counts the added feature edges');
+  for (const stage of ['features', 'cross_field', 'ricci', 'param']) assert.ok(out.plain.ran.includes(stage), `the first run runs ${stage}`);
+  for (const stage of ['features', 'retessellation', 'cross_field', 'ricci']) assert.ok(!out.denser.ran.includes(stage), `a density-only run skips ${stage}: ${out.denser.ran}`);
+  assert.ok(out.denser.ran.includes('param') && out.denser.quads > out.plain.quads, 'and redoes the parameterization');
+  assert.ok(!out.stroked.ran.includes('features') && out.stroked.ran.includes('cross_field'), `a stroke re-runs from the field: ${out.stroked.ran}`);
+  assert.ok(out.featured.ran.includes('features'), `an edit re-runs from the features: ${out.featured.ran}`);
+  assert.equal(out.notAnEdge?.code, 'not_an_edge', JSON.stringify(out.notAnEdge));
+  assert.equal(out.notAnEdge.name, 'Error');
+  assert.match(out.notAnEdge.message, /not joined by an edge/);
+  assert.equal(out.notAnEdgeApart?.code, 'not_an_edge', JSON.stringify(out.notAnEdgeApart));
+  assert.equal(out.offSurface?.code, 'stroke_off_surface', JSON.stringify(out.offSurface));
+  assert.equal(out.badPair?.code, 'invalid_option');
+  assert.equal(out.strokesKey?.code, 'invalid_option', 'strokes go through setStrokes');
+  assert.equal(out.readingKey?.code, 'invalid_option', 'reading options go to createSession');
+  assert.ok(out.afterErrors.sameAsFeatured, 'failed edits change nothing');
+  assert.ok(out.cleared.sameAsPlain, 'clearing the edits gives the first result again');
+  assert.equal(out.freed?.code, 'session_freed');
+  assert.ok(out.resultAfterFree, 'results outlive their session');
+});
+
 test('(b) TypeScript: the declarations type-check a strict consumer', () => {
   writeFileSync(
     join(scratch, 'tsconfig.json'),
@@ -261,8 +435,8 @@ test('(b) TypeScript: the declarations type-check a strict consumer', () => {
   );
   writeFileSync(
     join(scratch, 'consumer.ts'),
-    `import { init, remesh, remeshInWorker, meshInfo, version } from 'ricciquad';
-import type { RemeshOptions, RemeshResult, RemeshReport, ProgressEvent, MeshInfo, RicciquadError } from 'ricciquad';
+    `import { init, remesh, remeshInWorker, meshInfo, version, createSession } from 'ricciquad';
+import type { RemeshOptions, RemeshResult, RemeshReport, ProgressEvent, MeshInfo, RicciquadError, Session, SessionRemeshOptions } from 'ricciquad';
 
 declare const bytes: Uint8Array;
 await init();
@@ -290,6 +464,27 @@ const v: string = version();
 const controller = new AbortController();
 const later: Promise<RemeshResult> = remeshInWorker(bytes, { faces: 100 }, { signal: controller.signal, onProgress: (e) => void e.stage });
 later.catch((error: RicciquadError) => error.code);
+
+const session: Session = createSession(bytes, { format: 'off', featureAngle: 30 });
+const sessionOptions: SessionRemeshOptions = { faces: 3000, retessellate: true };
+const first: RemeshResult = session.remesh(sessionOptions);
+session.editFeatures({ add: [[0, 1]], remove: [[2, 3]] });
+session.editFeatures({ clear: true });
+session.setStrokes([Float64Array.of(0, 0, 0, 1, 1, 1)]);
+const fieldMs: number | undefined = session.remesh().report.timings_ms.cross_field;
+const totalMs: number = first.report.timings_ms.total;
+session.free();
+{
+  using disposableSession = createSession(bytes);
+  void disposableSession;
+}
+// @ts-expect-error a session's remesh takes no reading options
+session.remesh({ format: 'off' });
+// @ts-expect-error strokes go through setStrokes
+session.remesh({ strokes: [] });
+// @ts-expect-error a pair has two indices
+session.editFeatures({ add: [[0, 1, 2]] });
+void [fieldMs, totalMs];
 
 // Each of these must be a type error; an unused @ts-expect-error fails the check.
 // @ts-expect-error unknown option
