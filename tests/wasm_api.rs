@@ -7,7 +7,7 @@
 #![cfg(target_arch = "wasm32")]
 
 use js_sys::{Array, Object, Reflect, Uint8Array};
-use ricciquad::wasm::{cross_field_js, load_mesh_js, mesh_info_js, remesh_js, ricci_flow_js};
+use ricciquad::wasm::{create_session_js, cross_field_js, load_mesh_js, mesh_info_js, remesh_js, ricci_flow_js};
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::wasm_bindgen_test;
 
@@ -440,4 +440,51 @@ fn strokes_are_taken_as_typed_or_plain_arrays_and_checked() {
     assert_eq!(error_code(thrown), "stroke_off_surface");
     let thrown = remesh_js(JsValue::from_str(&obj), far, JsValue::UNDEFINED).err().expect("an error");
     assert_eq!(error_code(thrown), "stroke_off_surface");
+}
+
+/// `createSession`: a density-only re-run has no field or Ricci time and
+/// more quads; `remesh()` without options repeats the last ones; feature
+/// edits re-run from the features; `not_an_edge`, `stroke_off_surface`, and
+/// the reading options and `strokes` are not `remesh` options of a session.
+#[wasm_bindgen_test]
+fn a_session_reruns_only_what_changed() {
+    let mesh = ricciquad::mesh::shapes::sphere(2);
+    let obj = ricciquad::io::write_obj(&mesh.positions, &mesh.triangles);
+    let mut session = create_session_js(JsValue::from_str(&obj), JsValue::UNDEFINED).unwrap();
+    let ran = |output: &ricciquad::wasm::RemeshOutput, stage: &str| {
+        Reflect::has(&get(&output.report().unwrap(), "timings_ms"), &JsValue::from_str(stage)).unwrap()
+    };
+    let first = session.remesh(options(&[("faces", 200.0.into())]), JsValue::UNDEFINED).unwrap();
+    assert!(ran(&first, "features") && ran(&first, "cross_field") && ran(&first, "ricci"));
+    let denser = session.remesh(options(&[("faces", 300.0.into())]), JsValue::UNDEFINED).unwrap();
+    assert!(!ran(&denser, "features") && !ran(&denser, "cross_field") && !ran(&denser, "ricci"), "density only");
+    assert!(ran(&denser, "param") && denser.quads().len() > first.quads().len());
+    let again = session.remesh(JsValue::UNDEFINED, JsValue::UNDEFINED).unwrap();
+    assert_eq!(again.positions(), denser.positions(), "no options: the last ones");
+
+    let [a, b, _] = mesh.triangles[0];
+    let thrown = session.edit_features(&[a, b, 0, 100_000], &[], false).err().expect("an error");
+    assert_eq!(error_code(thrown), "not_an_edge");
+    session.edit_features(&[a, b], &[], false).unwrap();
+    let edited = session.remesh(JsValue::UNDEFINED, JsValue::UNDEFINED).unwrap();
+    assert!(ran(&edited, "features"), "an edit re-runs from the features");
+    assert_eq!(number(&get(&edited.report().unwrap(), "input"), "feature_edges"), 1.0);
+    session.edit_features(&[], &[], true).unwrap();
+    let cleared = session.remesh(JsValue::UNDEFINED, JsValue::UNDEFINED).unwrap();
+    // Stage 0 re-ran with the features, at this density's length: a fresh run's result.
+    let fresh = remesh_js(JsValue::from_str(&obj), options(&[("faces", 300.0.into())]), JsValue::UNDEFINED).unwrap();
+    assert_eq!(cleared.positions(), fresh.positions(), "cleared: the fresh result without edits");
+
+    let far: Array = [JsValue::from(js_sys::Float64Array::from(&[0.0, 0.0, 2.0, 0.0, 0.1, 2.0][..]))].into_iter().collect();
+    assert_eq!(error_code(session.set_strokes(far.into()).err().expect("an error")), "stroke_off_surface");
+    let near: Array = [JsValue::from(js_sys::Float64Array::from(&[1.0, 0.0, 0.0, 0.0, 1.0, 0.0][..]))].into_iter().collect();
+    session.set_strokes(near.clone().into()).unwrap();
+    let stroked = session.remesh(JsValue::UNDEFINED, JsValue::UNDEFINED).unwrap();
+    assert!(!ran(&stroked, "features") && ran(&stroked, "cross_field"), "a stroke re-runs from the field");
+    for bad in [options(&[("format", "obj".into())]), options(&[("strokes", near.into())])] {
+        let thrown = session.remesh(bad, JsValue::UNDEFINED).err().expect("an error");
+        assert_eq!(error_code(thrown), "invalid_option");
+    }
+    let thrown = create_session_js(JsValue::from_str(&obj), options(&[("features", "0 100000\n".into())])).err().expect("an error");
+    assert_eq!(error_code(thrown), "not_an_edge");
 }
