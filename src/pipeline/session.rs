@@ -543,11 +543,11 @@ fn field_entry(
 
 /// The value in `slot` when it was computed for `key`, else `compute(&key)`'s,
 /// stored with `key` (a failed compute leaves the slot empty).
-fn cached<'a, K: PartialEq, V>(
-    slot: &'a mut Option<(K, V)>,
+fn cached<K: PartialEq, V>(
+    slot: &mut Option<(K, V)>,
     key: K,
     compute: impl FnOnce(&K) -> Result<V, Error>,
-) -> Result<&'a mut V, Error> {
+) -> Result<&mut V, Error> {
     let value = match slot.take() {
         Some((k, v)) if k == key => v,
         _ => compute(&key)?,

@@ -101,7 +101,7 @@ impl RemeshSession {
     pub fn edit_features(&mut self, add: &[u32], remove: &[u32], clear: bool) -> Result<(), JsValue> {
         install_panic_hook();
         let pairs = |name: &str, flat: &[u32]| -> Result<Vec<[u32; 2]>, JsValue> {
-            if flat.len() % 2 != 0 {
+            if !flat.len().is_multiple_of(2) {
                 let message = format!("{} indices, not i j per edge", flat.len());
                 return Err(to_js_error(crate::Error::invalid_option(name, message)));
             }
