@@ -203,3 +203,32 @@ fn a_stroke_change_reruns_from_the_field() {
     session.set_strokes(Vec::new()).unwrap();
     assert_same(&session.remesh(&options).unwrap(), &plain, "strokes removed");
 }
+
+#[test]
+fn a_ricci_option_change_reruns_from_the_flow_and_an_edit_only_its_component() {
+    let mesh = cube();
+    let mut session = Session::new(mesh.clone());
+    let mut options = with_faces(300);
+    session.remesh(&options).unwrap();
+    options.ricci = options.ricci.clone().with_tolerance(0.1 * options.ricci.tolerance);
+    let tighter = session.remesh(&options).unwrap();
+    let stages = ran(&tighter.report.timings_ms);
+    assert!(stages.contains(&"ricci") && !stages.contains(&"cross_field"), "{stages:?}");
+    assert_same(&tighter, &remesh(&mesh, &options, &mut |_| {}).unwrap(), "tighter Ricci tolerance");
+
+    // Two cubes side by side; the line across a face of the first one (its
+    // vertices keep their numbers in the concatenation).
+    let one = shapes::cube(8);
+    let two = shapes::concatenate(&[one.clone(), shapes::transformed(&one, [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], [3.0, 0.0, 0.0])]);
+    let two = SurfaceMesh::new(&two).unwrap();
+    let mut session = Session::new(two.clone());
+    session.remesh(&with_faces(600)).unwrap();
+    let line = line_across_a_face(&two);
+    session.edit_features(&line, &[]).unwrap();
+    let edited = session.remesh(&with_faces(600)).unwrap();
+    let rerun: Vec<bool> = edited.report.components.iter().map(|c| c.timings_ms.features.is_some()).collect();
+    assert_eq!(rerun.iter().filter(|&&r| r).count(), 1, "only the edited component re-runs its features: {rerun:?}");
+    let mut fresh = with_faces(600);
+    fresh.features = fresh.features.with_user_edges(line, false);
+    assert_same(&edited, &remesh(&two, &fresh, &mut |_| {}).unwrap(), "two cubes, one edited");
+}

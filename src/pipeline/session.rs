@@ -367,7 +367,12 @@ impl Part {
         let input_faces = self.mesh.face_count();
 
         // Keyed in the component's own numbering: an edit elsewhere leaves it alone.
-        let local = options.features.renumbered(|i| self.local.get(&i).copied());
+        let mut local = options.features.renumbered(|i| self.local.get(&i).copied());
+        // Without "replace", no user edges and none in this component detect
+        // the same features: one key, so an edit elsewhere is no change here.
+        if !local.replace_detected && local.user_edges.as_ref().is_some_and(Vec::is_empty) {
+            local.user_edges = None;
+        }
         let (part, original_vertices) = (&self.mesh, &self.original_vertices);
         let prepared = cached(&mut self.cache, local, |local| {
             let lap = Stopwatch::start();
