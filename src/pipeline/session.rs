@@ -10,20 +10,8 @@
 //! so a session's re-run and a fresh run are one implementation and give
 //! the same result.
 //!
-//! # What each stage's result depends on
-//!
-//! The caches nest in the order of the stages, so recomputing a stage drops
-//! everything after it (the dependency rule is the shape of the types):
-//!
-//! | stage | cached on | re-runs when |
-//! |---|---|---|
-//! | needle collapses, cap flips, features (per component) | [`Part::cache`] | the feature options in the component's own numbering change: angle, minimum curve length, user edges, edits ([`Session::edit_features`]) of this component |
-//! | stage 0 | [`Prepared::base`] | the features re-ran, `retessellate` changed, or the edge length the density asks for left [`SESSION_RETESS_TOLERANCE`] of the one the triangles were made at |
-//! | cross field + Ricci flow | [`Base::fields`] (one entry per field options: the first field and the curvature retry's) | stage 0 re-ran, the field options changed (strokes: the options' plus [`Session::set_strokes`]), or the Ricci options changed (flow only) |
-//! | grid sizing, parameterization, extraction, report, with refinement and the retries | nothing | every run (the density, the grid deviation, the refinement and retry options and the parameterization options act only here) |
-//!
-//! Whether the curvature retry runs depends on the first quad pass, so a
-//! density change can start it; its field is then computed once and kept.
+//! What each stage's result depends on, so what a run redoes, is the
+//! table of [`Session`]'s docs (also in docs/ARCHITECTURE.md).
 
 use super::{
     append, metric_of, quad_edge_length, quad_passes, quality_report, retry_densities, size_grid, stage0, surface_area,
@@ -54,6 +42,22 @@ pub const SESSION_RETESS_TOLERANCE: f64 = std::f64::consts::SQRT_2;
 
 /// A loaded mesh with the user's feature edits, strokes and every stage's
 /// cached result per component.
+///
+/// # What each stage's result depends on
+///
+/// The caches nest in the order of the stages, so recomputing a stage drops
+/// everything after it (the dependency rule is the shape of the types):
+///
+/// | stage | cached on | re-runs when |
+/// |---|---|---|
+/// | needle collapses, cap flips, features (per component) | `Part::cache` | the feature options in the component's own numbering change: angle, minimum curve length, user edges, edits ([`Session::edit_features`]) of this component |
+/// | stage 0 | `Prepared::base` | the features re-ran, `retessellate` changed, or the edge length the density asks for left [`SESSION_RETESS_TOLERANCE`] of the one the triangles were made at |
+/// | cross field + Ricci flow | `Base::fields` (one entry per field options: the first field and the curvature retry's) | stage 0 re-ran, the field options changed (strokes: the options' plus [`Session::set_strokes`]), or the Ricci options changed (flow only) |
+/// | grid sizing, parameterization, extraction, report, with refinement and the retries | nothing | every run (the density, the grid deviation, the refinement and retry options and the parameterization options act only here) |
+///
+/// Whether the curvature retry runs depends on the first quad pass, so a
+/// density change can start it; its field is then computed and kept for as
+/// long as each run uses it (a run drops the fields it did not use).
 ///
 /// ```
 /// use ricciquad::mesh::{shapes, SurfaceMesh};
@@ -254,8 +258,8 @@ impl Session {
 
     /// Runs the method with `options` (plus the session's edits and
     /// strokes, [`Self::effective_options`]), from the first stage whose
-    /// inputs changed since the stage last ran (the table of the [module
-    /// docs](self)); the result equals [`super::remesh`]'s on the same
+    /// inputs changed since the stage last ran (the table of [`Session`]);
+    /// the result equals [`super::remesh`]'s on the same
     /// inputs. Stages that did not run have no entry in
     /// [`RemeshReport::timings_ms`]. `progress` gets every stage's event,
     /// reused or not, in the order a fresh run sends them.
