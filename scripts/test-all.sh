@@ -43,7 +43,11 @@ wasm_in_chromium() {
     echo "chromedriver not found: install Debian's chromium and chromium-driver, or set CHROMEDRIVER"
     return 1
   fi
-  WASM_BINDGEN_USE_BROWSER=1 CHROMEDRIVER="$chromedriver" \
+  # The runner's budget is for the whole suite (default 20 s), and a test
+  # runs synchronously on the page's thread, so its polls wait for it: the
+  # suite takes minutes in the browser as in Node (each test remeshes with
+  # the defaults: stage 0 and the sized grid).
+  WASM_BINDGEN_USE_BROWSER=1 CHROMEDRIVER="$chromedriver" WASM_BINDGEN_TEST_TIMEOUT=${WASM_BINDGEN_TEST_TIMEOUT:-900} \
     cargo test --target wasm32-unknown-unknown --test wasm_api
 }
 e2e() {

@@ -197,3 +197,31 @@ fn strokes_file_is_read_checked_and_its_errors_name_the_place() {
     let message = assert_clean_failure(&["field", sphere, "--strokes", malformed.to_str().unwrap()]);
     assert!(message.starts_with("error [invalid_option]") && message.contains("line 3"), "{message}");
 }
+
+/// A `--features` pair whose vertices exist but share no edge is the typed
+/// `not_an_edge` naming the pair, for `info` and `remesh` alike.
+#[test]
+fn a_feature_pair_that_is_no_edge_is_not_an_edge() {
+    let dir = tempdir("cli-not-an-edge");
+    let sphere = dir.join("sphere.obj");
+    let mesh = ricciquad::mesh::shapes::sphere(2);
+    std::fs::write(&sphere, ricciquad::io::write_obj(&mesh.positions, &mesh.triangles)).unwrap();
+    let sphere = sphere.to_str().unwrap();
+    // Vertex 0 and the vertex farthest from it are on opposite sides.
+    let p = |i: usize| mesh.positions[i];
+    let far = (0..mesh.positions.len())
+        .max_by(|&a, &b| {
+            let d = |i: usize| (0..3).map(|k| (p(i)[k] - p(0)[k]).powi(2)).sum::<f64>();
+            d(a).total_cmp(&d(b))
+        })
+        .unwrap();
+    let features = dir.join("features.txt");
+    std::fs::write(&features, format!("0 {far}\n")).unwrap();
+    let features = features.to_str().unwrap();
+    let out = dir.join("out.obj");
+    for args in [vec!["info", sphere, "--features", features], vec!["remesh", sphere, "-o", out.to_str().unwrap(), "--features", features]] {
+        let message = assert_clean_failure(&args);
+        assert!(message.starts_with("error [not_an_edge]"), "{args:?}: {message}");
+        assert!(message.contains(&far.to_string()), "{args:?}: {message}");
+    }
+}

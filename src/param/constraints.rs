@@ -6,9 +6,11 @@
 //! becomes dependent: `z_p = Σ c_j z_j + d`. The pivot is chosen so that
 //! integer variables stay free as long as possible: a row with any real
 //! variable pivots on the real one with the largest |a|; a row of integer
-//! variables only pivots on one with |a| = 1. All rows we build have
-//! coefficients in {0, ±1, ±2} (rotations by kπ/2, translations, iso-lines),
-//! so by induction an integer variable only ever depends on other integer
+//! variables pivots on one whose coefficient divides all the others
+//! (`integer_pivot`). All rows we build have coefficients in {0, ±1, ±2}
+//! (rotations by kπ/2, translations, iso-lines); a real variable pivoted
+//! with coefficient 2 leaves halves in later rows, which the divisibility
+//! rule absorbs, so an integer variable only ever depends on other integer
 //! variables with integer coefficients: rounding the free integer
 //! variables makes every integer variable an exact integer.
 //!
@@ -16,6 +18,30 @@
 //! variables, which is SPD once the gauge (one point) is fixed.
 
 use crate::error::Error;
+
+/// The pivot of a row of integer variables only: one whose coefficient `a`
+/// divides every other coefficient and the constant, so that
+/// `z_p = −(Σ_rest + d)/a` has integer coefficients (the smallest such |a|).
+/// A real variable eliminated earlier with coefficient 2 (a corner fixed by
+/// a half-turn transition, `x = t/2`) leaves rows like `t/2 − c = 0`:
+/// pivoting on `c` (|a| = 1) would give `c = t/2`, a half-integer iso value
+/// once `t` is rounded odd; pivoting on `t` gives `t = 2c`. Without such a
+/// coefficient, one with |a| = 1, else the largest.
+fn integer_pivot(row: &Affine) -> u32 {
+    let integral = |x: f64| (x - x.round()).abs() < 1e-9;
+    let divides = |a: f64, constant: bool| {
+        row.terms.iter().all(|&(_, c)| integral(c / a)) && (!constant || integral(row.constant / a))
+    };
+    let smallest = |constant: bool| {
+        row.terms.iter().filter(|&&(_, a)| divides(a, constant)).min_by(|x, y| x.1.abs().total_cmp(&y.1.abs()))
+    };
+    smallest(true)
+        .or_else(|| smallest(false))
+        .or_else(|| row.terms.iter().find(|&&(_, a)| (a.abs() - 1.0).abs() < 1e-12))
+        .or_else(|| row.terms.iter().max_by(|a, b| a.1.abs().total_cmp(&b.1.abs())))
+        .map(|&(v, _)| v)
+        .expect("non-empty row")
+}
 
 /// An affine expression `Σ c_j z_j + d` over variable indices.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -142,13 +168,7 @@ impl Eliminator {
             .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()));
         let pivot = match real {
             Some(&(v, _)) => v,
-            None => row
-                .terms
-                .iter()
-                .find(|&&(_, a)| (a.abs() - 1.0).abs() < 1e-12)
-                .or_else(|| row.terms.iter().max_by(|a, b| a.1.abs().total_cmp(&b.1.abs())))
-                .map(|&(v, _)| v)
-                .expect("non-empty row"),
+            None => integer_pivot(&row),
         };
         let a = row.terms.iter().find(|&&(v, _)| v == pivot).map(|&(_, a)| a).expect("pivot in row");
         // a·z_p + Σ_rest + constant = 0  ⇒  z_p = −(Σ_rest + constant)/a.
@@ -158,5 +178,29 @@ impl Eliminator {
         };
         self.dependent[pivot as usize] = Some(expr);
         Ok(true)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A corner fixed by a half-turn, `x = −x + t`, makes the real `x` equal
+    /// `t/2`; an iso-line `x = c` through it must then pivot on `t`
+    /// (`t = 2c`), so that any integer `c` gives an integer `t`, and not on
+    /// `c` (`c = t/2`, a half-integer for odd `t`).
+    #[test]
+    fn a_half_turn_fixed_point_on_an_iso_line_keeps_integers_integral() {
+        let mut elim = Eliminator::new(0);
+        let x = elim.add_variable(false);
+        let t = elim.add_variable(true);
+        let c = elim.add_variable(true);
+        assert!(elim.add_row(&[(x, 2.0), (t, -1.0)], 0.0).unwrap());
+        assert!(elim.add_row(&[(x, 1.0), (c, -1.0)], 0.0).unwrap());
+        assert!(elim.is_free(c) && !elim.is_free(t), "t depends on c");
+        let mut values = vec![0.0; 3];
+        values[c as usize] = 3.0;
+        let all = elim.evaluate(&values);
+        assert_eq!((all[x as usize], all[t as usize]), (3.0, 6.0));
     }
 }

@@ -9,84 +9,45 @@
 
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { existsSync, mkdirSync, readFileSync } from 'node:fs';
-import { loadavg } from 'node:os';
-import { dirname, join } from 'node:path';
-import { fileURLToPath } from 'node:url';
-import { chromium } from 'playwright-core';
-import { startServer } from '../../scripts/serve.mjs';
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import {
+  ARTIFACTS,
+  POLLING,
+  checkLongTasks,
+  longTasksSince,
+  openPage as openSessionPage,
+  showStage,
+  startBrowser,
+  waitForDrawn,
+  waitForRun as waitForRuns,
+} from './support.mjs';
 
-const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
-const ARTIFACTS = join(ROOT, 'artifacts');
-const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
-const POLLING = 50; // not rAF polling: it would load the thread whose long tasks are measured
+/** A whole pipeline run on the default model, on a loaded machine. */
 const RUN_TIMEOUT = 240_000;
-/** The issue 7 bound, for edits too: no main-thread task longer than this. */
-const LONG_TASK_LIMIT_MS = 100;
+/** A stage redraw in software WebGL while the machine is busy. */
+const DRAW_TIMEOUT = 60_000;
 
-let server;
-let url;
-let browser;
+let session;
 
 before(async () => {
-  assert.ok(existsSync(join(ROOT, 'www', 'pkg', 'ricciquad_bg.wasm')), 'www/pkg is built (scripts/build-wasm.sh)');
-  assert.ok(existsSync(CHROMIUM), `Chromium at ${CHROMIUM} (Debian package chromium, or set CHROMIUM)`);
-  ({ server, url } = await startServer());
-  browser = await chromium.launch({
-    executablePath: CHROMIUM,
-    args: ['--no-sandbox', '--enable-unsafe-swiftshader', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run'],
-  });
-  mkdirSync(ARTIFACTS, { recursive: true });
+  session = await startBrowser();
 });
 
 after(async () => {
-  await browser?.close();
-  server?.close();
+  await session?.close();
 });
 
-/** A fresh page recording page errors and every main-thread long task from the start. */
-async function openPage(hash = '') {
-  const page = await browser.newPage({ viewport: { width: 1280, height: 800 }, acceptDownloads: true });
-  const problems = [];
-  page.on('pageerror', (e) => problems.push(`pageerror: ${e.message}`));
-  page.on('console', (m) => m.type() === 'error' && problems.push(`console: ${m.text()}`));
-  await page.addInitScript(() => {
-    window.__longTasks = [];
-    new PerformanceObserver((list) => {
-      for (const entry of list.getEntries()) window.__longTasks.push({ start: entry.startTime, duration: entry.duration });
-    }).observe({ type: 'longtask', buffered: true });
-  });
-  await page.goto(url + hash);
-  return { page, problems };
-}
+/** A fresh page (see support.mjs). */
+const openPage = (hash = '') => openSessionPage(session, { hash });
 
 /** Waits until the page has finished `runs` runs and checks the last one succeeded. */
-async function waitForRun(page, runs) {
-  await page.waitForFunction((runs) => Number(document.body.dataset.runs) >= runs, runs, { timeout: RUN_TIMEOUT, polling: POLLING });
-  const outcome = await page.evaluate(() => ({ state: document.body.dataset.state, error: document.getElementById('error').textContent }));
-  assert.equal(outcome.state, 'ready', `run ${runs} ended in state ${outcome.state}: ${outcome.error}`);
-}
+const waitForRun = (page, runs) => waitForRuns(page, { runs, timeout: RUN_TIMEOUT });
 
 /** Waits until the edit tools have finished `n` gestures and checks the last one made an edit. */
 async function waitForEdit(page, n) {
   await page.waitForFunction((n) => Number(document.body.dataset.edited) >= n, n, { timeout: 30_000, polling: POLLING });
   assert.equal(await page.evaluate(() => document.body.dataset.editOutcome), 'commit', `gesture ${n} made an edit`);
-}
-
-/** Waits until the renderer has drawn the last stage asked for (#views data-drawn = data-shown). */
-async function waitForDrawn(page) {
-  await page.waitForFunction(() => {
-    const views = document.getElementById('views').dataset;
-    return views.shown !== undefined && views.drawn === views.shown;
-  }, null, { timeout: 60_000, polling: POLLING });
-  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
-}
-
-/** Shows a stage tab (again: a fresh show) and waits for its redraw. */
-async function showStage(page, stage) {
-  await page.click(`#tab-${stage}`);
-  await page.waitForFunction((s) => document.getElementById('views').dataset.stage === s, stage);
-  await waitForDrawn(page);
 }
 
 /** Keeps the 3D view's pixels, as RGBA decoded in the page, under `window.__pixels[name]`. */
@@ -128,17 +89,6 @@ function pixelDifference(page, a, b, rect = null) {
   );
 }
 
-/** Durations of the main-thread long tasks (> 50 ms) that started at or after page time t0. */
-function longTasksSince(page, t0) {
-  return page.evaluate((t0) => window.__longTasks.filter((t) => t.start >= t0).map((t) => t.duration), t0);
-}
-
-function checkLongTasks(what, durations, ms) {
-  const longest = Math.max(0, ...durations);
-  console.log(`# longest main-thread task during ${what}: ${durations.length ? `${longest.toFixed(0)} ms (${durations.length} over 50 ms)` : 'none over 50 ms'} in ${ms.toFixed(0)} ms; load average ${loadavg()[0].toFixed(1)}`);
-  assert.ok(longest < LONG_TASK_LIMIT_MS, `no main-thread task over ${LONG_TASK_LIMIT_MS} ms during ${what} (longest ${longest.toFixed(0)} ms)`);
-}
-
 /** Every report value but the timings, by key. */
 function reportValues(page) {
   return page.$$eval('#report-table td[data-key]', (tds) => Object.fromEntries(tds.filter((td) => td.dataset.key !== 'total_ms').map((td) => [td.dataset.key, td.textContent])));
@@ -173,12 +123,12 @@ const FEATURE = [[420, 380], [580, 400]];
 test('a stroke dragged across the default model re-solves: the field changes where it was drawn, the quad stage re-renders, no long task', async () => {
   const { page, problems } = await openPage('#stage=field');
   await waitForRun(page, 1);
-  await waitForDrawn(page);
+  await waitForDrawn(page, DRAW_TIMEOUT);
   await grab(page, 'field-before');
-  await showStage(page, 'quad');
+  await showStage(page, 'quad', DRAW_TIMEOUT);
   await grab(page, 'quad-before');
   const quadsBefore = (await reportValues(page)).quads;
-  await showStage(page, 'field');
+  await showStage(page, 'field', DRAW_TIMEOUT);
 
   // S picks the stroke tool (the hint line says what it does).
   await page.keyboard.press('s');
@@ -191,14 +141,14 @@ test('a stroke dragged across the default model re-solves: the field changes whe
   await waitForEdit(page, 1);
   assert.equal((await edits(page)).strokes, 1);
   await waitForRun(page, 2);
-  await waitForDrawn(page);
+  await waitForDrawn(page, DRAW_TIMEOUT);
   const editMs = Date.now() - started;
   checkLongTasks('a stroke edit and its re-solve', await longTasksSince(page, t0), editMs);
   await page.locator('.stage').screenshot({ path: join(ARTIFACTS, 'edit-stroke-field.png') });
 
   // The field itself, without the stroke drawn over it: it differs where the stroke went.
   await page.uncheck('#show-edits');
-  await showStage(page, 'field');
+  await showStage(page, 'field', DRAW_TIMEOUT);
   await grab(page, 'field-after');
   const [[x0, y0], [x1, y1]] = STROKE;
   const region = { x: Math.min(x0, x1) - 30, y: Math.min(y0, y1) - 40, width: Math.abs(x1 - x0) + 60, height: Math.abs(y1 - y0) + 80 };
@@ -208,7 +158,7 @@ test('a stroke dragged across the default model re-solves: the field changes whe
 
   // The quad stage is re-rendered from the new result (the stroke stays an overlay on every stage).
   await page.check('#show-edits');
-  await showStage(page, 'quad');
+  await showStage(page, 'quad', DRAW_TIMEOUT);
   await grab(page, 'quad-after');
   const quadChange = await pixelDifference(page, 'quad-before', 'quad-after');
   const quadsAfter = (await reportValues(page)).quads;
@@ -229,7 +179,7 @@ test('a stroke dragged across the default model re-solves: the field changes whe
 test('add a feature line and erase it; undo and redo restore the earlier results exactly; the features download is the CLI format', async () => {
   const { page, problems } = await openPage('#stage=field');
   await waitForRun(page, 1);
-  await waitForDrawn(page);
+  await waitForDrawn(page, DRAW_TIMEOUT);
   const detected = await edits(page);
   const plain = await reportValues(page);
 
@@ -243,7 +193,7 @@ test('add a feature line and erase it; undo and redo restore the earlier results
   await waitForRun(page, 2);
   const featured = await reportValues(page);
   assert.notDeepEqual(featured, plain, 'the feature changes the result');
-  await showStage(page, 'motorcycle');
+  await showStage(page, 'motorcycle', DRAW_TIMEOUT);
   await page.locator('.stage').screenshot({ path: join(ARTIFACTS, 'edit-feature-motorcycle.png') });
 
   // Erase feature (E): a click on the new curve removes all its edges, and the result is the plain one.

@@ -6,84 +6,38 @@
 
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
-import { loadavg } from 'node:os';
-import { dirname, join } from 'node:path';
-import { fileURLToPath } from 'node:url';
-import { chromium } from 'playwright-core';
-import { startServer } from '../../scripts/serve.mjs';
+import { existsSync, readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import {
+  ARTIFACTS,
+  POLLING,
+  ROOT,
+  checkLongTasks,
+  longTasksSince,
+  openPage as openSessionPage,
+  showStage,
+  startBrowser,
+  waitForDrawn,
+  waitForRun,
+} from './support.mjs';
 
-const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
-const ARTIFACTS = join(ROOT, 'artifacts');
 const SHARED = join(ROOT, '..', 'shared', 'meshes');
 const STAGES = ['input', 'field', 'ricci', 'cut', 'param', 'motorcycle', 'quad'];
-const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
 // Must match BACKGROUND in www/viewer.js.
 const BACKGROUND = [22, 24, 29];
 
-// Waits poll the page every 50 ms rather than at every animation frame: rAF
-// polling makes the page render 60 frames a second on the very thread whose
-// long tasks the tests measure.
-const POLLING = 50;
-
-let server;
-let url;
-let browser;
+let session;
 
 before(async () => {
-  assert.ok(existsSync(join(ROOT, 'www', 'pkg', 'ricciquad_bg.wasm')), 'www/pkg is built (scripts/build-wasm.sh)');
-  assert.ok(existsSync(CHROMIUM), `Chromium at ${CHROMIUM} (Debian package chromium, or set CHROMIUM)`);
-  ({ server, url } = await startServer());
-  browser = await chromium.launch({
-    executablePath: CHROMIUM,
-    // WebGL2 comes from SwiftShader (software); no --disable-gpu, which would
-    // not matter here but says the wrong thing. The rest keeps Chromium from
-    // reaching out to the network or showing first-run UI.
-    args: [
-      '--no-sandbox',
-      '--enable-unsafe-swiftshader',
-      '--disable-background-networking',
-      '--disable-component-update',
-      '--disable-sync',
-      '--no-first-run',
-    ],
-  });
-  mkdirSync(ARTIFACTS, { recursive: true });
+  session = await startBrowser();
 });
 
 after(async () => {
-  await browser?.close();
-  server?.close();
+  await session?.close();
 });
 
-/**
- * A fresh page with console errors and page errors collected, and every
- * main-thread long task (> 50 ms) recorded from the start.
- */
-async function openPage({ hash = '', viewport = { width: 1280, height: 800 } } = {}) {
-  const page = await browser.newPage({ viewport, acceptDownloads: true });
-  const problems = [];
-  page.on('pageerror', (e) => problems.push(`pageerror: ${e.message}`));
-  page.on('console', (m) => m.type() === 'error' && problems.push(`console: ${m.text()}`));
-  await page.addInitScript(() => {
-    window.__longTasks = [];
-    new PerformanceObserver((list) => {
-      for (const entry of list.getEntries()) window.__longTasks.push({ start: entry.startTime, duration: entry.duration });
-    }).observe({ type: 'longtask', buffered: true });
-  });
-  await page.goto(url + hash);
-  return { page, problems };
-}
-
-/**
- * Waits until the page has finished `runs` runs (successful or not) and
- * checks the last one ended in `state`, failing with the page's own error text.
- */
-async function waitForRun(page, { runs, state = 'ready', timeout = 180_000 }) {
-  await page.waitForFunction((runs) => Number(document.body.dataset.runs) >= runs, runs, { timeout, polling: POLLING });
-  const outcome = await page.evaluate(() => ({ state: document.body.dataset.state, error: document.getElementById('error').textContent }));
-  assert.equal(outcome.state, state, `run ended in state ${outcome.state}: ${outcome.error}`);
-}
+/** A fresh page (see support.mjs). */
+const openPage = (options) => openSessionPage(session, options);
 
 /** The info panel as numbers, from the raw values the page keeps. */
 async function readInfo(page) {
@@ -111,47 +65,6 @@ async function coverage(page, selector = '#view') {
     },
     { b64: png.toString('base64'), bg: BACKGROUND },
   );
-}
-
-/**
- * Waits until the renderer (in its worker) has drawn the last stage the page
- * asked for: `#views` has data-drawn = data-shown.
- */
-async function waitForDrawn(page, timeout = 30_000) {
-  await page.waitForFunction(() => {
-    const views = document.getElementById('views').dataset;
-    return views.shown !== undefined && views.drawn === views.shown;
-  }, null, { timeout, polling: POLLING });
-  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
-}
-
-/** Shows a stage tab and waits for its redraw. */
-async function showStage(page, stage) {
-  await page.click(`#tab-${stage}`);
-  await page.waitForFunction((s) => document.getElementById('views').dataset.stage === s, stage);
-  await waitForDrawn(page);
-}
-
-/**
- * Durations (ms) of the main-thread long tasks that started at or after `t0`
- * (page time). The browser reports only tasks over 50 ms.
- */
-function longTasksSince(page, t0) {
-  return page.evaluate((t0) => window.__longTasks.filter((t) => t.start >= t0).map((t) => t.duration), t0);
-}
-
-/** The 1-minute load average, printed next to timings. */
-const loadAverage = () => loadavg()[0].toFixed(1);
-
-/** The issue 7 bound: no main-thread task longer than this during a run. */
-const LONG_TASK_LIMIT_MS = 100;
-
-/** Prints the longest of `durations` (long tasks during `what`) and asserts the bound. */
-function checkLongTasks(what, durations, runMs) {
-  const longest = Math.max(0, ...durations);
-  const shown = durations.length ? `${longest.toFixed(0)} ms (${durations.length} tasks over 50 ms)` : 'none over 50 ms';
-  console.log(`# longest main-thread task during ${what}: ${shown} in ${runMs.toFixed(0)} ms; load average ${loadAverage()}; limit ${LONG_TASK_LIMIT_MS} ms`);
-  assert.ok(longest < LONG_TASK_LIMIT_MS, `no main-thread task over ${LONG_TASK_LIMIT_MS} ms during ${what} (longest ${longest.toFixed(0)} ms, load average ${loadAverage()})`);
 }
 
 /** Checks every stage tab draws, saving a screenshot of each as `<prefix>-<stage>.png`. */
