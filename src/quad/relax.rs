@@ -166,6 +166,8 @@ pub fn relax_bad_quads(mesh: &mut QuadMesh, input: &SurfaceMesh, freedom: &[Free
             let before = worst(&mesh.positions, &under, v);
             let old = mesh.positions[v as usize];
             let mut best = (before + MIN_GAIN, None);
+            // Where v's first quad lies: a hint for the closest-point queries of its candidates.
+            let near_triangle = quads_of[v as usize].first().and_then(|&q| under[q as usize]);
             for target in targets {
                 for step in [1.0, 0.5, 0.25] {
                     let aim = here + (target - here) * step;
@@ -179,7 +181,7 @@ pub fn relax_bad_quads(mesh: &mut QuadMesh, input: &SurfaceMesh, freedom: &[Free
                         },
                         // Farther from the surface than the move is long: the
                         // nearest point is on another sheet of a thin part.
-                        _ => match surface.closest(&aim) {
+                        _ => match surface.closest_near(&aim, near_triangle) {
                             Some(hit) if (hit.point - aim).norm() <= (aim - here).norm() => hit.point,
                             _ => continue,
                         },

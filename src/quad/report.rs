@@ -245,9 +245,25 @@ fn sub_triangle_centroids(t: &[Vec3; 3], m: usize, out: &mut Vec<Vec3>) {
     }
 }
 
-/// Distance from `p` to the surface in `grid` (infinite when it is empty).
-fn distance_to(grid: &PrimitiveGrid, p: &Vec3) -> f64 {
-    grid.closest(p).map_or(f64::INFINITY, |c| c.distance)
+/// Distances to the surface in a grid for a run of queries in order
+/// (infinite when the grid is empty): each query is hinted with the
+/// previous one's closest primitive ([`PrimitiveGrid::closest_near`]), so
+/// consecutive samples of one triangle cost a few triangle tests each.
+struct DistanceWalk<'a> {
+    grid: &'a PrimitiveGrid,
+    last: Option<usize>,
+}
+
+impl<'a> DistanceWalk<'a> {
+    fn over(grid: &'a PrimitiveGrid) -> Self {
+        DistanceWalk { grid, last: None }
+    }
+
+    fn distance(&mut self, p: &Vec3) -> f64 {
+        let hit = self.grid.closest_near(p, self.last);
+        self.last = hit.map(|c| c.index);
+        hit.map_or(f64::INFINITY, |c| c.distance)
+    }
 }
 
 /// Two-sided Hausdorff distance between `quad` and `input`: the larger of
@@ -268,8 +284,9 @@ fn hausdorff_with(input_grid: &PrimitiveGrid, quad: &QuadMesh, input: &SurfaceMe
     }
     let vertices = quad.positions.iter().zip(&used).filter(|(_, &u)| u).map(|(&p, _)| to_vec3(p));
     let (mut forward, mut forward_sum, mut forward_count) = (0.0f64, 0.0, 0usize);
+    let mut walk = DistanceWalk::over(input_grid);
     for p in vertices.chain(samples.points.iter().copied()) {
-        let d = distance_to(input_grid, &p);
+        let d = walk.distance(&p);
         forward = forward.max(d);
         forward_sum += d;
         forward_count += 1;
@@ -298,7 +315,8 @@ struct InputSideDistances {
 
 fn input_side_distances(quad_grid: &PrimitiveGrid, input: &SurfaceMesh) -> InputSideDistances {
     let p = input.positions();
-    let at_vertices: Vec<f64> = p.as_slice().iter().map(|q| distance_to(quad_grid, q)).collect();
+    let mut walk = DistanceWalk::over(quad_grid);
+    let at_vertices: Vec<f64> = p.as_slice().iter().map(|q| walk.distance(q)).collect();
     let triangles: Vec<[Vec3; 3]> = input.faces().map(|f| input.face_vertices(f).map(|v| p[v])).collect();
     let samples = SurfaceSamples::of(&triangles);
     let mut sum: f64 = at_vertices.iter().sum();
@@ -307,7 +325,7 @@ fn input_side_distances(quad_grid: &PrimitiveGrid, input: &SurfaceMesh) -> Input
         .map(|f| {
             let corners = input.face_vertices(f).iter().fold(0.0f64, |m, v| m.max(at_vertices[v.idx()]));
             samples.of_triangle(f.idx()).iter().fold(corners, |m, q| {
-                let d = distance_to(quad_grid, q);
+                let d = walk.distance(q);
                 sum += d;
                 m.max(d)
             })
@@ -595,7 +613,7 @@ mod tests {
             fine.faces()
                 .map(|f| {
                     let [a, b, c] = fine.face_vertices(f).map(|v| p[v]);
-                    [a, b, c, (a + b + c) / 3.0].iter().map(|q| distance_to(&quad_grid, q)).fold(0.0, f64::max)
+                    [a, b, c, (a + b + c) / 3.0].iter().map(|q| DistanceWalk::over(&quad_grid).distance(q)).fold(0.0, f64::max)
                 })
                 .fold(0.0, f64::max)
         };

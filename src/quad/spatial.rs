@@ -33,19 +33,22 @@ pub struct PrimitiveGrid {
     dims: [usize; 3],
     cell_start: Vec<u32>,
     items: Vec<u32>,
+    /// Each primitive's bounding box: a primitive whose box is no closer
+    /// than the best distance found needs no exact test.
+    boxes: Vec<(Vec3, Vec3)>,
 }
 
 impl PrimitiveGrid {
     /// A grid over triangles. O(n) cells and entries for well-shaped input.
     pub fn triangles(triangles: Vec<[Vec3; 3]>) -> Self {
-        let boxes: Vec<(Vec3, Vec3)> = triangles.iter().map(|t| bbox(t)).collect();
-        Self::build(Primitives::Triangles(triangles), &boxes)
+        let boxes = triangles.iter().map(|t| bbox(t)).collect();
+        Self::build(Primitives::Triangles(triangles), boxes)
     }
 
     /// A grid over segments.
     pub fn segments(segments: Vec<[Vec3; 2]>) -> Self {
-        let boxes: Vec<(Vec3, Vec3)> = segments.iter().map(|s| bbox(s)).collect();
-        Self::build(Primitives::Segments(segments), &boxes)
+        let boxes = segments.iter().map(|s| bbox(s)).collect();
+        Self::build(Primitives::Segments(segments), boxes)
     }
 
     /// Number of primitives.
@@ -61,11 +64,11 @@ impl PrimitiveGrid {
         self.len() == 0
     }
 
-    fn build(primitives: Primitives, boxes: &[(Vec3, Vec3)]) -> Self {
+    fn build(primitives: Primitives, boxes: Vec<(Vec3, Vec3)>) -> Self {
         let n = boxes.len();
         let (mut lo, mut hi) = (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY));
         let mut extent_sum = 0.0;
-        for (a, b) in boxes {
+        for (a, b) in &boxes {
             lo = lo.inf(a);
             hi = hi.sup(b);
             extent_sum += (b - a).max();
@@ -83,10 +86,11 @@ impl PrimitiveGrid {
             cell *= 1.25;
             dims = dims_for(cell);
         }
-        let mut grid = PrimitiveGrid { primitives, origin: lo, cell, dims, cell_start: Vec::new(), items: Vec::new() };
+        let mut grid =
+            PrimitiveGrid { primitives, origin: lo, cell, dims, cell_start: Vec::new(), items: Vec::new(), boxes: Vec::new() };
         let cells = dims.iter().product::<usize>();
         let mut count = vec![0u32; cells + 1];
-        for (a, b) in boxes {
+        for (a, b) in &boxes {
             grid.for_cells(a, b, |c| count[c + 1] += 1);
         }
         for i in 0..cells {
@@ -102,6 +106,7 @@ impl PrimitiveGrid {
         }
         grid.cell_start = count;
         grid.items = items;
+        grid.boxes = boxes;
         grid
     }
 
@@ -125,6 +130,13 @@ impl PrimitiveGrid {
                 }
             }
         }
+    }
+
+    /// The squared distance from `p` to primitive `k`'s bounding box, a
+    /// lower bound on its squared distance to the primitive.
+    fn box_distance_squared(&self, k: usize, p: &Vec3) -> f64 {
+        let (lo, hi) = &self.boxes[k];
+        (0..3).map(|i| (lo[i] - p[i]).max(p[i] - hi[i]).max(0.0).powi(2)).sum()
     }
 
     fn distance_to(&self, k: usize, p: &Vec3) -> Vec3 {
@@ -212,7 +224,9 @@ impl PrimitiveGrid {
                         }
                         let cell = self.cell_index([x, y, z]);
                         for &k in &self.items[self.cell_start[cell] as usize..self.cell_start[cell + 1] as usize] {
-                            if !accept(k as usize) {
+                            if !accept(k as usize)
+                                || best.is_some_and(|b| self.box_distance_squared(k as usize, p) >= b.distance.powi(2))
+                            {
                                 continue;
                             }
                             let q = self.distance_to(k as usize, p);
@@ -236,6 +250,38 @@ impl PrimitiveGrid {
 }
 
 impl PrimitiveGrid {
+    /// The nearest primitive to `p`, given a `hint` primitive near it (the
+    /// answer for the previous of a run of nearby queries: the samples of
+    /// one triangle, in order). The hint's distance `d` bounds the answer,
+    /// so only the cells of the box `p ± d` can hold a closer primitive:
+    /// one with a point `x` closer than `d` is listed in the cell of `x`,
+    /// and that cell lies in the box. When `d` is small next to a cell this
+    /// visits 1–8 cells instead of the 27 of the first two rings; a box of
+    /// more cells falls back to [`Self::closest`]. The answer is exact.
+    pub fn closest_near(&self, p: &Vec3, hint: Option<usize>) -> Option<ClosestPrimitive> {
+        let Some(k) = hint.filter(|&k| k < self.len()) else { return self.closest(p) };
+        let q = self.distance_to(k, p);
+        let mut best = ClosestPrimitive { index: k, point: q, distance: (q - p).norm() };
+        let reach = Vec3::repeat(best.distance);
+        let (lo, hi) = (self.cell_of(&(p - reach)), self.cell_of(&(p + reach)));
+        if (0..3).map(|i| hi[i] - lo[i] + 1).product::<usize>() > 27 {
+            return self.closest(p);
+        }
+        self.for_cells(&(p - reach), &(p + reach), |cell| {
+            for &k in &self.items[self.cell_start[cell] as usize..self.cell_start[cell + 1] as usize] {
+                if self.box_distance_squared(k as usize, p) >= best.distance.powi(2) {
+                    continue;
+                }
+                let q = self.distance_to(k as usize, p);
+                let d = (q - p).norm();
+                if d < best.distance {
+                    best = ClosestPrimitive { index: k as usize, point: q, distance: d };
+                }
+            }
+        });
+        Some(best)
+    }
+
     /// Distance from `p` to primitive `k` (an index into the list the grid
     /// was built from): a cheap upper bound on the distance to the nearest
     /// one, for early breaks in Hausdorff loops.
@@ -363,11 +409,22 @@ mod tests {
             seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
             (seed >> 11) as f64 / (1u64 << 53) as f64
         };
-        for _ in 0..300 {
-            let p = v(rnd() * 3.0 - 0.5, rnd() * 3.0 - 0.5, rnd() * 2.0 - 1.0);
+        for i in 0..600 {
+            let p = if i % 2 == 0 {
+                v(rnd() * 3.0 - 0.5, rnd() * 3.0 - 0.5, rnd() * 2.0 - 1.0)
+            } else {
+                let (x, y) = (rnd() * 2.0, rnd() * 2.0);
+                v(x, y, h(x, y) + 0.02 * (rnd() - 0.5))
+            };
             let brute = tris.iter().map(|t| (closest_on_triangle(&p, t) - p).norm()).fold(f64::INFINITY, f64::min);
             let found = grid.closest(&p).unwrap();
             assert!((found.distance - brute).abs() < 1e-12, "{p:?}: {} vs {brute}", found.distance);
+            // Any hint, near or far, gives the same exact distance; near
+            // the sheet (where hints are used) and away from it.
+            for hint in [found.index, (found.index + 1) % tris.len(), tris.len() / 2] {
+                let near = grid.closest_near(&p, Some(hint)).unwrap();
+                assert!((near.distance - brute).abs() < 1e-12, "{p:?}, hint {hint}: {} vs {brute}", near.distance);
+            }
         }
     }
 
