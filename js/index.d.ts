@@ -87,7 +87,7 @@ export interface RemeshOptions extends InputOptions {
   /**
    * Target number of quads in the output, for the whole mesh (shared among
    * components by area); the result is close to, not exactly, this number
-   * (CLI `--faces`). Default: the input's vertex count. Range: integer ≥ 1.
+   * (CLI `--faces`). Default: the grid sizing's count (about a quad per input vertex, more where `gridDeviation` asks). Range: integer ≥ 1.
    * Ignored when `edgeLength` is given.
    */
   faces?: number;

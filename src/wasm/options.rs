@@ -15,7 +15,7 @@
 //!
 //! | key            | type   | CLI flag          | default            |
 //! |----------------|--------|-------------------|--------------------|
-//! | `faces`        | integer ≥ 1 | `--faces N`  | the input's vertex count |
+//! | `faces`        | integer ≥ 1 | `--faces N`  | the grid sizing's count (about the input's vertex count, more where `gridDeviation` asks) |
 //! | `edgeLength`   | number > 0 | `--edge-length L` | none; overrides `faces` |
 //! | `curvatureAlignment` | number ≥ 0 | `--curvature-alignment W` | the field's default |
 //! | `strokes`      | array of `Float64Array` or `number[]` (flat x y z, ≥ 2 points each) | `--strokes FILE` | none |
@@ -120,7 +120,7 @@ impl MeshOptions {
 #[derive(Debug, Default)]
 pub(super) struct RemeshJsOptions {
     pub mesh: MeshOptions,
-    /// `--faces N`; `None`: about the input's vertex count, as the CLI.
+    /// `--faces N`; `None`: the grid sizing's count, as the CLI.
     pub faces: Option<usize>,
     /// `--edge-length L`; overrides `faces`.
     pub edge_length: Option<f64>,
