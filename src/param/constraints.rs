@@ -7,10 +7,17 @@
 //! integer variables stay free as long as possible: a row with any real
 //! variable pivots on the real one with the largest |a|; a row of integer
 //! variables pivots on one whose coefficient divides all the others
-//! (`integer_pivot`). All rows we build have coefficients in {0, ±1, ±2}
-//! (rotations by kπ/2, translations, iso-lines); a real variable pivoted
-//! with coefficient 2 leaves halves in later rows, which the divisibility
-//! rule absorbs, so an integer variable only ever depends on other integer
+//! (`divisor_pivot`). A real variable pivoted with coefficient 2 (a corner
+//! fixed by a half-turn) leaves halves in later rows, which the divisibility
+//! rule absorbs. Substitutions compound, though: on a fine enough cut an
+//! all-integer row can reach coefficients like `8a + 3b + 6c − 2d = 0`,
+//! none of which divides the others, and a plain pivot there would make an
+//! integer variable a fractional combination of others. Such a row is
+//! reduced by unimodular substitutions instead (the Euclidean algorithm on
+//! its coefficients, `integer_row_by_euclid`): a new integer variable `w`
+//! replaces the smallest-coefficient variable, `z_p = w − Σ q_j z_j`, which
+//! leaves the remainders as coefficients, until one coefficient divides the
+//! rest. So an integer variable only ever depends on other integer
 //! variables with integer coefficients: rounding the free integer
 //! variables makes every integer variable an exact integer.
 //!
@@ -19,27 +26,35 @@
 
 use crate::error::Error;
 
+/// Whether `x` is an integer (to rounding).
+fn integral(x: f64) -> bool {
+    (x - x.round()).abs() < 1e-9
+}
+
 /// The pivot of a row of integer variables only: one whose coefficient `a`
 /// divides every other coefficient and the constant, so that
-/// `z_p = −(Σ_rest + d)/a` has integer coefficients (the smallest such |a|).
+/// `z_p = −(Σ_rest + d)/a` has integer coefficients (the smallest such |a|);
+/// `None` when no coefficient does.
 /// A real variable eliminated earlier with coefficient 2 (a corner fixed by
 /// a half-turn transition, `x = t/2`) leaves rows like `t/2 − c = 0`:
 /// pivoting on `c` (|a| = 1) would give `c = t/2`, a half-integer iso value
-/// once `t` is rounded odd; pivoting on `t` gives `t = 2c`. Without such a
-/// coefficient, one with |a| = 1, else the largest.
-fn integer_pivot(row: &Affine) -> u32 {
-    let integral = |x: f64| (x - x.round()).abs() < 1e-9;
-    let divides = |a: f64, constant: bool| {
-        row.terms.iter().all(|&(_, c)| integral(c / a)) && (!constant || integral(row.constant / a))
-    };
-    let smallest = |constant: bool| {
-        row.terms.iter().filter(|&&(_, a)| divides(a, constant)).min_by(|x, y| x.1.abs().total_cmp(&y.1.abs()))
-    };
-    smallest(true)
-        .or_else(|| smallest(false))
-        .or_else(|| row.terms.iter().find(|&&(_, a)| (a.abs() - 1.0).abs() < 1e-12))
+/// once `t` is rounded odd; pivoting on `t` gives `t = 2c`.
+fn divisor_pivot(row: &Affine) -> Option<(u32, f64)> {
+    let divides = |a: f64| row.terms.iter().all(|&(_, c)| integral(c / a)) && integral(row.constant / a);
+    row.terms.iter().filter(|&&(_, a)| divides(a)).min_by(|x, y| x.1.abs().total_cmp(&y.1.abs())).copied()
+}
+
+/// The pivot of an all-integer row that no unimodular reduction can make
+/// integral (its constant is not a multiple of its coefficients' gcd, or its
+/// coefficients are not rational with a power-of-two denominator): one with
+/// |a| = 1, else the largest. An integer variable then takes a fractional
+/// value, which [`crate::param::Parameterization::validate`] reports.
+fn fallback_pivot(row: &Affine) -> (u32, f64) {
+    row.terms
+        .iter()
+        .find(|&&(_, a)| (a.abs() - 1.0).abs() < 1e-12)
         .or_else(|| row.terms.iter().max_by(|a, b| a.1.abs().total_cmp(&b.1.abs())))
-        .map(|&(v, _)| v)
+        .copied()
         .expect("non-empty row")
 }
 
@@ -165,12 +180,18 @@ impl Eliminator {
             .terms
             .iter()
             .filter(|&&(v, _)| !self.integer[v as usize])
-            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()));
-        let pivot = match real {
-            Some(&(v, _)) => v,
-            None => integer_pivot(&row),
+            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+            .copied();
+        let (pivot, a) = match real {
+            Some(pivot) => pivot,
+            None => match divisor_pivot(&row) {
+                Some(pivot) => pivot,
+                None => {
+                    row = self.integer_row_by_euclid(row);
+                    divisor_pivot(&row).unwrap_or_else(|| fallback_pivot(&row))
+                }
+            },
         };
-        let a = row.terms.iter().find(|&&(v, _)| v == pivot).map(|&(_, a)| a).expect("pivot in row");
         // a·z_p + Σ_rest + constant = 0  ⇒  z_p = −(Σ_rest + constant)/a.
         let expr = Affine {
             terms: row.terms.iter().filter(|&&(v, _)| v != pivot).map(|&(v, c)| (v, -c / a)).collect(),
@@ -178,6 +199,50 @@ impl Eliminator {
         };
         self.dependent[pivot as usize] = Some(expr);
         Ok(true)
+    }
+
+    /// Rewrites an all-integer row none of whose coefficients divides the
+    /// others into an equivalent one where one does (unless the row has no
+    /// integer solution), by the Euclidean algorithm on its coefficients:
+    /// scaled to integers, the variable `z_p` of the smallest coefficient
+    /// `a` is replaced by a new integer variable `w`, `z_p = w − Σ q_j z_j`
+    /// with `q_j = round(a_j / a)` (a unimodular change of variables, so the
+    /// integer solutions are the same), which leaves `a·w + Σ (a_j − q_j·a)
+    /// z_j + d = 0`: every remainder is at most |a|/2, so the smallest
+    /// coefficient shrinks until it divides the rest.
+    fn integer_row_by_euclid(&mut self, row: Affine) -> Affine {
+        // Halves come from half-turn fixed points (see the module docs), so
+        // the denominators are powers of two.
+        let Some(scale) = (0..=20).map(|k| f64::from(1u32 << k)).find(|&s| {
+            row.terms.iter().all(|&(_, c)| integral(c * s)) && integral(row.constant * s)
+        }) else {
+            return row;
+        };
+        let mut row = Affine {
+            terms: row.terms.iter().map(|&(v, c)| (v, (c * scale).round())).collect(),
+            constant: (row.constant * scale).round(),
+        };
+        while divisor_pivot(&row).is_none() {
+            let Some(&(p, a)) = row.terms.iter().min_by(|x, y| x.1.abs().total_cmp(&y.1.abs())) else { break };
+            if row.terms.iter().all(|&(_, c)| integral(c / a)) {
+                break; // a divides the coefficients but not the constant: no integer solution.
+            }
+            let w = self.add_variable(true);
+            let mut substitute = Affine::var(w);
+            let mut next = Affine { terms: vec![(w, a)], constant: row.constant };
+            for &(v, c) in row.terms.iter().filter(|&&(v, _)| v != p) {
+                let q = (c / a).round();
+                if q != 0.0 {
+                    substitute.terms.push((v, -q));
+                }
+                if c - q * a != 0.0 {
+                    next.terms.push((v, c - q * a));
+                }
+            }
+            self.dependent[p as usize] = Some(substitute);
+            row = next;
+        }
+        row
     }
 }
 
@@ -202,5 +267,37 @@ mod tests {
         values[c as usize] = 3.0;
         let all = elim.evaluate(&values);
         assert_eq!((all[x as usize], all[t as usize]), (3.0, 6.0));
+    }
+
+    /// A row like `8a + 1.5b + 6c − 2d + 4e = 0` has no coefficient dividing the
+    /// others; after the elimination every one of its variables must still
+    /// be an integer combination of free integer variables, and the row must
+    /// hold for any integer values of those.
+    #[test]
+    fn an_integer_row_without_a_dividing_coefficient_keeps_integers_integral() {
+        let coefficients = [8.0, 1.5, 6.0, -2.0, 4.0];
+        let mut elim = Eliminator::new(0);
+        let vars: Vec<u32> = coefficients.iter().map(|_| elim.add_variable(true)).collect();
+        let row: Vec<(u32, f64)> = vars.iter().zip(coefficients).map(|(&v, c)| (v, c)).collect();
+        assert!(elim.add_row(&row, 0.0).unwrap());
+        for &v in &vars {
+            let e = elim.resolve(v);
+            assert!(e.terms.iter().all(|&(w, c)| elim.is_integer(w) && elim.is_free(w) && integral(c)), "z{v} = {e:?}");
+            assert!(integral(e.constant));
+        }
+        let mut seed = 7u64;
+        for _ in 0..20 {
+            let mut values = vec![0.0; elim.len()];
+            for (v, value) in values.iter_mut().enumerate() {
+                seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                if elim.is_free(v as u32) {
+                    *value = ((seed >> 33) % 21) as f64 - 10.0;
+                }
+            }
+            let all = elim.evaluate(&values);
+            let sum: f64 = row.iter().map(|&(v, c)| c * all[v as usize]).sum();
+            assert!(sum.abs() < 1e-9, "row residual {sum}");
+            assert!(all.iter().all(|&x| integral(x)));
+        }
     }
 }
