@@ -253,19 +253,59 @@ export function readOutput(raw) {
 /** `Symbol.dispose` where the runtime has it (Node ≥ 20, recent browsers). */
 const DISPOSE = typeof Symbol.dispose === 'symbol' ? Symbol.dispose : Symbol.for('Symbol.dispose');
 
-/** Module-private: drops a result's wasm object when its instance is replaced. */
+/** Module-private: drops a handle's wasm object when its instance is replaced. */
 const DETACH = Symbol('ricciquad.detach');
+
+/** Module-private: a handle's wasm object (null once freed or detached), for its subclass. */
+const RAW = Symbol('ricciquad.raw');
+
+/**
+ * What `RemeshResult` and `Session` share: a wasm object that `free()` (or
+ * `using`) releases, and that is forgotten without freeing when its
+ * instance trapped. What was read out of it stays usable.
+ */
+class WasmHandle {
+  #raw;
+  constructor(raw) {
+    this.#raw = raw;
+  }
+
+  get [RAW]() {
+    return this.#raw;
+  }
+
+  /** Releases the wasm memory; what was copied out of it (arrays, reports, results) stays usable. Idempotent. */
+  free() {
+    const raw = this.#raw;
+    this.#raw = null;
+    raw?.free();
+  }
+
+  [DISPOSE]() {
+    this.free();
+  }
+
+  /**
+   * Forgets the wasm object without freeing it: its instance trapped and was
+   * replaced, so its memory is gone, and freeing the pointer (now or from
+   * wasm-bindgen's finalizer) would free memory of the new instance.
+   */
+  [DETACH]() {
+    const raw = this.#raw;
+    this.#raw = null;
+    raw?.__destroy_into_raw?.();
+  }
+}
 
 /**
  * The result of `remesh`. `positions`, `quads` and `report` are plain JS
  * copies, read once, so they stay valid after `free()`; `toOBJ()` asks the
- * wasm object while it is alive. `raw` may be null (a worker result): then
- * `toOBJ()` writes the text from the arrays.
+ * wasm object while it is alive. `raw` may be null (a worker result, or
+ * after `free()` or a trap): then `toOBJ()` writes the text from the arrays.
  */
-export class RemeshResult {
-  #raw;
+export class RemeshResult extends WasmHandle {
   constructor(raw, { positions, quads, polygons = EMPTY, polygonOffsets = EMPTY, report }) {
-    this.#raw = raw;
+    super(raw);
     /** @type {Float64Array} */
     this.positions = positions;
     /** @type {Uint32Array} */
@@ -288,31 +328,9 @@ export class RemeshResult {
   }
 
   toOBJ() {
-    if (this.#raw && typeof this.#raw.toOBJ === 'function') return this.#raw.toOBJ();
+    const raw = this[RAW];
+    if (raw && typeof raw.toOBJ === 'function') return raw.toOBJ();
     return quadsToOBJ(this.positions, this.quads, this.polygons, this.polygonOffsets);
-  }
-
-  /** Releases the wasm memory of the result; the JS arrays stay usable. Idempotent. */
-  free() {
-    const raw = this.#raw;
-    this.#raw = null;
-    raw?.free();
-  }
-
-  [DISPOSE]() {
-    this.free();
-  }
-
-  /**
-   * Forgets the wasm object without freeing it: its instance trapped and was
-   * replaced, so its memory is gone, and freeing the pointer (now or from
-   * wasm-bindgen's finalizer) would free memory of the new instance.
-   * `toOBJ()` then writes the text from the arrays.
-   */
-  [DETACH]() {
-    const raw = this.#raw;
-    this.#raw = null;
-    raw?.__destroy_into_raw?.();
   }
 }
 
@@ -339,17 +357,17 @@ function flatPairs(key, pairs) {
  * again and again; each `remesh` re-runs only the stages whose inputs
  * changed. Holds wasm memory until `free()` (or `using`).
  */
-export class Session {
-  #raw;
+export class Session extends WasmHandle {
   #run;
   constructor(raw, run) {
-    this.#raw = raw;
+    super(raw);
     this.#run = run;
   }
 
   /** The wasm session, or a clear error once it is gone. */
   #live() {
-    if (this.#raw) return this.#raw;
+    const raw = this[RAW];
+    if (raw) return raw;
     const error = new Error('ricciquad: this session was freed (or its wasm instance trapped); create a new one');
     error.code = 'session_freed';
     throw error;
@@ -382,24 +400,6 @@ export class Session {
     OPTION_CHECKS.strokes('strokes', strokes);
     const raw = this.#live();
     this.#run(() => raw.setStrokes(strokes));
-  }
-
-  /** Releases the session's wasm memory (results stay usable). Idempotent. */
-  free() {
-    const raw = this.#raw;
-    this.#raw = null;
-    raw?.free();
-  }
-
-  [DISPOSE]() {
-    this.free();
-  }
-
-  /** As `RemeshResult`'s: its instance trapped, forget the pointer without freeing it. */
-  [DETACH]() {
-    const raw = this.#raw;
-    this.#raw = null;
-    raw?.__destroy_into_raw?.();
   }
 }
 

@@ -3,6 +3,8 @@
 // paths and feature curves. Pure functions and one class over typed arrays;
 // it runs in the edit worker (edit-worker.js), never on the page's thread.
 
+import { invert, multiply, transformPoint } from './matrix.js';
+
 /**
  * The input mesh with what the tools need: vertex adjacency (CSR) for
  * shortest paths and the mean edge length for tolerances. Picking tests
@@ -216,11 +218,11 @@ export function segmentDistance(p, a, b) {
  * `worldPerPixel(point)`, the model length one CSS pixel spans at a point.
  */
 export function pixelRay({ modelView, proj, width, height }, x, y) {
-  const inverse = invert(multiply(proj, modelView));
+  const inverse = invert(multiply(proj, modelView, Float64Array));
   const ndcX = (2 * x) / width - 1;
   const ndcY = 1 - (2 * y) / height;
-  const near = transform(inverse, [ndcX, ndcY, -1]);
-  const far = transform(inverse, [ndcX, ndcY, 1]);
+  const near = transformPoint(inverse, [ndcX, ndcY, -1]);
+  const far = transformPoint(inverse, [ndcX, ndcY, 1]);
   const d = [far[0] - near[0], far[1] - near[1], far[2] - near[2]];
   const len = Math.hypot(...d) || 1;
   const worldPerPixel = (p) => {
@@ -229,51 +231,6 @@ export function pixelRay({ modelView, proj, width, height }, x, y) {
     return (2 * Math.max(depth, 0)) / (proj[5] * height);
   };
   return { origin: near, dir: d.map((c) => c / len), worldPerPixel };
-}
-
-function transform(m, [x, y, z]) {
-  const w = m[3] * x + m[7] * y + m[11] * z + m[15];
-  return [
-    (m[0] * x + m[4] * y + m[8] * z + m[12]) / w,
-    (m[1] * x + m[5] * y + m[9] * z + m[13]) / w,
-    (m[2] * x + m[6] * y + m[10] * z + m[14]) / w,
-  ];
-}
-
-function multiply(a, b) {
-  const out = new Float64Array(16);
-  for (let col = 0; col < 4; col++) {
-    for (let row = 0; row < 4; row++) {
-      let sum = 0;
-      for (let k = 0; k < 4; k++) sum += a[k * 4 + row] * b[col * 4 + k];
-      out[col * 4 + row] = sum;
-    }
-  }
-  return out;
-}
-
-/** The inverse of a 4×4 matrix (cofactors; column-major in and out). */
-function invert(m) {
-  const inv = new Float64Array(16);
-  inv[0] = m[5] * m[10] * m[15] - m[5] * m[11] * m[14] - m[9] * m[6] * m[15] + m[9] * m[7] * m[14] + m[13] * m[6] * m[11] - m[13] * m[7] * m[10];
-  inv[4] = -m[4] * m[10] * m[15] + m[4] * m[11] * m[14] + m[8] * m[6] * m[15] - m[8] * m[7] * m[14] - m[12] * m[6] * m[11] + m[12] * m[7] * m[10];
-  inv[8] = m[4] * m[9] * m[15] - m[4] * m[11] * m[13] - m[8] * m[5] * m[15] + m[8] * m[7] * m[13] + m[12] * m[5] * m[11] - m[12] * m[7] * m[9];
-  inv[12] = -m[4] * m[9] * m[14] + m[4] * m[10] * m[13] + m[8] * m[5] * m[14] - m[8] * m[6] * m[13] - m[12] * m[5] * m[10] + m[12] * m[6] * m[9];
-  inv[1] = -m[1] * m[10] * m[15] + m[1] * m[11] * m[14] + m[9] * m[2] * m[15] - m[9] * m[3] * m[14] - m[13] * m[2] * m[11] + m[13] * m[3] * m[10];
-  inv[5] = m[0] * m[10] * m[15] - m[0] * m[11] * m[14] - m[8] * m[2] * m[15] + m[8] * m[3] * m[14] + m[12] * m[2] * m[11] - m[12] * m[3] * m[10];
-  inv[9] = -m[0] * m[9] * m[15] + m[0] * m[11] * m[13] + m[8] * m[1] * m[15] - m[8] * m[3] * m[13] - m[12] * m[1] * m[11] + m[12] * m[3] * m[9];
-  inv[13] = m[0] * m[9] * m[14] - m[0] * m[10] * m[13] - m[8] * m[1] * m[14] + m[8] * m[2] * m[13] + m[12] * m[1] * m[10] - m[12] * m[2] * m[9];
-  inv[2] = m[1] * m[6] * m[15] - m[1] * m[7] * m[14] - m[5] * m[2] * m[15] + m[5] * m[3] * m[14] + m[13] * m[2] * m[7] - m[13] * m[3] * m[6];
-  inv[6] = -m[0] * m[6] * m[15] + m[0] * m[7] * m[14] + m[4] * m[2] * m[15] - m[4] * m[3] * m[14] - m[12] * m[2] * m[7] + m[12] * m[3] * m[6];
-  inv[10] = m[0] * m[5] * m[15] - m[0] * m[7] * m[13] - m[4] * m[1] * m[15] + m[4] * m[3] * m[13] + m[12] * m[1] * m[7] - m[12] * m[3] * m[5];
-  inv[14] = -m[0] * m[5] * m[14] + m[0] * m[6] * m[13] + m[4] * m[1] * m[14] - m[4] * m[2] * m[13] - m[12] * m[1] * m[6] + m[12] * m[2] * m[5];
-  inv[3] = -m[1] * m[6] * m[11] + m[1] * m[7] * m[10] + m[5] * m[2] * m[11] - m[5] * m[3] * m[10] - m[9] * m[2] * m[7] + m[9] * m[3] * m[6];
-  inv[7] = m[0] * m[6] * m[11] - m[0] * m[7] * m[10] - m[4] * m[2] * m[11] + m[4] * m[3] * m[10] + m[8] * m[2] * m[7] - m[8] * m[3] * m[6];
-  inv[11] = -m[0] * m[5] * m[11] + m[0] * m[7] * m[9] + m[4] * m[1] * m[11] - m[4] * m[3] * m[9] - m[8] * m[1] * m[7] + m[8] * m[3] * m[5];
-  inv[15] = m[0] * m[5] * m[10] - m[0] * m[6] * m[9] - m[4] * m[1] * m[10] + m[4] * m[2] * m[9] + m[8] * m[1] * m[6] - m[8] * m[2] * m[5];
-  const det = m[0] * inv[0] + m[1] * inv[4] + m[2] * inv[8] + m[3] * inv[12];
-  for (let i = 0; i < 16; i++) inv[i] /= det;
-  return inv;
 }
 
 /** A binary min-heap of (key, value) pairs. */

@@ -26,6 +26,8 @@
 // OffscreenCanvas and is told its size (`resize`), so it runs in the render
 // worker (render-worker.js) as well as on the page.
 
+import { multiply, perspective, rotationX, rotationY, translation } from './matrix.js';
+
 /** The clear colour, also what tests compare pixels against. */
 export const BACKGROUND = [22, 24, 29];
 
@@ -609,38 +611,4 @@ function program(gl, vsSource, fsSource) {
       return uniforms.get(name);
     },
   };
-}
-
-// ---- 4×4 matrices (column-major, as WebGL wants) ---------------------------
-
-function perspective(fovY, aspect, near, far) {
-  const f = 1 / Math.tan(fovY / 2);
-  const nf = 1 / (near - far);
-  return new Float32Array([f / aspect, 0, 0, 0, 0, f, 0, 0, 0, 0, (far + near) * nf, -1, 0, 0, 2 * far * near * nf, 0]);
-}
-
-function translation(x, y, z) {
-  return new Float32Array([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, x, y, z, 1]);
-}
-
-function rotationX(a) {
-  const c = Math.cos(a), s = Math.sin(a);
-  return new Float32Array([1, 0, 0, 0, 0, c, s, 0, 0, -s, c, 0, 0, 0, 0, 1]);
-}
-
-function rotationY(a) {
-  const c = Math.cos(a), s = Math.sin(a);
-  return new Float32Array([c, 0, -s, 0, 0, 1, 0, 0, s, 0, c, 0, 0, 0, 0, 1]);
-}
-
-function multiply(a, b) {
-  const out = new Float32Array(16);
-  for (let col = 0; col < 4; col++) {
-    for (let row = 0; row < 4; row++) {
-      let sum = 0;
-      for (let k = 0; k < 4; k++) sum += a[k * 4 + row] * b[col * 4 + k];
-      out[col * 4 + row] = sum;
-    }
-  }
-  return out;
 }
