@@ -221,6 +221,13 @@ fn load_mesh_arrays_match_the_counts() {
         let differing = (0..3).filter(|&k| positions[3 * a + k] != positions[3 * b + k]).count();
         assert_eq!(differing, 1, "edge {a}–{b} is an edge of the cube, not a diagonal");
     }
+    // A session's `input` is the same view, made where the session reads the file.
+    let input = create_session_js(JsValue::from_str(CUBE_OBJ), JsValue::NULL).unwrap().input();
+    assert_eq!(input.positions(), positions);
+    assert_eq!(input.triangles(), triangles);
+    assert_eq!(input.feature_edges(), feature_edges);
+    assert_eq!(input.corners(), view.corners());
+    assert_eq!(number(&input.info().unwrap(), "feature_edges"), number(&info, "feature_edges"));
 }
 
 #[wasm_bindgen_test]

@@ -4,8 +4,9 @@
 //
 // Feature edits are kept relative to the detected features, so a new
 // feature angle (a full Remesh) keeps them: the edited set is
-// (detected − removed) ∪ added, sent as `features` with `replaceFeatures`
-// (see worker.js). Vertex ids are those of the mesh as loaded.
+// (detected − removed) ∪ added, and every solve sets the worker's session
+// to the added and removed edges (see worker.js). Vertex ids are those of
+// the mesh as loaded.
 
 /** @typedef {{ added: Set<number>, removed: Set<number>, strokes: Float64Array[] }} EditState */
 

@@ -17,7 +17,9 @@
 // edit worker (edit-worker.js) picks and finds paths and curves; the page
 // keeps the edits and their history (edits.js), has the renderer draw them
 // over every stage, and has the pipeline worker re-solve the open mesh
-// with them ('solve', see worker.js) after every change.
+// with them ('solve', see worker.js) after every change. The worker holds a
+// session on the open mesh, so a re-solve runs only the stages the change
+// affects: the density slider re-runs the parameterization and extraction.
 
 import { listen } from './controls.js';
 import { EditHistory } from './edits.js';
@@ -31,6 +33,8 @@ const MODELS = {
   'torus.obj': 'models/torus.obj',
 };
 const DEFAULT_MODEL = 'spot.obj';
+/** How long the density slider rests before its value is solved (ms). */
+const DENSITY_REST_MS = 300;
 const STAGES = ['input', 'field', 'ricci', 'cut', 'param', 'motorcycle', 'quad'];
 /**
  * The result arrays the page reads itself (plots, legends). They are small;
@@ -135,49 +139,63 @@ const TOOL_HINTS = {
 };
 
 /**
- * Runs jobs on a pipeline worker, replacing the worker after a crash or a
- * cancel, or when a new job comes while one runs (wasm cannot be
- * interrupted, and a stale solve is not worth waiting for). A job opens a
- * file and solves it (`run`), or re-solves the open file with new options
- * or edits (`solve`); a fresh worker is sent the open file first.
+ * Runs jobs on a pipeline worker. A job opens a file and solves it (`run`),
+ * or re-solves the open file with new options or edits (`solve`); a fresh
+ * worker is sent the open file first. A new file or a cancel replaces a
+ * busy worker (wasm cannot be interrupted, and the old session is of no
+ * use). A re-solve instead waits for the solve in progress, and of the
+ * re-solves waiting only the latest is sent: the worker's session keeps the
+ * stages the next solve reuses (all but the parameterization and extraction
+ * for a new density), which a fresh worker would compute again.
  */
 class Pipeline {
   constructor(handlers) {
     this.handlers = handlers;
     this.current = 0;
     this.busy = false;
-    this.session = null; // { name, bytes, options } of the open file
+    this.waiting = null; // { id, options, edits } of the re-solve sent when the worker is free
+    this.file = null; // { name, bytes, options } of the open file (the worker holds a session on it)
     this.#spawn();
   }
 
-  /** Opens a file and solves it; earlier jobs' messages are ignored from now on. */
+  /**
+   * Opens a file with the reading `options.read` and solves it with the
+   * remesh `options.remesh` and `edits`; earlier jobs' messages are ignored
+   * from now on.
+   */
   run(name, bytes, options, edits) {
     const id = ++this.current;
+    this.waiting = null;
     if (this.busy) this.#respawn();
-    this.session = { name, bytes, options };
+    this.file = { name, bytes, options: options.read };
     this.#open(id, true);
-    this.#solve(id, options, edits);
+    this.#solve(id, options.remesh, edits);
     return id;
   }
 
-  /** Solves the open file again with `options` and `edits` (see worker.js). */
+  /** Solves the open file again with the remesh `options` and `edits` (see worker.js), now or when the worker is free. */
   solve(options, edits) {
-    if (!this.session) return 0;
+    if (!this.file) return 0;
     const id = ++this.current;
-    if (this.busy) this.#respawn();
-    if (!this.opened) this.#open(id, false);
-    this.#solve(id, options, edits);
+    if (this.busy) this.waiting = { id, options, edits };
+    else this.#send({ id, options, edits });
     return id;
   }
 
   /** Stops the current job at once: wasm cannot be interrupted, so the worker is replaced. */
   cancel() {
     this.current += 1;
+    this.waiting = null;
     this.#respawn();
   }
 
+  #send({ id, options, edits }) {
+    if (!this.opened) this.#open(id, false);
+    this.#solve(id, options, edits);
+  }
+
   #open(id, announce) {
-    const { name, bytes, options } = this.session;
+    const { name, bytes, options } = this.file;
     // A copy goes to the worker (transferred), the page keeps its bytes for re-runs.
     const copy = bytes.slice(0);
     this.worker.postMessage({ type: 'open', id, name, bytes: copy, options, announce }, [copy]);
@@ -195,14 +213,21 @@ class Pipeline {
     this.worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
     this.worker.onmessage = ({ data }) => {
       if (data.type === 'ready') this.handlers.ready?.(data);
+      if (data.type === 'result' || data.type === 'error') {
+        // The worker is free (a trapped one is replaced): the waiting re-solve goes now.
+        this.busy = false;
+        if (data.panic) this.#respawn();
+        const next = this.waiting;
+        this.waiting = null;
+        if (next) this.#send(next);
+      }
       if (data.id !== this.current) return;
-      if (data.type === 'result' || data.type === 'error') this.busy = false;
-      if (data.type === 'error' && data.panic) this.#respawn();
       this.handlers[data.type]?.(data);
     };
     // Script errors outside a job (e.g. the module failed to load).
     this.worker.onerror = (event) => {
       event.preventDefault();
+      this.waiting = null;
       this.#respawn();
       this.handlers.error?.({ id: this.current, message: event.message || 'the worker failed to start', code: 'worker' });
     };
@@ -325,6 +350,7 @@ const state = {
   tool: 'view',
   anchor: false, // the add-feature tool has its first vertex
   edited: 0, // edit gestures finished (tests wait on this)
+  jobs: 0, // runs and re-solves sent to the pipeline worker
 };
 const edits = new EditHistory();
 let runs = 0; // finished runs, successful or not (tests wait on this)
@@ -438,6 +464,7 @@ function run(name, bytes, { keepEdits = false } = {}) {
   setBusy(true);
   document.body.dataset.state = 'loading';
   pipeline.run(name, bytes, currentOptions(name), edits.payload());
+  sentJob();
   writeHash();
 }
 
@@ -445,25 +472,37 @@ function run(name, bytes, { keepEdits = false } = {}) {
 function resolve() {
   if (!state.input || !state.mesh) return;
   state.residual = null;
-  state.lastStep = 'Solving with the edits…';
+  state.lastStep = pipeline.busy ? 'Waiting for the solve in progress…' : 'Solving again…';
   showError(null);
   setBusy(true);
   document.body.dataset.state = 'loading';
-  pipeline.solve(currentOptions(state.input.name), edits.payload());
+  pipeline.solve(currentOptions(state.input.name).remesh, edits.payload());
+  sentJob();
   writeHash();
 }
 
+/** Counts the jobs sent to the pipeline (tests check that a slider drag sends one). */
+function sentJob() {
+  document.body.dataset.jobs = String(++state.jobs);
+}
+
+/**
+ * The options of the controls, split as the session takes them: `read`,
+ * how the file is read (createSession: a change opens the file again), and
+ * `remesh`, how it is remeshed (a session's remesh, re-running only the
+ * stages they affect).
+ */
 function currentOptions(name) {
-  const options = { validate: ui.validate.checked, compareCg: true };
+  const read = {};
   const angle = Number(ui.featureAngle.value);
-  if (Number.isFinite(angle) && angle > 0 && angle < 180) options.featureAngle = angle;
-  const faces = Math.round(Number(ui.faces.value));
-  if (ui.faces.value && Number.isFinite(faces) && faces >= 1) options.faces = faces;
+  if (Number.isFinite(angle) && angle > 0 && angle < 180) read.featureAngle = angle;
   const extension = name.split('.').pop().toLowerCase();
-  if (['obj', 'off', 'stl', 'ply'].includes(extension)) options.format = extension;
-  if (ui.repair.checked) options.repair = true;
-  options.retessellate = ui.retessellate.checked;
-  return options;
+  if (['obj', 'off', 'stl', 'ply'].includes(extension)) read.format = extension;
+  if (ui.repair.checked) read.repair = true;
+  const remesh = { validate: ui.validate.checked, compareCg: true, retessellate: ui.retessellate.checked };
+  const faces = Math.round(Number(ui.faces.value));
+  if (ui.faces.value && Number.isFinite(faces) && faces >= 1) remesh.faces = faces;
+  return { read, remesh };
 }
 
 async function runFile(file) {
@@ -559,7 +598,7 @@ function fillReport(report) {
     ['T-junctions', 't_junctions', String(q.t_junctions), q.t_junctions > 0],
     ['Hausdorff / diagonal', 'hausdorff', `${(100 * q.hausdorff.relative).toFixed(2)} %`, q.hausdorff.relative > 0.01],
     ['Features kept', 'feature_preservation', `${(100 * q.feature_preservation.fraction).toFixed(1)} %`, q.feature_preservation.fraction < 0.95],
-    ['Time', 'total_ms', `${(t.total / 1000).toFixed(2)} s (Ricci ${(t.ricci / 1000).toFixed(2)} s, param ${(t.param / 1000).toFixed(2)} s)`],
+    ['Time', 'total_ms', timeText(t)],
   ];
   ui.reportBody.replaceChildren(
     ...rows.map(([label, key, value, warn]) => {
@@ -575,6 +614,17 @@ function fillReport(report) {
       return tr;
     }),
   );
+}
+
+/**
+ * The run's time and its main stages. A session's run has no entry for a
+ * stage it reused (a density change reuses the field and the flow).
+ */
+function timeText(t) {
+  const seconds = (ms) => `${(ms / 1000).toFixed(2)} s`;
+  const parts = [['Ricci', t.ricci], ['param', t.param]].filter(([, ms]) => ms !== undefined).map(([stage, ms]) => `${stage} ${seconds(ms)}`);
+  if (t.cross_field === undefined && t.ricci === undefined) parts.push('field and Ricci flow reused');
+  return `${seconds(t.total)} (${parts.join(', ')})`;
 }
 
 function setDownloads() {
@@ -830,12 +880,16 @@ ui.cancel.addEventListener('click', () => {
   ui.modelName.textContent = `${state.input?.name ?? ''} · cancelled`;
   finish('cancelled');
 });
+// The density slider solves the open mesh again once it has rested for
+// DENSITY_REST_MS, so a drag sends one solve rather than one per step; the
+// session re-runs only the parameterization and extraction for it.
+let densityTimer = 0;
 ui.facesRange.addEventListener('input', () => {
   ui.faces.value = ui.facesRange.value;
-});
-// Letting go of the density slider solves again (the same mesh and edits).
-ui.facesRange.addEventListener('change', () => {
-  if (state.mesh) resolve();
+  clearTimeout(densityTimer);
+  densityTimer = setTimeout(() => {
+    if (state.mesh) resolve();
+  }, DENSITY_REST_MS);
 });
 ui.faces.addEventListener('input', () => {
   if (ui.faces.value) ui.facesRange.value = ui.faces.value;

@@ -4,37 +4,50 @@
 // Protocol (every message carries the job `id` it belongs to; a job is an
 // 'open' followed by a 'solve', or a 'solve' alone on the open mesh):
 //   page → worker  { type: 'open', id, name, bytes: ArrayBuffer, options, announce }
-//                       read the mesh and detect its features (a Session);
-//                       `announce`: post it as 'input' (false when the page
-//                       re-opens the same file on a fresh worker)
+//                       open a session on the mesh (createSession: read, weld,
+//                       detect features) with `options`, the reading options
+//                       (format, featureAngle, repair, …); `announce`: post
+//                       the mesh as 'input' (false when the page re-opens the
+//                       same file on a fresh worker)
 //                  { type: 'solve', id, options, edits }
-//                       remesh the open mesh with `options` and the page's
-//                       edits: { added, removed: Uint32Array vertex pairs of
-//                       feature edges, strokes: Float64Array[] } (edits.js)
+//                       remesh the open mesh with `options`, the remesh
+//                       options (faces, retessellate, …), and `edits`, the
+//                       page's whole edit state: { added, removed: Uint32Array
+//                       vertex pairs of feature edges, strokes: Float64Array[] }
+//                       (edits.js)
 //   worker → page  { type: 'ready', id, version }          once, after the module loaded
 //                  { type: 'progress', id, stage, fraction, elapsedMs, residual? }
 //                       `stage` has just finished ('wasm', 'input', then the
-//                       pipeline's 'features' … 'report'); posted from inside
-//                       the wasm call, so the page sees them while it runs
+//                       pipeline's 'features' … 'report', reused stages too);
+//                       posted from inside the wasm call, so the page sees
+//                       them while it runs
 //                  { type: 'input', id, positions, triangles, featureEdges, corners, info }
 //                       the loaded mesh, drawn while the method runs
 //                  { type: 'result', id, elapsedMs, arrays: {…}, patchCount, conformalRange, report, obj }
-//                       conformalRange: the scale of the Ricci stage's heat map
+//                       conformalRange: the scale of the Ricci stage's heat map;
+//                       report.timings_ms has only the stages that ran
 //                  { type: 'error', id, message, code, panic }
 // Messages are handled one at a time, in order. Typed arrays are
 // transferred, not copied. Cancel = the page terminates this worker and
 // starts a new one (wasm cannot be interrupted).
 //
-// Session is the one place the edits meet the wasm API: today `loadMesh`
-// and a full `remesh` with `features` (the edited set as text) and
-// `replaceFeatures`, and `strokes`; a session API (createSession,
-// session.editFeatures / setStrokes / remesh) can replace its body alone.
+// The session (the wasm RemeshSession that the npm package's createSession
+// wraps) keeps every stage's result and re-runs a stage only when its inputs
+// changed: a new density re-runs the parameterization and extraction, a
+// stroke the cross field on, a feature edit everything from the features of
+// the component it touches. A solve *sets* the session's edits to the state
+// it carries (editFeatures with clear, setStrokes) rather than sending the
+// change since the last one: the session then holds exactly the page's
+// state whatever history led to it, so undo and redo are just other states.
+// The caches are keyed by the edits' values, so an unchanged state re-runs
+// nothing and a restored one gives the result it gave before (the same
+// inputs; at another density, stage 0 is made at that density's length).
 //
 // A Rust panic traps the instance (WebAssembly.RuntimeError). The worker then
 // reports it with `panic: true` and the page replaces the worker, since a
 // trapped instance must not be reused.
 
-import init, { loadMesh, remesh, takePanicMessage, version } from './pkg/ricciquad.js';
+import init, { createSession, takePanicMessage, version } from './pkg/ricciquad.js';
 
 /** The RemeshOutput getters the page draws (names as in the wasm API). */
 const ARRAYS = [
@@ -78,18 +91,15 @@ async function handle(data) {
     await ready;
     if (data.type === 'open') {
       progress('wasm');
+      session?.free();
       session = null;
-      session = new Session(new Uint8Array(data.bytes), options);
-      if (data.announce) {
-        const mesh = session.mesh;
-        self.postMessage({ type: 'input', id, ...mesh, info: session.info }, Object.values(mesh).map((a) => a.buffer));
-      }
-      session.mesh = null; // moved to the page
+      session = createSession(new Uint8Array(data.bytes), options);
+      if (data.announce) announce(id, session);
       progress('input');
       return;
     }
     if (!session) throw new Error('no mesh is open');
-    session.setEdits(data.edits);
+    applyEdits(session, data.edits);
     const out = session.remesh(options, (p) => {
       self.postMessage({ type: 'progress', id, ...p, elapsedMs: elapsedMs() });
     });
@@ -116,55 +126,24 @@ async function handle(data) {
   }
 }
 
-/**
- * One input mesh and the page's edits of it. The mesh is read once (for
- * the page's views and the detected features the edits are relative to);
- * every solve runs the whole method on the file's bytes with the edits as
- * options. The options that say how the file is read are the open's.
- */
-class Session {
-  constructor(bytes, options = {}) {
-    this.bytes = bytes;
-    this.meshOptions = meshOptionsOf(options);
-    const view = loadMesh(bytes, this.meshOptions);
-    try {
-      this.mesh = { positions: view.positions, triangles: view.triangles, featureEdges: view.featureEdges, corners: view.corners };
-      this.info = view.info;
-    } finally {
-      view.free();
-    }
-    this.vertexCount = this.mesh.positions.length / 3;
-    this.detected = this.mesh.featureEdges.slice();
-    this.editOptions = {};
-  }
-
-  /** The page's edits (see the protocol); null or empty: none. */
-  setEdits({ added = [], removed = [], strokes = [] } = {}) {
-    const options = {};
-    if (added.length || removed.length) {
-      const n = this.vertexCount;
-      const key = (a, b) => (a < b ? a * n + b : b * n + a);
-      const drop = new Set();
-      for (let i = 0; i + 1 < removed.length; i += 2) drop.add(key(removed[i], removed[i + 1]));
-      const keys = new Set();
-      for (let i = 0; i + 1 < this.detected.length; i += 2) {
-        const k = key(this.detected[i], this.detected[i + 1]);
-        if (!drop.has(k)) keys.add(k);
-      }
-      for (let i = 0; i + 1 < added.length; i += 2) keys.add(key(added[i], added[i + 1]));
-      const lines = [...keys].sort((a, b) => a - b).map((k) => `${Math.floor(k / n)} ${k % n}`);
-      // No edges left: still replace the detected ones (boundaries stay features).
-      options.features = lines.length ? `${lines.join('\n')}\n` : '# none\n';
-      options.replaceFeatures = true;
-    }
-    if (strokes.length) options.strokes = strokes;
-    this.editOptions = options;
-  }
-
-  remesh(options, onProgress) {
-    return remesh(this.bytes, { ...options, ...this.meshOptions, ...this.editOptions }, onProgress);
+/** Posts the session's mesh as read, for the page's views and the edit tools. */
+function announce(id, session) {
+  const view = session.input;
+  try {
+    const mesh = { positions: view.positions, triangles: view.triangles, featureEdges: view.featureEdges, corners: view.corners };
+    self.postMessage({ type: 'input', id, ...mesh, info: view.info }, Object.values(mesh).map((a) => a.buffer));
+  } finally {
+    view.free();
   }
 }
+
+/** Sets the session's edits to the page's edit state (see the protocol; missing parts: none). */
+function applyEdits(session, { added = EMPTY, removed = EMPTY, strokes = [] } = {}) {
+  session.editFeatures(added, removed, true);
+  session.setStrokes(strokes);
+}
+
+const EMPTY = new Uint32Array(0);
 
 /**
  * A robust scale of |u|: its 98th percentile (a few cone tips would wash the
@@ -173,12 +152,6 @@ class Session {
 function robustRange(u) {
   const sorted = Float32Array.from(u, Math.abs).sort();
   return Math.max(1e-9, sorted[Math.floor(0.98 * (sorted.length - 1))] ?? 0);
-}
-
-/** The options of reading the mesh and detecting its features (what `loadMesh` takes). */
-function meshOptionsOf(options = {}) {
-  const meshKeys = ['format', 'featureAngle', 'minCurveEdges', 'repair', 'weldTolerance'];
-  return Object.fromEntries(Object.entries(options).filter(([k]) => meshKeys.includes(k)));
 }
 
 /** A structured-clone-safe description of a thrown value. */

@@ -20,7 +20,9 @@
 //! - `createSession(input, options?)` → a [`RemeshSession`] (the options of
 //!   `meshInfo`): `remesh(options?, onProgress?)` → a [`RemeshOutput`] as
 //!   `remesh` gives, re-running only the stages whose inputs changed;
-//!   `editFeatures(add, remove, clear)` (flat vertex pairs), `setStrokes`.
+//!   `editFeatures(add, remove, clear)` (flat vertex pairs), `setStrokes`,
+//!   and `input`, the [`MeshView`] of the mesh as read (what `loadMesh`
+//!   gives, without reading the file a second time).
 //! - `takePanicMessage()` → the message of the last Rust panic, if any.
 //! - `__testPanic()` panics (test only, undeclared): the npm package's test of
 //!   the recovery from a trap.
@@ -128,6 +130,7 @@ pub fn mesh_info_js(
 
 /// A loaded mesh ready to draw: owned copies of its arrays and its summary.
 #[wasm_bindgen]
+#[derive(Clone)]
 pub struct MeshView {
     positions: Vec<f32>,
     triangles: Vec<u32>,
@@ -177,7 +180,7 @@ pub fn load_mesh_js(
 ) -> Result<MeshView, JsValue> {
     install_panic_hook();
     let loaded = MeshOptions::from_js(&options).and_then(|o| load(&input, &o)).map_err(to_js_error)?;
-    Ok(mesh_view(loaded))
+    Ok(mesh_view(&loaded))
 }
 
 /// Test only, not part of the API (no TypeScript declaration): panics, so
@@ -246,7 +249,7 @@ fn input_bytes(input: &JsValue) -> Result<Vec<u8>, crate::Error> {
 }
 
 /// Flattens the mesh and its features into the arrays of a [`MeshView`].
-fn mesh_view(loaded: Loaded) -> MeshView {
+fn mesh_view(loaded: &Loaded) -> MeshView {
     let mesh = &loaded.mesh;
     // f32 is what WebGL draws; the viewer recenters, so precision is kept
     // relative to the model's size.
@@ -269,7 +272,7 @@ fn mesh_view(loaded: Loaded) -> MeshView {
         triangles,
         feature_edges,
         corners,
-        info: loaded.info,
+        info: loaded.info.clone(),
     }
 }
 

@@ -18,7 +18,7 @@
 use super::errors::{install_panic_hook, to_js_error};
 use super::options::{parse_strokes, MeshOptions, RemeshJsOptions};
 use super::remesh::{pipeline_options, progress_callback, run_with_progress, RemeshOutput};
-use super::load;
+use super::{load, mesh_view, MeshView};
 use crate::features::FeatureOptions;
 use crate::pipeline::{RemeshOptions, Session};
 use crate::repair::{RepairReport, WeldReport};
@@ -35,6 +35,8 @@ pub struct RemeshSession {
     repair: Option<RepairReport>,
     /// The options of the last successful `remesh`, for a call without any.
     last: Option<RemeshOptions>,
+    /// The mesh as read, for drawing: made once here, where the file is read.
+    input: MeshView,
 }
 
 /// Reads, validates and welds a mesh file, detects its features (checking
@@ -51,7 +53,9 @@ pub fn create_session_js(
     install_panic_hook();
     let mesh_options = MeshOptions::from_js(&options).map_err(to_js_error)?;
     let loaded = load(&input, &mesh_options).map_err(to_js_error)?;
+    let view = mesh_view(&loaded);
     Ok(RemeshSession {
+        input: view,
         session: Session::new(loaded.mesh),
         features: mesh_options.features,
         weld: loaded.weld,
@@ -62,6 +66,14 @@ pub fn create_session_js(
 
 #[wasm_bindgen]
 impl RemeshSession {
+    /// The mesh as read and welded, with its detected features and summary,
+    /// as `loadMesh` gives it: the vertex ids `editFeatures` takes. A new
+    /// `MeshView` on every call (free it when done).
+    #[wasm_bindgen(getter)]
+    pub fn input(&self) -> MeshView {
+        self.input.clone()
+    }
+
     /// Remeshes with `options` (those of `remesh` without the mesh options
     /// and without `strokes`; `undefined`: the last call's options, or the
     /// defaults), from the first stage whose inputs changed.

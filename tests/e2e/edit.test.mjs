@@ -1,6 +1,7 @@
 // End to end: live editing on the page (issue 19 item 2) — the stroke, add
 // feature and erase feature tools on the bundled default model, undo and
-// redo, the edits downloads, in headless Chromium (playwright-core, the
+// redo, the edits downloads, the density slider (on the small torus), in
+// headless Chromium (playwright-core, the
 // system's Chromium; see page.test.mjs). Every wait is on page state the
 // page sets (body[data-runs], body[data-edited], #views[data-drawn]), never
 // on a sleep, so software WebGL (SwiftShader) may be as slow as it likes.
@@ -92,6 +93,12 @@ function pixelDifference(page, a, b, rect = null) {
 /** Every report value but the timings, by key. */
 function reportValues(page) {
   return page.$$eval('#report-table td[data-key]', (tds) => Object.fromEntries(tds.filter((td) => td.dataset.key !== 'total_ms').map((td) => [td.dataset.key, td.textContent])));
+}
+
+/** The current result's report, as the Report JSON button downloads it. */
+async function downloadedReport(page) {
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#download-report')]);
+  return JSON.parse(readFileSync(await download.path(), 'utf8'));
 }
 
 const edits = (page) => page.evaluate(() => {
@@ -226,6 +233,49 @@ test('add a feature line and erase it; undo and redo restore the earlier results
   const lines = readFileSync(await download.path(), 'utf8').split('\n').filter((l) => l.trim() && !l.startsWith('#'));
   assert.equal(lines.length, withFeature.features, 'one line per feature edge');
   assert.ok(lines.every((l) => /^\d+ \d+$/.test(l)), 'every line is "i j"');
+  assert.deepEqual(problems, [], 'no page errors or console errors');
+  await page.close();
+});
+
+// The torus (960 vertices): its first run makes stage 0's triangles for a
+// quad per vertex, and 1400 target quads is within the 2× of that count a
+// density change may move before stage 0, and so every stage, runs again.
+const DENSITY_TARGET = 1400;
+
+test('the density slider re-solves with the parameterization and extraction only: the quad stage shows another quad count, the report has no field or Ricci time, one solve per drag', async () => {
+  const { page, problems } = await openPage('#model=torus.obj&stage=quad');
+  await waitForRun(page, 1);
+  await waitForDrawn(page, DRAW_TIMEOUT);
+  await grab(page, 'density-before');
+  const first = await downloadedReport(page);
+  assert.ok('cross_field' in first.timings_ms && 'ricci' in first.timings_ms, 'the first run computes the field and the flow');
+  const jobs = () => page.evaluate(() => Number(document.body.dataset.jobs));
+  const jobsBefore = await jobs();
+
+  // Arrow keys step the slider by 100 quicker than it rests: one solve for all the steps.
+  const slider = page.locator('#faces-range');
+  await slider.focus();
+  for (let value = Number(await slider.inputValue()); value < DENSITY_TARGET; value += 100) await page.keyboard.press('ArrowRight');
+  assert.equal(await slider.inputValue(), String(DENSITY_TARGET));
+  const started = Date.now();
+  await waitForRun(page, 2);
+  await waitForDrawn(page, DRAW_TIMEOUT);
+  const solveMs = Date.now() - started;
+  assert.equal(await jobs(), jobsBefore + 1, 'the steps sent one solve');
+
+  const second = await downloadedReport(page);
+  const t = second.timings_ms;
+  console.log(`# torus: ${first.quad.quads} quads in ${first.timings_ms.total.toFixed(0)} ms; slider at ${DENSITY_TARGET}: ${second.quad.quads} quads in ${t.total.toFixed(0)} ms (${solveMs} ms until drawn); stages that ran: ${Object.keys(t).join(', ')}`);
+  for (const stage of ['features', 'retessellation', 'cross_field', 'ricci']) assert.ok(!(stage in t), `${stage} was reused, not run`);
+  assert.ok('param' in t && 'extraction' in t, 'the parameterization and extraction ran');
+  assert.notEqual(second.quad.quads, first.quad.quads, 'another quad count');
+  // The quad stage shows the new result: its report and its pixels.
+  assert.equal((await reportValues(page)).quads.replace(/,/g, ''), String(second.quad.quads));
+  await grab(page, 'density-after');
+  const change = await pixelDifference(page, 'density-before', 'density-after');
+  console.log(`# quad view pixels changed: ${(100 * change).toFixed(1)}%`);
+  assert.ok(change > 0.005, 'the quad stage is drawn again');
+  assert.match(await page.locator('#report-table td[data-key="total_ms"]').innerText(), /field and Ricci flow reused/);
   assert.deepEqual(problems, [], 'no page errors or console errors');
   await page.close();
 });
