@@ -571,7 +571,7 @@ export interface StageTimings {
 export interface ComponentReport {
   /** Faces of the input component. */
   input_faces: number;
-  /** Needles on a crease whose short edge was collapsed before feature detection (folded: shortest edge under a quarter of the next, over 150° against a neighbour; kinked: under a tenth, sharper than 35°): near-duplicate vertices on a crease would double it. */
+  /** Needles on a crease whose short edge was collapsed before feature detection, with `retessellate: false` only (stage 0 removes needles itself; 0 otherwise) (folded: shortest edge under a quarter of the next, over 150° against a neighbour; kinked: under a tenth, sharper than 35°): near-duplicate vertices on a crease would double it. */
   collapsed_needles: number;
   /** Cap triangles (a corner over 179°) whose long edge was flipped before feature detection: a cap on a crease would double it. */
   flipped_caps: number;

@@ -21,7 +21,7 @@ use crate::clock::Stopwatch;
 use crate::error::Error;
 use crate::features::{FeatureOptions, Features};
 use crate::field::{CrossField, FieldOptions, FieldSummary};
-use crate::mesh::{collapse_needles, flip_caps, topology, EdgeData, MAX_COLLAPSE_DEVIATION, EdgeId, FaceData, SurfaceMesh, VertexId};
+use crate::mesh::{collapse_needles, flip_caps, topology, EdgeData, NeedleCollapse, MAX_COLLAPSE_DEVIATION, EdgeId, FaceData, SurfaceMesh, VertexId};
 use crate::param::sizing::{grid_sizing, refine};
 use crate::param::{parameterize_refined, ParamDiagnostics, ParamOptions, Parameterization};
 use crate::quad::{ExtractionDefects, 
@@ -278,7 +278,8 @@ pub struct ComponentReport {
     /// Faces of the input component.
     pub input_faces: usize,
     /// Needles on a crease (folded or kinked) whose short edge was collapsed
-    /// before the features were detected ([`crate::mesh::collapse_needles`]); the
+    /// before the features were detected ([`crate::mesh::collapse_needles`]),
+    /// with stage 0 off only (0 otherwise: stage 0 removes needles itself); the
     /// component's stage outputs are on the collapsed mesh
     /// ([`ComponentStages::original_vertices`] maps its vertices back).
     pub collapsed_needles: usize,
@@ -476,21 +477,38 @@ struct CleanComponent {
     flipped_caps: usize,
 }
 
-/// `part` with the two triangulation defects that double a crease
-/// removed: needles on a crease are collapsed
-/// ([`crate::mesh::collapse_needles`]), then caps flipped
-/// ([`crate::mesh::flip_caps`]). `in_part` are the feature options in the
-/// part's own numbering (vertex `i` is input vertex
+/// `part` with the triangulation defects that double a crease removed,
+/// before the features are detected: caps are flipped
+/// ([`crate::mesh::flip_caps`]) and, when stage 0 is off
+/// (`collapse_needles` false otherwise), needles on a crease are collapsed
+/// first ([`crate::mesh::collapse_needles`]). With stage 0 on the needles
+/// stay: its re-tessellation removes them along the constrained curves, and
+/// collapsing them before the detection fragments the creases they lie on
+/// (plate_holes.STL: 17 rim loops became 106 short pieces, 14 of them then
+/// dropped as too short) — the features are those of the user's triangles.
+/// A cap is different: its normal is a fraction of a percent of height off
+/// a crease, so both of its short edges read as sharp and the crease runs
+/// twice, which stage 0 would keep. `in_part` are the feature options in
+/// the part's own numbering (vertex `i` is input vertex
 /// `original_vertices[i]`). The ends of a user's (or a removed) feature
 /// edge are never removed and its edges never flipped, so every edited edge
 /// of the component is still an edge afterwards.
-fn clean_triangulation(part: SurfaceMesh, original_vertices: &[VertexId], in_part: &FeatureOptions) -> CleanComponent {
+fn clean_triangulation(
+    part: SurfaceMesh,
+    original_vertices: &[VertexId],
+    in_part: &FeatureOptions,
+    collapse_needles_first: bool,
+) -> CleanComponent {
     let mut fixed = vec![false; part.vertex_count()];
     for &v in in_part.edited_edges().flatten() {
         fixed[v as usize] = true;
     }
-    let max_deviation = MAX_COLLAPSE_DEVIATION * part.bbox_diagonal();
-    let collapse = collapse_needles(part, &fixed, max_deviation);
+    let collapse = if collapse_needles_first {
+        let max_deviation = MAX_COLLAPSE_DEVIATION * part.bbox_diagonal();
+        collapse_needles(part, &fixed, max_deviation)
+    } else {
+        NeedleCollapse::none(part)
+    };
     let feature_options = in_part.renumbered(|i| Some(collapse.new_index[i as usize]));
     let kept_edges: Vec<[u32; 2]> = feature_options.edited_edges().copied().collect();
     let (mesh, flipped_caps) = flip_caps(collapse.mesh, &kept_edges);

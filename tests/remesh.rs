@@ -126,24 +126,30 @@ fn fandisk_remeshes_to_an_acceptable_quad_mesh() {
 
 /// block.obj's box edges carry 205 cap triangles (a corner over 179°) and
 /// its hole rims needles between near-duplicate vertices; both doubled the
-/// creases they sit on. Flipped and collapsed, the rim of the hole in the
-/// face x = −8.2 is one closed feature curve and no feature sector is
-/// opened. On its own raw triangles it stays valid (every shared mesh does,
-/// above) but the dense two-sided Hausdorff distance stays at 1.41% after
-/// every retry; re-tessellated first (stage 0, the default) it meets every bound.
+/// creases they sit on. With the defaults the caps are flipped before the
+/// features are read, the needles left to stage 0 (collapsed first they
+/// fragment the creases, see `pipeline::clean_triangulation`), and block
+/// meets every bound. On its own triangles (stage 0 off) the needles are
+/// collapsed too, and then the rim of the hole in the face x = −8.2 is one
+/// closed feature curve.
 #[test]
 fn block_remeshes_to_an_acceptable_quad_mesh_through_its_repairs_and_the_retessellation() {
     let Some(mesh) = common::load_shared("block.obj") else { return };
     let mut options = RemeshOptions::default();
-    let (polys, _) = valid_with("block.obj", &mesh, 3, 0, options.clone());
+    let result = remesh(&mesh, &options, &mut |_| {}).expect("block remeshes");
+    let polys = parse_obj(&result.quad_mesh.to_obj());
+    check_valid("block.obj", &polys, 3, 0);
     let q = quality(&polys, &mesh, &options.features);
     assert_acceptable("block.obj", &q);
+    let component = &result.report.components[0];
+    assert!(component.flipped_caps > 0 && component.collapsed_needles == 0, "caps flipped, needles left to stage 0");
+    assert!(component.retessellation.is_some());
 
+    options.retessellate = false;
     options.param = options.param.with_target_faces(mesh.vertex_count());
     let result = remesh(&mesh, &options, &mut |_| {}).expect("block remeshes");
     let component = &result.report.components[0];
     assert!(component.flipped_caps > 0 && component.collapsed_needles > 0);
-    assert!(component.retessellation.is_some());
     let stage = &result.stages[0];
     let on_rim = |v: &ricciquad::mesh::VertexId| {
         let p = stage.input.positions()[*v];
@@ -212,18 +218,18 @@ fn joint_remeshes_to_an_acceptable_quad_mesh() {
 /// turns it off.
 #[test]
 fn refinement_passes_bring_the_quads_closer_and_can_be_turned_off() {
-    let Some(mesh) = common::load_shared("bunny.off") else { return };
+    let Some(mesh) = common::load_shared("kitten.off") else { return };
     let run = |refine: Option<f64>| {
         let mut options = RemeshOptions::default();
         options.refine_hausdorff = refine;
-        // Unrefined, bunny misses a bound: keep the retries out of this.
+        // Unrefined, kitten misses a bound: keep the retries out of this.
         options.retry_curvature_alignment = None;
         options.retry_densities = false;
-        remesh(&mesh, &options, &mut |_| {}).expect("bunny remeshes")
+        remesh(&mesh, &options, &mut |_| {}).expect("kitten remeshes")
     };
     let refined = run(RemeshOptions::default().refine_hausdorff);
     let passes = &refined.report.components[0].refinement;
-    assert!(!passes.is_empty(), "bunny's first quad mesh misses its tail");
+    assert!(!passes.is_empty(), "kitten's first quad mesh misses the input by more than the limit");
     let limit = RemeshOptions::default().refine_hausdorff.unwrap();
     assert!(passes[0].hausdorff_before > limit && passes[0].refined_faces > 0, "{passes:?}");
     for pass in passes {

@@ -73,6 +73,14 @@ pub struct NeedleCollapse {
     pub kept: Vec<VertexId>,
 }
 
+impl NeedleCollapse {
+    /// No collapse: `mesh` itself, every vertex kept.
+    pub fn none(mesh: SurfaceMesh) -> Self {
+        let n = mesh.vertex_count() as u32;
+        NeedleCollapse { mesh, collapses: 0, new_index: (0..n).collect(), kept: (0..n).map(VertexId).collect() }
+    }
+}
+
 /// `mesh` with the short edge of every folded needle ([`FOLD_ANGLE`],
 /// [`FOLDED_NEEDLE_RATIO`]) and every kinked one ([`KINK_ANGLE`],
 /// [`KINKED_NEEDLE_RATIO`]) collapsed onto one of its ends where that is safe: the
@@ -83,11 +91,7 @@ pub struct NeedleCollapse {
 /// least, and a vertex with `fixed[v]` (the end of a user's feature edge) is
 /// never removed.
 pub fn collapse_needles(mesh: SurfaceMesh, fixed: &[bool], max_deviation: f64) -> NeedleCollapse {
-    let unchanged = |mesh: SurfaceMesh| {
-        let n = mesh.vertex_count() as u32;
-        NeedleCollapse { mesh, collapses: 0, new_index: (0..n).collect(), kept: (0..n).map(VertexId).collect() }
-    };
-    let mut current = unchanged(mesh);
+    let mut current = NeedleCollapse::none(mesh);
     for _ in 0..MAX_PASSES {
         let merges = needle_merges(&current.mesh, |v| fixed[current.kept[v.0 as usize].0 as usize], max_deviation);
         if merges.is_empty() {

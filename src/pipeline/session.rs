@@ -98,8 +98,9 @@ struct Part {
     /// The inverse of `original_vertices`.
     local: HashMap<u32, u32>,
     area: f64,
-    /// Stage 1, keyed by the feature options in the part's numbering.
-    cache: Option<(FeatureOptions, Prepared)>,
+    /// Stage 1, keyed by the feature options in the part's numbering and
+    /// whether stage 0 runs (which decides the needle collapses).
+    cache: Option<((FeatureOptions, bool), Prepared)>,
 }
 
 /// A component cleaned and with its features detected.
@@ -378,9 +379,9 @@ impl Part {
             local.user_edges = None;
         }
         let (part, original_vertices) = (&self.mesh, &self.original_vertices);
-        let prepared = cached(&mut self.cache, local, |local| {
+        let prepared = cached(&mut self.cache, (local, options.retessellate), |(local, retessellate)| {
             let lap = Stopwatch::start();
-            let clean = clean_triangulation(part.clone(), original_vertices, local);
+            let clean = clean_triangulation(part.clone(), original_vertices, local, !retessellate);
             let input_features = detect_features(&clean.mesh, &clean.feature_options)?;
             spent.features = Some(lap.elapsed_ms());
             Ok(Prepared { clean, input_features, base: None })
