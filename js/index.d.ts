@@ -303,6 +303,8 @@ export interface FieldSummary {
   opened_sectors: number;
   /** Vertices whose cone angle would have been ≤ 0 (e.g. the hub of a fanned circular face), their index spread onto their one-ring (one period jump per spoke). */
   spread_cones: number;
+  /** Interior cones one edge from a feature vertex of opposite index (a dipole closer than a quad), joined to it by one period jump each. */
+  cancelled_dipoles: number;
 }
 
 /** How the dynamic discrete Ricci flow went (paper §3.2, Fig. 9). */

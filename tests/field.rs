@@ -374,3 +374,30 @@ fn a_corner_of_many_narrow_sectors_opens_every_one() {
     assert_eq!(field.vertex_index[VertexId(0)], 4 - rounded_turns, "cone angle at the corner, in quarters: 4 − q");
     assert!(field.opened_sectors >= sectors_in_spokes.iter().filter(|&&s| s * 5 < 45).count());
 }
+
+/// idler_riser.STL: two feature curves end inside a face, where the smooth
+/// field gives the end five quarters (index −1) and the vertex beside it
+/// +1, a dipole across one edge that no integer grid can hold. Both pairs
+/// are joined (`field::cones`): afterwards no interior cone is one
+/// non-feature edge from a feature vertex of opposite index, and Σ q = 4χ.
+#[test]
+fn a_cone_beside_a_feature_vertex_of_opposite_index_is_joined_to_it() {
+    let Some(mesh) = shared_mesh("wild/idler_riser.STL") else { return };
+    let (features, field) = field_of(&mesh, &FieldOptions::default());
+    assert_poincare_hopf("idler_riser", &mesh, &field);
+    assert_eq!(field.cancelled_dipoles, 2);
+    let mut on_feature = vec![false; mesh.vertex_count()];
+    for &e in &features.edges {
+        for v in mesh.edge_vertices(e) {
+            on_feature[v.idx()] = true;
+        }
+    }
+    let q = &field.vertex_index;
+    for c in mesh.vertices().filter(|&c| q[c] != 0 && !on_feature[c.idx()] && !mesh.is_boundary_vertex(c)) {
+        for h in mesh.outgoing(c) {
+            let w = mesh.head(h);
+            let beside = on_feature[w.idx()] && !mesh.is_boundary_vertex(w) && !features.is_feature[mesh.edge(h)];
+            assert!(!beside || q[c] * q[w] >= 0, "cone {c} ({}) beside feature vertex {w} ({})", q[c], q[w]);
+        }
+    }
+}

@@ -22,6 +22,25 @@
 //! non-feature edge, only if its own cone stays possible, and only if the
 //! feature sector it receives the quarter in keeps at least one quarter
 //! turn ([`super::sectors`]).
+//!
+//! A cone one edge from a feature vertex whose index has the opposite sign
+//! is a dipole the integer grid cannot hold: both must land on integer
+//! points and the cone off the feature's iso-lines (rounding keeps it off
+//! them, [`crate::param::quantize::CollisionGuard`]), so in a sector of one
+//! quarter it needs a cell along both iso-lines, √2 cells from the corner,
+//! across an edge no longer than a quad (stage 0's triangles are not). The
+//! smooth field makes such pairs where the quarter count of a feature sector
+//! is rounded one way at the vertex and the field turns back one ring out.
+//! On abc6.stl every corner of a hexagonal chamfer band one cell wide has a
+//! 103° band sector of one quarter and a valence-5 vertex beside it: the
+//! rounding can put that cone nowhere inside the band, it lands outside and
+//! the corner folds (min scaled Jacobian −0.03 → 0.43 once joined). On
+//! idler_riser.STL two feature curves end inside a face (one sector of 360°)
+//! with five quarters and a valence-3 vertex beside the end: joined, the
+//! sector turns by its own four. [`cancel_dipoles_at_features`] joins the two
+//! by one period jump on their edge: the cone disappears and the feature
+//! vertex's sector holding the edge turns by a quarter more (or less, never
+//! below one quarter); Σ q_v is unchanged.
 
 use super::frames::corner_angle;
 use super::sectors::{move_quarter_towards_tail, quarters_of_sector_holding};
@@ -97,6 +116,45 @@ fn give_quarters_to_neighbours(input: &SpreadInput, v: VertexId, count: i32, mat
         // A neighbour takes at most one quarter: its spoke and every spoke tried before it are spent.
         spokes.drain(..=taken);
     }
+}
+
+/// Cancels every dipole of an interior cone and a feature vertex one edge
+/// apart (see the [module docs](self)) by changing `matching` on the edge
+/// between them; updates `indices` and returns the cones removed.
+pub(crate) fn cancel_dipoles_at_features(
+    input: &SpreadInput,
+    matching: &mut EdgeData<i32>,
+    indices: &mut VertexData<i32>,
+) -> Vec<VertexId> {
+    let mesh = input.mesh;
+    let mut on_feature = VertexData::filled(mesh.vertex_count(), false);
+    for &e in &input.features.edges {
+        for v in mesh.edge_vertices(e) {
+            on_feature[v] = true;
+        }
+    }
+    let mut cancelled = Vec::new();
+    for c in mesh.vertices() {
+        if on_feature[c] || mesh.is_boundary_vertex(c) {
+            continue;
+        }
+        // Nearest first: the shortest edge is the tightest pair.
+        let mut spokes: Vec<HalfedgeId> = mesh
+            .outgoing(c)
+            .filter(|&h| {
+                let w = mesh.head(h);
+                let beside = on_feature[w] && !mesh.is_boundary_vertex(w) && !input.features.is_feature[mesh.edge(h)];
+                beside && indices[c] * indices[w] < 0
+            })
+            .collect();
+        let length = |h: HalfedgeId| (mesh.positions()[mesh.head(h)] - mesh.positions()[c]).norm();
+        spokes.sort_by(|&a, &b| length(a).total_cmp(&length(b)));
+        // The vertex of negative index takes the quarter (it goes to the spoke's head).
+        if spokes.into_iter().any(|h| try_move_quarter(input, if indices[c] < 0 { mesh.twin(h) } else { h }, matching, indices)) {
+            cancelled.push(c);
+        }
+    }
+    cancelled
 }
 
 /// Moves one quarter from `tail(spoke)` to `w = head(spoke)` if `w`'s cone

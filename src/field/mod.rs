@@ -36,7 +36,9 @@
 //!   edge of every sector that would otherwise collapse to an angle of zero
 //!   in the parameterization ([`sectors`]), and across the spokes of a
 //!   vertex whose cone angle 2π − q_v·π/2 (boundary: π − q_v·π/2) would not
-//!   be positive, which spreads its index onto its one-ring ([`cones`]); the
+//!   be positive, which spreads its index onto its one-ring ([`cones`]), and
+//!   across the edge between an interior cone and a feature vertex of
+//!   opposite index beside it, which joins the pair ([`cones`]); the
 //!   parameterization takes the matchings from here.
 //!
 //! Invariants of [`CrossField`] (checked by [`CrossField::validate`]):
@@ -190,6 +192,9 @@ pub struct CrossField {
     /// Vertices whose cone angle would not have been positive, their index
     /// spread onto their one-ring ([`cones`]).
     pub spread_cones: usize,
+    /// Interior cones one edge from a feature vertex of opposite index,
+    /// joined to it by one matching each ([`cones`]).
+    pub cancelled_dipoles: usize,
 }
 
 /// One singularity in the summary: index as a fraction (±0.25, …).
@@ -217,6 +222,8 @@ pub struct FieldSummary {
     pub opened_sectors: usize,
     /// Impossible cones spread onto their one-ring ([`CrossField::spread_cones`]).
     pub spread_cones: usize,
+    /// Cones joined to a feature vertex beside them ([`CrossField::cancelled_dipoles`]).
+    pub cancelled_dipoles: usize,
 }
 
 /// Computes the feature-aligned smooth cross field of `mesh`; see the
@@ -301,6 +308,7 @@ pub fn compute_cross_field(
     let mut vertex_index = index::vertex_indices(mesh, &angles, &transport, &angle, &matching, &defects)?;
     let spread_input = cones::SpreadInput { mesh, features, transport: &transport, theta: &angle, defects: &defects };
     let spread_cones = cones::spread_impossible_cones(&spread_input, &mut matching, &mut vertex_index).len();
+    let cancelled_dipoles = cones::cancel_dipoles_at_features(&spread_input, &mut matching, &mut vertex_index).len();
     let period_jump = matching.map(|m| m.rem_euclid(4) as u8);
     let energy = unit_energy(mesh, &transport, &weights, &angle);
     let singularities = mesh
@@ -308,7 +316,7 @@ pub fn compute_cross_field(
         .filter(|&v| vertex_index[v] != 0)
         .map(|v| Singularity { vertex: v, index_quarters: vertex_index[v] })
         .collect();
-    let field = CrossField { angle, period_jump, vertex_index, singularities, energy, opened_sectors, spread_cones };
+    let field = CrossField { angle, period_jump, vertex_index, singularities, energy, opened_sectors, spread_cones, cancelled_dipoles };
     field.validate(mesh)?;
     Ok(field)
 }
@@ -386,6 +394,7 @@ impl CrossField {
             energy: self.energy,
             opened_sectors: self.opened_sectors,
             spread_cones: self.spread_cones,
+            cancelled_dipoles: self.cancelled_dipoles,
         }
     }
 }
