@@ -36,7 +36,7 @@ const WILD: &[(&str, i64, usize, bool)] = &[
 /// The files that meet every bound with the defaults (stage 0 on) today;
 /// the others are the open part of issue 17 (docs/ARCHITECTURE.md,
 /// "Current limits").
-const ACCEPTABLE: &[&str] = &["abc4.stl", "abc9.stl", "busted.STL", "groups.obj", "u_arch.off"];
+const ACCEPTABLE: &[&str] = &["abc4.stl", "abc6.stl", "abc9.stl", "busted.STL", "groups.obj", "u_arch.off"];
 
 /// What one run gave.
 enum Outcome {
