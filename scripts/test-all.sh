@@ -46,7 +46,11 @@ wasm_in_chromium() {
   # The runner's budget is for the whole suite (default 20 s), and a test
   # runs synchronously on the page's thread, so its polls wait for it: the
   # suite takes minutes in the browser as in Node (each test remeshes with
-  # the defaults: stage 0 and the sized grid).
+  # the defaults: stage 0 and the sized grid). Each poll is a WebDriver
+  # script, which ChromeDriver gives up on after 30 s by default ("Timed out
+  # receiving message from renderer: 30.000" on a loaded machine): the
+  # runner reads the session's capabilities from webdriver.json in the
+  # crate root, which raises the script and page-load timeouts to 15 min.
   WASM_BINDGEN_USE_BROWSER=1 CHROMEDRIVER="$chromedriver" WASM_BINDGEN_TEST_TIMEOUT=${WASM_BINDGEN_TEST_TIMEOUT:-900} \
     cargo test --target wasm32-unknown-unknown --test wasm_api
 }
