@@ -479,9 +479,9 @@ struct CleanComponent {
 
 /// `part` with the triangulation defects that double a crease removed,
 /// before the features are detected: caps are flipped
-/// ([`crate::mesh::flip_caps`]) and, when stage 0 is off
-/// (`collapse_needles` false otherwise), needles on a crease are collapsed
-/// first ([`crate::mesh::collapse_needles`]). With stage 0 on the needles
+/// ([`crate::mesh::flip_caps`]) and, with `collapse_needles_first` (stage 0
+/// off), needles on a crease are collapsed before that
+/// ([`crate::mesh::collapse_needles`]). With stage 0 on the needles
 /// stay: its re-tessellation removes them along the constrained curves, and
 /// collapsing them before the detection fragments the creases they lie on
 /// (plate_holes.STL: 17 rim loops became 106 short pieces, 14 of them then

@@ -65,9 +65,7 @@ fn rounding_noise_in_cad_exports_is_welded_on_load() {
 #[test]
 fn weld_tolerance_outside_zero_to_one_is_an_invalid_option() {
     let dir = tempdir("cli-weld");
-    let cube = dir.join("cube.obj");
-    let mesh = ricciquad::mesh::shapes::cube(2);
-    std::fs::write(&cube, ricciquad::io::write_obj(&mesh.positions, &mesh.triangles)).unwrap();
+    let cube = write_mesh(&dir, "cube.obj", &ricciquad::mesh::shapes::cube(2));
     for bad in ["-1e-9", "1", "NaN", "x"] {
         let message = assert_clean_failure(&["info", cube.to_str().unwrap(), "--weld-tolerance", bad]);
         assert!(message.contains("invalid_option") && message.contains("weld-tolerance"), "{message}");
@@ -109,9 +107,7 @@ fn bad_inputs_exit_2_with_a_one_line_message() {
     assert_clean_failure(&["info", dir.join("missing.obj").to_str().unwrap()]);
     assert_clean_failure(&["info", nonmanifold.to_str().unwrap(), "--no-such-option", "1"]);
     assert_clean_failure(&["frobnicate"]);
-    let cube = dir.join("cube.obj");
-    let mesh = ricciquad::mesh::shapes::cube(4);
-    std::fs::write(&cube, ricciquad::io::write_obj(&mesh.positions, &mesh.triangles)).unwrap();
+    let cube = write_mesh(&dir, "cube.obj", &ricciquad::mesh::shapes::cube(4));
     let out = dir.join("out.obj");
     for bad in ["-0.1", "1", "NaN"] {
         let message = assert_clean_failure(&["remesh", cube.to_str().unwrap(), "-o", out.to_str().unwrap(), "--refine-hausdorff", bad]);
@@ -134,6 +130,13 @@ fn tempdir(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("ricciquad-{name}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     dir
+}
+
+/// `mesh` written as OBJ to `dir/name`; returns the path.
+fn write_mesh(dir: &Path, name: &str, mesh: &ricciquad::mesh::IndexedMesh) -> std::path::PathBuf {
+    let path = dir.join(name);
+    std::fs::write(&path, ricciquad::io::write_obj(&mesh.positions, &mesh.triangles)).unwrap();
+    path
 }
 
 /// Every file in tests/data/bad gets the error code listed in its EXPECTED file.
@@ -162,9 +165,7 @@ fn bad_corpus_gets_its_expected_error_codes() {
 #[test]
 fn strokes_file_is_read_checked_and_its_errors_name_the_place() {
     let dir = tempdir("cli-strokes");
-    let sphere = dir.join("sphere.obj");
-    let mesh = ricciquad::mesh::shapes::sphere(3);
-    std::fs::write(&sphere, ricciquad::io::write_obj(&mesh.positions, &mesh.triangles)).unwrap();
+    let sphere = write_mesh(&dir, "sphere.obj", &ricciquad::mesh::shapes::sphere(3));
     let sphere = sphere.to_str().unwrap();
     // The equator, 1% outside the unit sphere, as one closed polyline.
     let equator: Vec<String> = (0..=32)
@@ -203,9 +204,8 @@ fn strokes_file_is_read_checked_and_its_errors_name_the_place() {
 #[test]
 fn a_feature_pair_that_is_no_edge_is_not_an_edge() {
     let dir = tempdir("cli-not-an-edge");
-    let sphere = dir.join("sphere.obj");
     let mesh = ricciquad::mesh::shapes::sphere(2);
-    std::fs::write(&sphere, ricciquad::io::write_obj(&mesh.positions, &mesh.triangles)).unwrap();
+    let sphere = write_mesh(&dir, "sphere.obj", &mesh);
     let sphere = sphere.to_str().unwrap();
     // Vertex 0 and the vertex farthest from it are on opposite sides.
     let p = |i: usize| mesh.positions[i];

@@ -139,6 +139,22 @@ impl PrimitiveGrid {
         (0..3).map(|i| (lo[i] - p[i]).max(p[i] - hi[i]).max(0.0).powi(2)).sum()
     }
 
+    /// The primitives listed in `cell`.
+    fn cell_items(&self, cell: usize) -> &[u32] {
+        &self.items[self.cell_start[cell] as usize..self.cell_start[cell + 1] as usize]
+    }
+
+    /// Primitive `k` as the answer for `p` when it is closer than `bound`
+    /// (its bounding box is tested first).
+    fn if_closer(&self, k: usize, p: &Vec3, bound: f64) -> Option<ClosestPrimitive> {
+        if self.box_distance_squared(k, p) >= bound * bound {
+            return None;
+        }
+        let point = self.distance_to(k, p);
+        let distance = (point - p).norm();
+        (distance < bound).then_some(ClosestPrimitive { index: k, point, distance })
+    }
+
     fn distance_to(&self, k: usize, p: &Vec3) -> Vec3 {
         match &self.primitives {
             Primitives::Triangles(t) => closest_on_triangle(p, &t[k]),
@@ -223,17 +239,14 @@ impl PrimitiveGrid {
                             continue;
                         }
                         let cell = self.cell_index([x, y, z]);
-                        for &k in &self.items[self.cell_start[cell] as usize..self.cell_start[cell + 1] as usize] {
-                            if !accept(k as usize)
-                                || best.is_some_and(|b| self.box_distance_squared(k as usize, p) >= b.distance.powi(2))
-                            {
+                        for &k in self.cell_items(cell) {
+                            if !accept(k as usize) {
                                 continue;
                             }
-                            let q = self.distance_to(k as usize, p);
-                            let d = (q - p).norm();
-                            if best.is_none_or(|b| d < b.distance) {
-                                best = Some(ClosestPrimitive { index: k as usize, point: q, distance: d });
-                                if d <= enough {
+                            let bound = best.map_or(f64::INFINITY, |b| b.distance);
+                            if let Some(hit) = self.if_closer(k as usize, p, bound) {
+                                best = Some(hit);
+                                if hit.distance <= enough {
                                     return best;
                                 }
                             }
@@ -268,14 +281,9 @@ impl PrimitiveGrid {
             return self.closest(p);
         }
         self.for_cells(&(p - reach), &(p + reach), |cell| {
-            for &k in &self.items[self.cell_start[cell] as usize..self.cell_start[cell + 1] as usize] {
-                if self.box_distance_squared(k as usize, p) >= best.distance.powi(2) {
-                    continue;
-                }
-                let q = self.distance_to(k as usize, p);
-                let d = (q - p).norm();
-                if d < best.distance {
-                    best = ClosestPrimitive { index: k as usize, point: q, distance: d };
+            for &k in self.cell_items(cell) {
+                if let Some(hit) = self.if_closer(k as usize, p, best.distance) {
+                    best = hit;
                 }
             }
         });
@@ -298,7 +306,7 @@ impl PrimitiveGrid {
         }
         let r = Vec3::repeat(radius);
         self.for_cells(&(p - r), &(p + r), |cell| {
-            for &k in &self.items[self.cell_start[cell] as usize..self.cell_start[cell + 1] as usize] {
+            for &k in self.cell_items(cell) {
                 if (self.distance_to(k as usize, p) - p).norm() <= radius {
                     out.push(k as usize);
                 }
