@@ -627,6 +627,9 @@ fn quad_passes(
     let param_options = &grid.options;
     let sizing = &grid.factors;
     let mut pass = quad_pass(mesh, features, field, metric, options, param_options, Some(sizing), reference, report_stage)?;
+    // The CG comparison (paper Fig. 9) is read off the first pass: a
+    // refinement pass solves a system of the same kind on a finer grid.
+    let param_options = &param_options.clone().with_compare_cg(false);
     // Distances are relative to the input's diagonal, as in the quality report.
     let diagonal = reference.mesh.bbox_diagonal();
     // Where the quads cut across a thin or sharply bent part, more passes
@@ -654,7 +657,9 @@ fn quad_passes(
                 pass.timings.add(&next.timings);
                 summary.kept = next.improves_on(&pass);
                 if summary.kept {
+                    let first_cg = pass.param.diagnostics.cg.take();
                     pass = QuadPass { timings: pass.timings, ..next };
+                    pass.param.diagnostics.cg = first_cg;
                 }
             }
             // A pass that is not kept still raises the factors for the next

@@ -215,13 +215,15 @@ fn joint_remeshes_to_an_acceptable_quad_mesh() {
 
 /// A refinement pass runs where the first quad mesh misses the input by
 /// more than the limit, is kept only if it comes closer, and the limit 0
-/// turns it off.
+/// turns it off. The CG comparison, asked for, is the first pass's: a
+/// kept refinement pass still reports it without solving it again.
 #[test]
 fn refinement_passes_bring_the_quads_closer_and_can_be_turned_off() {
     let Some(mesh) = common::load_shared("kitten.off") else { return };
     let run = |refine: Option<f64>| {
         let mut options = RemeshOptions::default();
         options.refine_hausdorff = refine;
+        options.param = options.param.with_compare_cg(true);
         // Unrefined, kitten misses a bound: keep the retries out of this.
         options.retry_curvature_alignment = None;
         options.retry_densities = false;
@@ -247,6 +249,10 @@ fn refinement_passes_bring_the_quads_closer_and_can_be_turned_off() {
     let unrefined = run(None);
     assert!(unrefined.report.components[0].refinement.is_empty());
     assert!((unrefined.report.quad.hausdorff.input_to_quad / diagonal - passes[0].hausdorff_before).abs() < 1e-12);
+    let cg = |result: &ricciquad::pipeline::RemeshResult| result.report.components[0].stages.param.cg.clone();
+    let first_pass_cg = cg(&unrefined).expect("the first pass solves the CG comparison");
+    assert!(!first_pass_cg.ricci_start.residuals.is_empty() && !first_pass_cg.zero_start.residuals.is_empty());
+    assert_eq!(cg(&refined).map(|c| c.milestones), Some(first_pass_cg.milestones), "the kept pass reports the first pass's comparison");
 }
 
 /// Issue 8: `remesh --repair` from the CLI on the two shared meshes that

@@ -14,7 +14,7 @@
 //! table of [`Session`]'s docs (also in docs/ARCHITECTURE.md).
 
 use super::{
-    append, metric_of, quad_edge_length, quad_passes, quality_report, retry_densities, size_grid, stage0, surface_area,
+    append, metric_of, Grid, quad_edge_length, quad_passes, quality_report, retry_densities, size_grid, stage0, surface_area,
     validate_quads, ComponentReport, ComponentStages, CurvatureRetry, FeatureSummary, Progress, QuadMesh, QuadPass,
     Reference, RemeshOptions, RemeshReport, RemeshResult, SkippedComponent, SmallComponents, StageReports, StageTimings,
     MIN_COMPONENT_TARGET_FACES, STAGES,
@@ -420,6 +420,10 @@ impl Part {
             quad_passes(mesh, features, &entry.field, &entry.metric, options, &grid, &reference, report_stage)?;
         spent.add(&pass.timings);
         let mut chosen = first;
+        // The retries skip the CG comparison (paper Fig. 9), like the
+        // refinement passes: the report gives the first pass's.
+        let first_cg = pass.param.diagnostics.cg.clone();
+        let grid = Grid { options: grid.options.with_compare_cg(false), ..grid };
 
         let mut curvature_retry = None;
         let retry_weight = options.retry_curvature_alignment.filter(|&w| w != options.field.curvature_alignment);
@@ -470,7 +474,10 @@ impl Part {
             ));
         }
         report_stage("report", None);
-        let QuadPass { param, extraction, motorcycle, quad, .. } = pass;
+        let QuadPass { mut param, extraction, motorcycle, quad, .. } = pass;
+        if param.diagnostics.cg.is_none() {
+            param.diagnostics.cg = first_cg;
+        }
         let timings = StageTimings { total: clock.elapsed_ms(), ..spent };
 
         let report = ComponentReport {

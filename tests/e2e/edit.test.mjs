@@ -14,7 +14,9 @@ import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import {
   ARTIFACTS,
+  DRAW_TIMEOUT,
   POLLING,
+  RUN_TIMEOUT,
   checkLongTasks,
   longTasksSince,
   openPage as openSessionPage,
@@ -23,11 +25,6 @@ import {
   waitForDrawn,
   waitForRun as waitForRuns,
 } from './support.mjs';
-
-/** A whole pipeline run on the default model, on a loaded machine. */
-const RUN_TIMEOUT = 240_000;
-/** A stage redraw in software WebGL while the machine is busy. */
-const DRAW_TIMEOUT = 60_000;
 
 let session;
 

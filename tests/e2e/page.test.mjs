@@ -11,6 +11,7 @@ import { join } from 'node:path';
 import {
   ARTIFACTS,
   POLLING,
+  RUN_TIMEOUT,
   ROOT,
   checkLongTasks,
   longTasksSince,
@@ -171,7 +172,7 @@ test('fandisk.off through the file input: the panel reads its counts, the canvas
     return;
   }
   const { page, problems } = await openPage();
-  await page.waitForFunction(() => Number(document.body.dataset.runs) >= 1, null, { timeout: 180_000, polling: POLLING });
+  await page.waitForFunction(() => Number(document.body.dataset.runs) >= 1, null, { timeout: RUN_TIMEOUT, polling: POLLING });
   await waitForDrawn(page);
   // Long tasks from the upload until fandisk's result is drawn (issue 7).
   const runStart = await page.evaluate(() => performance.now());

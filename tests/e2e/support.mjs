@@ -22,6 +22,17 @@ const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
 // long tasks the tests measure.
 export const POLLING = 50;
 
+/**
+ * How long a wait for a whole pipeline run may take. The waits poll the
+ * page's state, so a generous bound costs nothing when the run is quick; it
+ * only has to hold on a loaded CI machine, where the default model took
+ * more than 3 minutes.
+ */
+export const RUN_TIMEOUT = 600_000;
+
+/** A stage redraw in software WebGL while the machine is busy. */
+export const DRAW_TIMEOUT = 60_000;
+
 /** The issue 7 bound, for runs and edits alike: no main-thread task longer than this. */
 export const LONG_TASK_LIMIT_MS = 100;
 
@@ -76,7 +87,7 @@ export async function openPage(session, { hash = '', viewport = { width: 1280, h
  * Waits until the page has finished `runs` runs (successful or not) and
  * checks the last one ended in `state`, failing with the page's own error text.
  */
-export async function waitForRun(page, { runs, state = 'ready', timeout = 180_000 }) {
+export async function waitForRun(page, { runs, state = 'ready', timeout = RUN_TIMEOUT }) {
   await page.waitForFunction((runs) => Number(document.body.dataset.runs) >= runs, runs, { timeout, polling: POLLING });
   const outcome = await page.evaluate(() => ({ state: document.body.dataset.state, error: document.getElementById('error').textContent }));
   assert.equal(outcome.state, state, `run ${runs} ended in state ${outcome.state}: ${outcome.error}`);
@@ -86,7 +97,7 @@ export async function waitForRun(page, { runs, state = 'ready', timeout = 180_00
  * Waits until the renderer (in its worker) has drawn the last stage the page
  * asked for: `#views` has data-drawn = data-shown.
  */
-export async function waitForDrawn(page, timeout = 30_000) {
+export async function waitForDrawn(page, timeout = DRAW_TIMEOUT) {
   await page.waitForFunction(() => {
     const views = document.getElementById('views').dataset;
     return views.shown !== undefined && views.drawn === views.shown;
@@ -95,7 +106,7 @@ export async function waitForDrawn(page, timeout = 30_000) {
 }
 
 /** Shows a stage tab and waits for its redraw. */
-export async function showStage(page, stage, timeout = 30_000) {
+export async function showStage(page, stage, timeout = DRAW_TIMEOUT) {
   await page.click(`#tab-${stage}`);
   await page.waitForFunction((s) => document.getElementById('views').dataset.stage === s, stage);
   await waitForDrawn(page, timeout);
