@@ -136,7 +136,16 @@ impl PrimitiveGrid {
     /// lower bound on its squared distance to the primitive.
     fn box_distance_squared(&self, k: usize, p: &Vec3) -> f64 {
         let (lo, hi) = &self.boxes[k];
-        (0..3).map(|i| (lo[i] - p[i]).max(p[i] - hi[i]).max(0.0).powi(2)).sum()
+        // Plain comparisons, not `f64::max`: on wasm32 that is a call into
+        // libm (its NaN rule is not the instruction's), and this is the
+        // innermost test of every closest-point query. A point below `lo`
+        // and above `hi` at once cannot happen, so one branch per axis.
+        (0..3)
+            .map(|i| {
+                let gap = if p[i] < lo[i] { lo[i] - p[i] } else if p[i] > hi[i] { p[i] - hi[i] } else { 0.0 };
+                gap * gap
+            })
+            .sum()
     }
 
     /// The primitives listed in `cell`.
