@@ -411,7 +411,7 @@ export interface ParamDiagnostics {
   cut_length: number;
   /** Per sub-step times. */
   timings: ParamTimings;
-  /** The CG comparison (Ricci start vs zero start); null unless `compareCg: true`. */
+  /** The CG comparison (Ricci start vs zero start) on the component's first pass; null unless `compareCg: true`. */
   cg: CgComparison | null;
   /** Flipped triangles of the continuous map, and after rounding and the fold-free path. */
   flipped_continuous: number;

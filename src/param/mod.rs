@@ -310,7 +310,8 @@ pub struct ParamDiagnostics {
     pub cut_length: f64,
     /// Per sub-step times.
     pub timings: ParamTimings,
-    /// The CG comparison, when asked for.
+    /// The CG comparison, when asked for. The pipeline solves it on a
+    /// component's first pass only and carries it to the pass it keeps.
     pub cg: Option<CgComparison>,
     /// The fold-free path from the continuous to the rounded map, when the
     /// rounded least-squares map folded ([`injective::round_by_homotopy`]).
