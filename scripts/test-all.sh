@@ -55,7 +55,11 @@ wasm_in_chromium() {
     cargo test --target wasm32-unknown-unknown --test wasm_api
 }
 e2e() {
-  bash scripts/build-wasm.sh && node --test tests/e2e/
+  # One test file at a time: node --test otherwise runs files in parallel
+  # on a machine with more cores, each with its own Chromium, and the
+  # browsers' pipeline workers then compete for the CPU that the tests'
+  # main-thread bounds (no task over 100 ms) are measured on.
+  bash scripts/build-wasm.sh && node --test --test-concurrency=1 tests/e2e/
 }
 npm_package() {
   # Reuses the wasm that step 4 built (build-package.sh builds it if missing).
