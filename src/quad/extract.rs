@@ -19,8 +19,9 @@
 //!   rest of it, and the ends of a zero-length edge are one node
 //!   ([`Builder::cover_flat_triangles`], [`Builder::merge_coincident_vertices`]).
 
+use super::grid_map::{GridMap, Transition};
 use super::QuadMesh;
-use crate::mesh::{EdgeData, EdgeId, FaceId, HalfedgeData, HalfedgeId, HalfedgeMesh, Vec3, VertexData, VertexId};
+use crate::mesh::{EdgeData, EdgeId, FaceId, HalfedgeId, VertexId};
 use serde::Serialize;
 use std::collections::HashMap;
 use std::fmt;
@@ -36,24 +37,6 @@ const MAX_CROSSINGS_PER_EDGE: f64 = 1.0e6;
 
 /// Sweeps of [`super::untangle`] over the vertices of fold-overs.
 const UNTANGLE_ROUNDS: usize = 20;
-
-pub use crate::param::Transition;
-
-/// The integer-grid map to extract from: the extraction's view of stage 5's
-/// `Parameterization` on the input mesh.
-#[derive(Clone, Copy, Debug)]
-pub struct GridMap<'a> {
-    /// The input connectivity.
-    pub mesh: &'a HalfedgeMesh,
-    /// The input positions, one per vertex.
-    pub positions: &'a VertexData<Vec3>,
-    /// uv of every face corner: `uv[h]` is the corner at `tail(h)` in `face(h)`
-    /// (interior halfedges; boundary entries, if present, are ignored).
-    pub uv: &'a HalfedgeData<[f64; 2]>,
-    /// For every edge, with `h = edge_halfedge(e)`: chart of `face(h)` →
-    /// chart of `face(twin(h))`. Identity off the cut; ignored on the boundary.
-    pub transition: &'a EdgeData<Transition>,
-}
 
 /// Why a [`GridMap`] cannot be extracted from. These are broken invariants of
 /// stage 5, hence internal errors once converted into [`crate::Error`].
@@ -1153,6 +1136,7 @@ fn edge_crossings(a: [f64; 2], b: [f64; 2]) -> Vec<(f64, [f64; 2], [Option<i64>;
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::mesh::HalfedgeData;
 
     /// The extraction of the unit square's own 4×4 grid (every quad vertex an
     /// input vertex, the boundary a feature) with vertex (1, 1) dragged

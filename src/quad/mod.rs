@@ -26,6 +26,9 @@
 //!    Laplacian moves of free vertices in uv, through the transitions, keeping
 //!    every integer coordinate (so the map stays an integer-grid map).
 //!
+//! The map itself is a [`GridMap`] (its own module, read by the extraction
+//! and by the untangling alike, so neither imports the other's types).
+//!
 //! Invariants needed (from stage 5): transitions `R^k·uv + t` with `k ∈ 0..4`
 //! and integer `t`; corner uvs related by them; cones at integer points;
 //! boundary and feature edges on integer iso-lines. Tolerated and reported
@@ -61,6 +64,7 @@
 
 mod all_quads;
 mod extract;
+mod grid_map;
 mod motorcycle;
 mod relax;
 mod report;
@@ -69,7 +73,8 @@ mod topology;
 mod untangle;
 
 pub use all_quads::{make_all_quads, AllQuadRepair};
-pub use extract::{extract, Extraction, ExtractionDefects, GridMap, GridPointSource, QuadError, Transition};
+pub use extract::{extract, Extraction, ExtractionDefects, GridPointSource, QuadError};
+pub use grid_map::{GridMap, Transition};
 pub use relax::{relax_bad_quads, Freedom, Relaxation};
 pub use motorcycle::{motorcycle_graph, MotorcycleGraph, Separatrix, Stop};
 pub use report::{

@@ -13,7 +13,7 @@
 //! boundary iso-lines stay on them), so the result is still an integer-grid
 //! map.
 
-use super::extract::{GridMap, Transition};
+use super::grid_map::{GridMap, Transition};
 use crate::mesh::{HalfedgeId, VertexId};
 
 fn signed_area(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
