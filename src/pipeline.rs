@@ -23,7 +23,7 @@ use crate::features::{FeatureOptions, Features};
 use crate::field::{CrossField, FieldOptions, FieldSummary};
 use crate::mesh::{collapse_needles, flip_caps, topology, EdgeData, NeedleCollapse, MAX_COLLAPSE_DEVIATION, EdgeId, FaceData, SurfaceMesh, VertexId};
 use crate::param::sizing::{grid_sizing, refine};
-use crate::param::{parameterize_refined, ParamDiagnostics, ParamOptions, Parameterization};
+use crate::param::{parameterize_refined, CgComparison, ParamDiagnostics, ParamOptions, Parameterization};
 use crate::quad::{ExtractionDefects, 
     extract, input_face_distances, motorcycle_graph, poly_topology, quality_report, Extraction, GridMap, MotorcycleGraph, QualityReport,
     QuadMesh,
@@ -627,8 +627,8 @@ fn quad_passes(
     let param_options = &grid.options;
     let sizing = &grid.factors;
     let mut pass = quad_pass(mesh, features, field, metric, options, param_options, Some(sizing), reference, report_stage)?;
-    // The CG comparison (paper Fig. 9) is read off the first pass: a
-    // refinement pass solves a system of the same kind on a finer grid.
+    // A refinement pass skips the CG comparison ([`QuadPass::keep_first_cg`]).
+    let first_cg = pass.param.diagnostics.cg.clone();
     let param_options = &param_options.clone().with_compare_cg(false);
     // Distances are relative to the input's diagonal, as in the quality report.
     let diagonal = reference.mesh.bbox_diagonal();
@@ -657,9 +657,8 @@ fn quad_passes(
                 pass.timings.add(&next.timings);
                 summary.kept = next.improves_on(&pass);
                 if summary.kept {
-                    let first_cg = pass.param.diagnostics.cg.take();
                     pass = QuadPass { timings: pass.timings, ..next };
-                    pass.param.diagnostics.cg = first_cg;
+                    pass.keep_first_cg(&first_cg);
                 }
             }
             // A pass that is not kept still raises the factors for the next
@@ -736,6 +735,16 @@ struct QuadPass {
 }
 
 impl QuadPass {
+    /// Gives a later pass that replaces a component's first one the first
+    /// pass's CG comparison (paper Fig. 9): only the first pass solves it,
+    /// since a refinement pass or a retry solves a system of the same kind
+    /// and the comparison costs more than the rest of a pass.
+    fn keep_first_cg(&mut self, first: &Option<CgComparison>) {
+        if self.param.diagnostics.cg.is_none() {
+            self.param.diagnostics.cg = first.clone();
+        }
+    }
+
     /// Whether `self` (a refined pass) should replace `first`: valid where
     /// the first is not (an invalid mesh is an internal error, whatever its
     /// quality), else valid whenever the first is, then fewer of the quality

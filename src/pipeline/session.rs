@@ -420,8 +420,7 @@ impl Part {
             quad_passes(mesh, features, &entry.field, &entry.metric, options, &grid, &reference, report_stage)?;
         spent.add(&pass.timings);
         let mut chosen = first;
-        // The retries skip the CG comparison (paper Fig. 9), like the
-        // refinement passes: the report gives the first pass's.
+        // The retries skip the CG comparison ([`QuadPass::keep_first_cg`]).
         let first_cg = pass.param.diagnostics.cg.clone();
         let grid = Grid { options: grid.options.with_compare_cg(false), ..grid };
 
@@ -474,10 +473,8 @@ impl Part {
             ));
         }
         report_stage("report", None);
-        let QuadPass { mut param, extraction, motorcycle, quad, .. } = pass;
-        if param.diagnostics.cg.is_none() {
-            param.diagnostics.cg = first_cg;
-        }
+        pass.keep_first_cg(&first_cg);
+        let QuadPass { param, extraction, motorcycle, quad, .. } = pass;
         let timings = StageTimings { total: clock.elapsed_ms(), ..spent };
 
         let report = ComponentReport {
