@@ -596,8 +596,8 @@ export interface ComponentReport {
   curvature_retry: { curvature_alignment: number; missed_before: number; missed_after: number | null; error: string | null; kept: boolean } | null;
   /** The density retry (see `retryDensities`), null when the result after the curvature retry met every bound. `missed_before`: bounds missed before it; `tries`: each quad-count `factor` tried, with the bounds its result `missed` and its `hausdorff` distance (null when a stage failed, with `error` saying why); `kept`: the factor of the kept try, or null. When a try is kept, `param`, `quad` and `extraction` describe it. */
   density_retry: { missed_before: number; tries: { factor: number; missed: number | null; hausdorff: number | null; error: string | null }[]; kept: number | null } | null;
-  /** The re-tessellation (see `retessellate`), null when it did not run: triangle counts and smallest angle (degrees) before and after, `small_angle_triangles` (an angle under 20° not between two feature curves meeting at a corner), `exempt_small_angle_triangles` (small angles only at such corners), the target `edge_length`, its two-sided `hausdorff` distance to the input relative to the diagonal, and its time `ms`. */
-  retessellation: { triangles_before: number; triangles_after: number; min_angle_before: number; min_angle_after: number; small_angle_triangles: number; exempt_small_angle_triangles: number; edge_length: number; hausdorff: number; ms: number } | null;
+  /** The re-tessellation (see `retessellate`), null when it did not run: triangle counts and smallest angle (degrees) before and after, `small_angle_triangles` (an angle under 20° not between two feature curves meeting at a corner), `exempt_small_angle_triangles` (small angles only at such corners), `opened_spikes` (boundary tips sharper than 50° without an interior edge off the feature curves, given one by splitting the edge opposite their widest corner), the target `edge_length`, its two-sided `hausdorff` distance to the input relative to the diagonal, and its time `ms`. */
+  retessellation: { triangles_before: number; triangles_after: number; min_angle_before: number; min_angle_after: number; small_angle_triangles: number; exempt_small_angle_triangles: number; opened_spikes: number; edge_length: number; hausdorff: number; ms: number } | null;
   timings_ms: StageTimings;
 }
 
@@ -674,7 +674,8 @@ export declare class RemeshResult implements Disposable {
 export interface RicciquadError extends Error {
   /**
    * Stable code: `"invalid_option"`, `"parse_error"`, `"non_manifold_edge"`,
-   * `"not_an_edge"`, `"stroke_off_surface"`, `"not_converged"`, `"internal"`,
+   * `"not_an_edge"`, `"stroke_off_surface"`, `"impossible_cone"`,
+   * `"density_too_coarse"`, `"not_converged"`, `"internal"`,
    * `"not_initialized"`, … (the command line's codes, plus
    * `"not_initialized"` for a browser call before `init()` and
    * `"session_freed"` for a call on a freed session).
@@ -682,6 +683,10 @@ export interface RicciquadError extends Error {
   code: string;
   /** For `"invalid_option"`: the offending key (`"faces"`, `"input.indices"`, …). */
   option?: string;
+  /** For `"density_too_coarse"`: the quad count asked for (`faces`, or the one `edgeLength` gives). */
+  requested?: number;
+  /** For `"density_too_coarse"`: the default sizing's count (a quad per input vertex), one to use instead. */
+  suggested?: number;
   /** True when a Rust panic trapped the instance (a bug; please report it). */
   panic?: boolean;
 }

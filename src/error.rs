@@ -37,6 +37,12 @@ pub enum Error {
     /// session's feature edits) whose two vertices are not joined by an edge
     /// of the input.
     NotAnEdge { vertices: [u32; 2] },
+    /// The requested quad count is too coarse for the component's cones and
+    /// feature curves: the integer grid collapsed at it (`reason`, what the
+    /// extraction could not close), below the count the default sizing asks
+    /// for (`suggested`, a quad per input vertex), which is the count to
+    /// try instead. Counts for the whole input, as `--faces` takes them.
+    DensityTooCoarse { requested: usize, suggested: usize, reason: String },
     /// A stage's iteration did not reach its tolerance.
     NotConverged { stage: &'static str, iterations: usize, residual: f64 },
     /// A stage's result broke an invariant it guarantees; a bug, please file an issue.
@@ -65,6 +71,7 @@ impl Error {
             Error::ImpossibleCone { .. } => "impossible_cone",
             Error::StrokeOffSurface { .. } => "stroke_off_surface",
             Error::NotAnEdge { .. } => "not_an_edge",
+            Error::DensityTooCoarse { .. } => "density_too_coarse",
             Error::Linear(e) => e.code(),
             Error::NotConverged { .. } => "not_converged",
             Error::Internal { .. } => "internal",
@@ -80,7 +87,8 @@ impl Error {
             | Error::TooSmall { .. }
             | Error::ImpossibleCone { .. }
             | Error::StrokeOffSurface { .. }
-            | Error::NotAnEdge { .. } => ErrorClass::Input,
+            | Error::NotAnEdge { .. }
+            | Error::DensityTooCoarse { .. } => ErrorClass::Input,
             Error::Linear(_) | Error::NotConverged { .. } => ErrorClass::Numerical,
             Error::Internal { .. } => ErrorClass::Internal,
         }
@@ -126,6 +134,10 @@ impl fmt::Display for Error {
             Error::NotAnEdge { vertices: [i, j] } => {
                 write!(f, "feature edge [{i}, {j}]: vertices {i} and {j} are not joined by an edge of the input")
             }
+            Error::DensityTooCoarse { requested, suggested, reason } => write!(
+                f,
+                "a grid of {requested} quads is too coarse for this model's cones and feature curves ({reason}); the default sizing asks for {suggested} quads"
+            ),
             Error::Linear(e) => write!(f, "linear solve failed: {e}"),
             Error::NotConverged { stage, iterations, residual } => write!(
                 f,

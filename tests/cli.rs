@@ -225,3 +225,21 @@ fn a_feature_pair_that_is_no_edge_is_not_an_edge() {
         assert!(message.contains(&far.to_string()), "{args:?}: {message}");
     }
 }
+
+/// `--faces` far below what a model's cones admit is `density_too_coarse`
+/// (exit 2, the input class), and the message names the count to use (the
+/// default sizing's, a quad per input vertex), which remeshes.
+#[test]
+fn a_count_too_coarse_for_the_model_is_density_too_coarse_naming_the_default() {
+    let dir = tempdir("cli-coarse");
+    let torus = ricciquad::mesh::shapes::torus(40, 16, 3.0, 1.0);
+    let path = write_mesh(&dir, "torus.obj", &torus);
+    let out = dir.join("out.obj");
+    let (path, out) = (path.to_str().unwrap(), out.to_str().unwrap());
+    let stderr = assert_clean_failure(&["remesh", path, "-o", out, "--faces", "1"]);
+    assert!(stderr.starts_with("error [density_too_coarse]"), "{stderr}");
+    let suggested = torus.positions.len().to_string();
+    assert!(stderr.contains(&format!("asks for {suggested} quads")), "{stderr}");
+    let run = ricciquad(&["remesh", path, "-o", out, "--faces", &suggested]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+}

@@ -72,6 +72,41 @@ fn torus_remeshes_to_a_valid_quad_mesh() {
     acceptable_shared("torus.off");
 }
 
+/// Far below the default density a request either gives a valid quad mesh
+/// or is refused as too coarse, naming the default count (a quad per input
+/// vertex), which then remeshes: never an internal error. A torus of
+/// revolution at 1, 4 and 12 quads (its first field has cones that a grid
+/// of a few cells cannot keep apart); and the same failure at the default
+/// density would stay internal, so the count is part of the decision.
+#[test]
+fn a_grid_too_coarse_for_the_model_is_refused_with_the_default_count() {
+    let mesh = SurfaceMesh::new(&shapes::torus(40, 16, 3.0, 1.0)).unwrap();
+    let mut refused = 0;
+    for faces in [1, 4, 12] {
+        let options = at_faces(faces);
+        match remesh(&mesh, &options, &mut |_| {}) {
+            Ok(result) => check_valid(&format!("torus at {faces}"), &parse_obj(&result.quad_mesh.to_obj()), 1, 0),
+            Err(error) => {
+                assert_eq!(error.code(), "density_too_coarse", "torus at {faces}: {error}");
+                assert_eq!(error.exit_code(), 2);
+                let ricciquad::Error::DensityTooCoarse { requested, suggested, .. } = error else { unreachable!() };
+                assert_eq!((requested, suggested), (faces, mesh.vertex_count()));
+                refused += 1;
+            }
+        }
+    }
+    assert!(refused > 0, "a torus at 1 quad must be refused");
+    let result = remesh(&mesh, &at_faces(mesh.vertex_count()), &mut |_| {}).unwrap_or_else(|e| panic!("torus at the suggested count: {e}"));
+    check_valid("torus at the suggested count", &parse_obj(&result.quad_mesh.to_obj()), 1, 0);
+}
+
+/// The defaults with an explicit quad count, as `--faces` gives one.
+fn at_faces(faces: usize) -> RemeshOptions {
+    let mut options = RemeshOptions::default();
+    options.param = options.param.with_target_faces(faces);
+    options
+}
+
 #[test]
 fn eight_remeshes_to_an_acceptable_quad_mesh() {
     acceptable_shared("eight.off");

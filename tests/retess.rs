@@ -189,3 +189,46 @@ fn every_component_is_retessellated_on_its_own() {
         assert_eq!((before.genus, before.boundary_loops), (after.genus, after.boundary_loops));
     }
 }
+
+/// An open square grid with two sharp ears on its lower side: triangles of
+/// one face each whose tip, a boundary vertex, has a corner of 19°. On its
+/// single face the field cannot turn at the tip, so it would be a cone of
+/// angle 0 (2 quarters on the boundary). Stage 0 leaves no such spike (it
+/// splits the edge opposite, [`RetessReport::opened_spikes`]) and the
+/// method runs through; on the user's own triangles the tip is a typed
+/// `impossible_cone`, never an internal error.
+#[test]
+fn boundary_spikes_get_an_interior_edge_and_the_method_runs_through() {
+    let n = 8;
+    let mut grid = shapes::square_grid(n);
+    for i in [2, 5] {
+        let (a, b) = (i as u32, i as u32 + 1);
+        let apex = grid.positions.len() as u32;
+        grid.positions.push([(i as f64 + 0.5) / n as f64, -3.0 / n as f64, 0.0]);
+        grid.triangles.push([b, a, apex]);
+    }
+    let mesh = SurfaceMesh::new(&grid).unwrap();
+    let (features, r) = retessellated(&mesh, 1.0 / n as f64);
+    assert_keeps_the_input(&mesh, &features, &r);
+    assert!(r.report.opened_spikes >= 2, "{:?}", r.report);
+    let out = &r.mesh;
+    for v in out.vertices().filter(|&v| out.is_boundary_vertex(v)) {
+        let fan: Vec<_> = out.outgoing(v).filter_map(|h| out.face(h)).collect();
+        if let [f] = fan[..] {
+            let p = out.positions();
+            let corner = out.face_vertices(f).iter().position(|&w| w == v).unwrap();
+            let [a, b, c] = out.face_vertices(f);
+            let [q, s] = [[b, c], [c, a], [a, b]][corner];
+            let angle = (p[q] - p[v]).angle(&(p[s] - p[v])).to_degrees();
+            assert!(angle >= 45.0, "boundary vertex {v} ({a:?} {b:?} {c:?}) is a spike of {angle:.1}° on one face");
+        }
+    }
+    let result = remesh(&mesh, &RemeshOptions::default(), &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
+    assert!(result.quad_mesh.polygons.is_empty() && !result.quad_mesh.quads.is_empty());
+    let mut own_triangles = RemeshOptions::default();
+    own_triangles.retessellate = false;
+    match remesh(&mesh, &own_triangles, &mut |_| {}) {
+        Ok(result) => assert!(result.quad_mesh.polygons.is_empty()),
+        Err(error) => assert_eq!(error.code(), "impossible_cone", "{error}"),
+    }
+}

@@ -396,6 +396,21 @@ fn remesh_rejects_bad_options_and_bad_callbacks() {
     assert_eq!(error_code(thrown), "invalid_option");
 }
 
+/// A quad count far below what the model's cones admit throws
+/// `density_too_coarse`, with the count asked for and the one to use
+/// (the default sizing's, a quad per input vertex) as numbers.
+#[wasm_bindgen_test]
+fn a_count_too_coarse_throws_density_too_coarse_with_the_count_to_use() {
+    let torus = ricciquad::mesh::shapes::torus(40, 16, 3.0, 1.0);
+    let obj = ricciquad::io::write_obj(&torus.positions, &torus.triangles);
+    let thrown = remesh_js(JsValue::from_str(&obj), options(&[("faces", 1.0.into())]), JsValue::UNDEFINED)
+        .err()
+        .expect("an error");
+    assert_eq!(number(&thrown, "requested"), 1.0);
+    assert_eq!(number(&thrown, "suggested"), torus.positions.len() as f64);
+    assert_eq!(error_code(thrown), "density_too_coarse");
+}
+
 #[wasm_bindgen_test]
 fn cross_field_and_ricci_flow_give_their_stage_arrays() {
     let obj = sphere_obj();

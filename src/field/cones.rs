@@ -44,6 +44,7 @@
 
 use super::frames::corner_angle;
 use super::sectors::{move_quarter_towards_tail, quarters_of_sector_holding};
+use crate::error::Error;
 use crate::features::Features;
 use crate::mesh::{EdgeData, FaceData, HalfedgeId, SurfaceMesh, VertexData, VertexId};
 use std::f64::consts::FRAC_PI_2;
@@ -73,7 +74,7 @@ pub(crate) struct SpreadInput<'a> {
 /// Spreads every impossible cone of `indices` onto its one-ring by changing
 /// `matching` (see the [module docs](self)); updates `indices` and returns
 /// the vertices spread. A vertex left impossible (no eligible neighbour) is
-/// for [`super::CrossField::validate`] to report.
+/// for [`impossible_cone_left`] to report.
 pub(crate) fn spread_impossible_cones(input: &SpreadInput, matching: &mut EdgeData<i32>, indices: &mut VertexData<i32>) -> Vec<VertexId> {
     let mesh = input.mesh;
     let mut spread = Vec::new();
@@ -87,6 +88,22 @@ pub(crate) fn spread_impossible_cones(input: &SpreadInput, matching: &mut EdgeDa
         spread.push(v);
     }
     spread
+}
+
+/// The first cone the spread left impossible, as the error the Ricci flow
+/// gives for its target (`ricci::CurvatureTargets`): a vertex whose
+/// triangles offer no eligible spoke, such as a boundary spike sharper than
+/// 45° on a single face (stage 0 splits those, `retess`; on the user's own
+/// triangles it stays).
+pub(crate) fn impossible_cone_left(mesh: &SurfaceMesh, indices: &VertexData<i32>) -> Result<(), Error> {
+    match mesh.vertices().find(|&v| indices[v] > max_possible_quarters(mesh, v)) {
+        Some(v) => Err(Error::ImpossibleCone {
+            vertex: v.0,
+            target: indices[v] as f64 * FRAC_PI_2,
+            boundary: mesh.is_boundary_vertex(v),
+        }),
+        None => Ok(()),
+    }
 }
 
 /// Moves `count` quarters from `v` to distinct neighbours, each the eligible

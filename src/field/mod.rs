@@ -233,7 +233,9 @@ pub struct FieldSummary {
 /// [`Error::InvalidOption`] for a negative or non-finite curvature or stroke
 /// weight, zero iterations, a stroke of fewer than 2 points or with a
 /// non-finite coordinate, or `features` not made for this mesh; [`Error::Linear`] if
-/// the solve fails; [`Error::Internal`] if the result breaks an invariant.
+/// the solve fails; [`Error::ImpossibleCone`] for a vertex whose index no
+/// spread can make possible (`cones::impossible_cone_left`);
+/// [`Error::Internal`] if the result breaks an invariant.
 pub fn compute_cross_field(
     mesh: &SurfaceMesh,
     features: &Features,
@@ -309,6 +311,7 @@ pub fn compute_cross_field(
     let spread_input = cones::SpreadInput { mesh, features, transport: &transport, theta: &angle, defects: &defects };
     let spread_cones = cones::spread_impossible_cones(&spread_input, &mut matching, &mut vertex_index).len();
     let cancelled_dipoles = cones::cancel_dipoles_at_features(&spread_input, &mut matching, &mut vertex_index).len();
+    cones::impossible_cone_left(mesh, &vertex_index)?;
     let period_jump = matching.map(|m| m.rem_euclid(4) as u8);
     let energy = unit_energy(mesh, &transport, &weights, &angle);
     let singularities = mesh

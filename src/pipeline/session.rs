@@ -318,9 +318,11 @@ impl Session {
                     residual,
                 });
             };
-            let (component, report) = part.remesh(&effective, &param_options, &mut report_stage)?;
+            let coarse = below_default_density(&effective.param, mesh.vertex_count(), part.area, self.total_area);
+            let too_coarse = |error| read_as_too_coarse(error, coarse);
+            let (component, report) = part.remesh(&effective, &param_options, &mut report_stage).map_err(too_coarse)?;
             if effective.validate_output {
-                validate_quads(&component.extraction.mesh, &component.mesh, &report.quad)?;
+                validate_quads(&component.extraction.mesh, &component.mesh, &report.quad).map_err(too_coarse)?;
             }
             timings.add(&report.timings_ms);
             let offset = append(&mut merged, &component.extraction.mesh);
@@ -511,6 +513,37 @@ impl Part {
         };
         fields.retain(|e| e.used);
         Ok((stages, report))
+    }
+}
+
+/// The requested and the default quad count of the whole input, `(requested,
+/// default)`, when `options` ask for a density (a quad count or an edge
+/// length) that gives the component of `area` (of `total_area`) fewer quads
+/// than the default, a quad per input vertex of its share.
+fn below_default_density(options: &ParamOptions, input_vertices: usize, area: f64, total_area: f64) -> Option<(usize, usize)> {
+    let requested = match (options.edge_length, options.target_faces) {
+        (Some(length), _) => total_area / (length * length),
+        (None, Some(faces)) => faces as f64,
+        (None, None) => return None,
+    };
+    let share = area / total_area;
+    (requested * share < input_vertices as f64 * share).then(|| (requested.round() as usize, input_vertices))
+}
+
+/// `error`, or [`Error::DensityTooCoarse`] when it is the extraction's
+/// failure to close the integer grid into a valid quad mesh (no quad, a
+/// face that is not a quad, a broken topology) on a component asked for
+/// fewer quads than the default (`coarse`, from [`below_default_density`]).
+/// There the grid is coarser than the cones and feature curves it must
+/// keep apart, and the rounding merges them (docs/ARCHITECTURE.md, "Current
+/// limits"): a count to raise, not a bug. At the default density or finer
+/// the same failure stays [`Error::Internal`].
+fn read_as_too_coarse(error: Error, coarse: Option<(usize, usize)>) -> Error {
+    match (error, coarse) {
+        (Error::Internal { stage: "extraction", message }, Some((requested, suggested))) => {
+            Error::DensityTooCoarse { requested, suggested, reason: message }
+        }
+        (error, _) => error,
     }
 }
 

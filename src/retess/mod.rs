@@ -103,6 +103,8 @@ pub struct RetessReport {
     /// corner between two feature curves meeting at that smaller angle,
     /// which the targets allow ([`SmallAngleCounts::exempt`]).
     pub exempt_small_angle_triangles: usize,
+    /// Boundary spikes given an interior edge ([`open_boundary_spikes`]).
+    pub opened_spikes: usize,
     /// The target edge length it ran with.
     pub edge_length: f64,
     /// Two-sided Hausdorff distance to the input, relative to its diagonal.
@@ -157,6 +159,7 @@ pub fn retessellate(mesh: &SurfaceMesh, features: &Features, options: &RetessOpt
         }
     }
     delaunay_flips(&mut dynamic, deviation);
+    let opened_spikes = open_boundary_spikes(&mut dynamic, &surface);
 
     let (positions, triangles, old_index) = dynamic.compact();
     let indexed = IndexedMesh { positions: positions.iter().map(|p| [p.x, p.y, p.z]).collect(), triangles };
@@ -190,6 +193,7 @@ pub fn retessellate(mesh: &SurfaceMesh, features: &Features, options: &RetessOpt
         min_angle_after: min_angle_degrees(&out),
         small_angle_triangles: small_angles.non_exempt,
         exempt_small_angle_triangles: small_angles.exempt,
+        opened_spikes,
         edge_length: options.edge_length,
         hausdorff,
         ms: clock.elapsed_ms(),
@@ -443,18 +447,72 @@ fn split_long_edges(mesh: &mut DynamicMesh, surface: &InputSurface, deviation: f
             if !mesh.has_edge(a, b) || length(mesh, a, b) <= SPLIT_RATIO * target_length(mesh, a, b) {
                 continue;
             }
-            let middle = 0.5 * (mesh.positions[a as usize] + mesh.positions[b as usize]);
-            let (p, size) = match mesh.curve_edge(a, b) {
-                Some(curve) => surface.onto_curve(&middle, curve),
-                None => surface.onto_patch(&middle, mesh.patch[mesh.edge_faces(a, b)[0] as usize]),
-            };
-            let m = mesh.split(a, b, p, size);
+            let m = split_at_middle(mesh, surface, a, b);
             split = true;
             splits += 1;
             legalize(mesh, m, deviation);
         }
         if !split {
             break;
+        }
+    }
+    splits
+}
+
+/// Splits edge `a`–`b` at its midpoint projected onto the input (its
+/// curve, or its faces' patch); returns the new vertex.
+fn split_at_middle(mesh: &mut DynamicMesh, surface: &InputSurface, a: u32, b: u32) -> u32 {
+    let middle = 0.5 * (mesh.positions[a as usize] + mesh.positions[b as usize]);
+    let (p, size) = match mesh.curve_edge(a, b) {
+        Some(curve) => surface.onto_curve(&middle, curve),
+        None => surface.onto_patch(&middle, mesh.patch[mesh.edge_faces(a, b)[0] as usize]),
+    };
+    mesh.split(a, b, p, size)
+}
+
+/// A boundary vertex whose faces' corners there add up to less than this
+/// angle is a spike: the boundary turns by more than 3π/4 (π − 45°) at it,
+/// which the field's index rounds to 2 quarters, a cone angle π − 2·π/2 = 0
+/// (cf. [`crate::field`]'s impossible cones). 45° and a margin.
+const SPIKE_DEGREES: f64 = 50.0;
+
+/// Gives every boundary spike (see [`SPIKE_DEGREES`]) that has none an
+/// interior edge off the curves, by splitting the edge opposite its widest
+/// corner: the field can then move the quarter the spike cannot hold
+/// across that edge to the new vertex (`field::cones`, "spread"), the quad
+/// corner of a sharp boundary tip with a valence-3 vertex beside it.
+/// Without one (a tip of one triangle, or of two across a crease) the field
+/// has no edge to turn on there, and the spike is a cone of angle 0 that no
+/// flat metric has. Ragged scan borders and meshes cut along faces are full
+/// of such ears. A spike whose faces' opposite edges are all on the
+/// boundary (an isolated triangle) has nothing to split. Returns the splits.
+fn open_boundary_spikes(mesh: &mut DynamicMesh, surface: &InputSurface) -> usize {
+    let mut splits = 0;
+    for v in 0..mesh.positions.len() as u32 {
+        let i = v as usize;
+        if !mesh.vertex_alive[i] || !mesh.is_boundary_vertex(v) {
+            continue;
+        }
+        let free_spoke = mesh.neighbors(v).into_iter().any(|w| mesh.edge_faces(v, w).len() == 2 && mesh.curve_edge(v, w).is_none());
+        if free_spoke {
+            continue;
+        }
+        // Each face's corner at v and the edge opposite it.
+        let corners: Vec<(f64, u32, u32)> = mesh.incident[i]
+            .iter()
+            .map(|&t| {
+                let [_, x, y] = mesh.rotated_from(t, v);
+                let p = &mesh.positions;
+                (corner_angle(&p[i], &p[x as usize], &p[y as usize]), x, y)
+            })
+            .collect();
+        if corners.iter().map(|c| c.0).sum::<f64>() >= SPIKE_DEGREES.to_radians() {
+            continue;
+        }
+        let widest = corners.iter().filter(|&&(_, x, y)| mesh.edge_faces(x, y).len() == 2).max_by(|a, b| a.0.total_cmp(&b.0));
+        if let Some(&(_, x, y)) = widest {
+            split_at_middle(mesh, surface, x, y);
+            splits += 1;
         }
     }
     splits

@@ -42,5 +42,10 @@ pub(super) fn to_js_error(error: crate::Error) -> JsValue {
     let js = js_sys::Error::new(&error.to_string());
     // Setting a property on a fresh Error object cannot fail.
     let _ = js_sys::Reflect::set(&js, &JsValue::from_str("code"), &JsValue::from_str(error.code()));
+    if let crate::Error::DensityTooCoarse { requested, suggested, .. } = error {
+        // The count to try instead, for a caller that wants to act on it.
+        let _ = js_sys::Reflect::set(&js, &JsValue::from_str("requested"), &JsValue::from(requested as f64));
+        let _ = js_sys::Reflect::set(&js, &JsValue::from_str("suggested"), &JsValue::from(suggested as f64));
+    }
     js.into()
 }
