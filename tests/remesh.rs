@@ -83,7 +83,7 @@ fn a_grid_too_coarse_for_the_model_is_refused_with_the_default_count() {
     let mesh = SurfaceMesh::new(&shapes::torus(40, 16, 3.0, 1.0)).unwrap();
     let mut refused = 0;
     for faces in [1, 4, 12] {
-        let options = at_faces(faces);
+        let options = common::with_faces(faces);
         match remesh(&mesh, &options, &mut |_| {}) {
             Ok(result) => check_valid(&format!("torus at {faces}"), &parse_obj(&result.quad_mesh.to_obj()), 1, 0),
             Err(error) => {
@@ -96,15 +96,9 @@ fn a_grid_too_coarse_for_the_model_is_refused_with_the_default_count() {
         }
     }
     assert!(refused > 0, "a torus at 1 quad must be refused");
-    let result = remesh(&mesh, &at_faces(mesh.vertex_count()), &mut |_| {}).unwrap_or_else(|e| panic!("torus at the suggested count: {e}"));
+    let suggested = common::with_faces(mesh.vertex_count());
+    let result = remesh(&mesh, &suggested, &mut |_| {}).unwrap_or_else(|e| panic!("torus at the suggested count: {e}"));
     check_valid("torus at the suggested count", &parse_obj(&result.quad_mesh.to_obj()), 1, 0);
-}
-
-/// The defaults with an explicit quad count, as `--faces` gives one.
-fn at_faces(faces: usize) -> RemeshOptions {
-    let mut options = RemeshOptions::default();
-    options.param = options.param.with_target_faces(faces);
-    options
 }
 
 #[test]

@@ -3,18 +3,15 @@
 //! equals a fresh `remesh` with the same inputs, quad for quad and
 //! coordinate for coordinate.
 
+mod common;
+
+use common::with_faces;
 use ricciquad::mesh::{shapes, SurfaceMesh};
-use ricciquad::pipeline::{remesh, RemeshOptions, RemeshResult, Session, StageTimings};
+use ricciquad::pipeline::{remesh, RemeshResult, Session, StageTimings};
 
 /// The cube [0,1]³, 8 × 8 squares a face: 12 feature curves, fast to remesh.
 fn cube() -> SurfaceMesh {
     SurfaceMesh::new(&shapes::cube(8)).unwrap()
-}
-
-fn with_faces(faces: usize) -> RemeshOptions {
-    let mut options = RemeshOptions::default();
-    options.param = options.param.with_target_faces(faces);
-    options
 }
 
 /// The edges of the line x = ½ across the cube's face z = 0 (y from 0 to

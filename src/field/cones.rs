@@ -96,7 +96,7 @@ pub(crate) fn spread_impossible_cones(input: &SpreadInput, matching: &mut EdgeDa
 /// 45° on a single face (stage 0 splits those, `retess`; on the user's own
 /// triangles it stays).
 pub(crate) fn impossible_cone_left(mesh: &SurfaceMesh, indices: &VertexData<i32>) -> Result<(), Error> {
-    match mesh.vertices().find(|&v| indices[v] > max_possible_quarters(mesh, v)) {
+    match first_impossible_cone(mesh, indices) {
         Some(v) => Err(Error::ImpossibleCone {
             vertex: v.0,
             target: indices[v] as f64 * FRAC_PI_2,
@@ -104,6 +104,11 @@ pub(crate) fn impossible_cone_left(mesh: &SurfaceMesh, indices: &VertexData<i32>
         }),
         None => Ok(()),
     }
+}
+
+/// The first vertex whose index leaves no positive cone angle.
+pub(crate) fn first_impossible_cone(mesh: &SurfaceMesh, indices: &VertexData<i32>) -> Option<VertexId> {
+    mesh.vertices().find(|&v| indices[v] > max_possible_quarters(mesh, v))
 }
 
 /// Moves `count` quarters from `v` to distinct neighbours, each the eligible

@@ -366,7 +366,7 @@ impl CrossField {
         if sum != 4 * chi {
             return fail(format!("indices sum to {sum} quarters, not 4χ = {}", 4 * chi));
         }
-        if let Some(v) = mesh.vertices().find(|&v| self.vertex_index[v] > cones::max_possible_quarters(mesh, v)) {
+        if let Some(v) = cones::first_impossible_cone(mesh, &self.vertex_index) {
             return fail(format!("vertex {v} has index {} quarters, a cone angle ≤ 0", self.vertex_index[v]));
         }
         let expected: Vec<Singularity> = mesh

@@ -318,7 +318,7 @@ impl Session {
                     residual,
                 });
             };
-            let coarse = below_default_density(&effective.param, mesh.vertex_count(), part.area, self.total_area);
+            let coarse = below_default_density(&effective.param, mesh.vertex_count(), self.total_area);
             let too_coarse = |error| read_as_too_coarse(error, coarse);
             let (component, report) = part.remesh(&effective, &param_options, &mut report_stage).map_err(too_coarse)?;
             if effective.validate_output {
@@ -517,17 +517,17 @@ impl Part {
 }
 
 /// The requested and the default quad count of the whole input, `(requested,
-/// default)`, when `options` ask for a density (a quad count or an edge
-/// length) that gives the component of `area` (of `total_area`) fewer quads
-/// than the default, a quad per input vertex of its share.
-fn below_default_density(options: &ParamOptions, input_vertices: usize, area: f64, total_area: f64) -> Option<(usize, usize)> {
+/// default)`, when `options` ask for a density (a quad count, or an edge
+/// length over the input's `total_area`) below the default, a quad per
+/// input vertex. Every component gets the same share of both (by area), so
+/// the comparison is the same for each of them.
+fn below_default_density(options: &ParamOptions, input_vertices: usize, total_area: f64) -> Option<(usize, usize)> {
     let requested = match (options.edge_length, options.target_faces) {
         (Some(length), _) => total_area / (length * length),
         (None, Some(faces)) => faces as f64,
         (None, None) => return None,
     };
-    let share = area / total_area;
-    (requested * share < input_vertices as f64 * share).then(|| (requested.round() as usize, input_vertices))
+    (requested < input_vertices as f64).then(|| (requested.round() as usize, input_vertices))
 }
 
 /// `error`, or [`Error::DensityTooCoarse`] when it is the extraction's

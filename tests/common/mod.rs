@@ -5,6 +5,13 @@ use std::path::PathBuf;
 
 pub mod acceptance;
 
+/// The defaults with an explicit quad count, as `--faces` gives one.
+pub fn with_faces(faces: usize) -> ricciquad::pipeline::RemeshOptions {
+    let mut options = ricciquad::pipeline::RemeshOptions::default();
+    options.param = options.param.with_target_faces(faces);
+    options
+}
+
 /// The shared test meshes folder (`../shared/meshes` next to the repository),
 /// or `None` (with a note on stderr) when it is not there.
 pub fn shared_meshes() -> Option<PathBuf> {
