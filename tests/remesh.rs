@@ -101,6 +101,26 @@ fn a_grid_too_coarse_for_the_model_is_refused_with_the_default_count() {
     check_valid("torus at the suggested count", &parse_obj(&result.quad_mesh.to_obj()), 1, 0);
 }
 
+/// A hole smaller than a quad stays a hole: sphere.obj with one triangle
+/// taken out, remeshed at counts whose quads are a few times the hole's
+/// size, keeps its boundary loop (genus 0, one loop). The grid crosses
+/// such a hole, so no loop of quad edges runs along it; the all-quad
+/// repair keeps the hole nearest the input's loop open instead of closing
+/// every hole (at both counts the hole was lost before, reported as a
+/// broken topology).
+#[test]
+fn a_hole_smaller_than_a_quad_is_kept() {
+    let Some(dir) = common::shared_meshes() else { return };
+    let bytes = std::fs::read(dir.join("sphere.obj")).unwrap();
+    let mut sphere = ricciquad::io::read_mesh(&bytes, Some(ricciquad::io::Format::Obj)).unwrap();
+    sphere.triangles.remove(0);
+    let mesh = SurfaceMesh::new(&sphere).unwrap();
+    for faces in [100, 200] {
+        let result = remesh(&mesh, &common::with_faces(faces), &mut |_| {}).unwrap_or_else(|e| panic!("sphere with a hole at {faces}: {e}"));
+        check_valid(&format!("sphere with a hole at {faces}"), &parse_obj(&result.quad_mesh.to_obj()), 0, 1);
+    }
+}
+
 #[test]
 fn eight_remeshes_to_an_acceptable_quad_mesh() {
     acceptable_shared("eight.off");

@@ -19,11 +19,15 @@
 //!    oriented manifold with boundary; every operation from here on keeps
 //!    it one.
 //! 3. **Holes.** Boundary loops that do not run mostly along the input's
-//!    boundary are holes. Knowing the Euler characteristic the surface must
-//!    have (the input's), the repair closes as many holes by a polygon
-//!    each (χ + 1) as it must and joins the others in pairs, nearest first,
-//!    by a strip of quads (χ + 0: the tube a pinch or a lost strip of grid
-//!    cells had, which restores the genus).
+//!    boundary are holes. Knowing the topology the surface must have (the
+//!    input's Euler characteristic and boundary loops), the repair first
+//!    keeps open as many holes as the input has loops that no boundary loop
+//!    follows (the holes with the most edges along the input's boundary: a
+//!    hole of the input smaller than a few quads, which the grid crossed),
+//!    then closes as many holes by a polygon each (χ + 1) as it must and
+//!    joins the others in pairs, nearest first, by a strip of quads (χ + 0:
+//!    the tube a pinch or a lost strip of grid cells had, which restores the
+//!    genus).
 //! 4. **Odd faces** come in pairs in a closed surface (Σ degrees = 2E). Two
 //!    of them are joined by the shortest path of faces between them (not
 //!    crossing feature or boundary edges where possible); every edge the
@@ -86,6 +90,15 @@ pub struct AllQuadRepair {
 
 type Edge = (u32, u32);
 
+/// The topology the repaired surface must have: the input's.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TargetTopology {
+    /// V − E + F.
+    pub euler_characteristic: i64,
+    /// Boundary loops.
+    pub boundary_loops: usize,
+}
+
 fn key(a: u32, b: u32) -> Edge {
     (a.min(b), a.max(b))
 }
@@ -96,14 +109,14 @@ fn key(a: u32, b: u32) -> Edge {
 /// every edge `a–b` that gets the midpoint `m`. Boundary loops of `faces`
 /// that do not run mostly along `is_boundary` edges (the input's boundary)
 /// are holes the extraction left (face walks it had to drop); with
-/// `target_euler` (the input's Euler characteristic) they are closed or
-/// joined so that the result has it, without it each is closed by a polygon.
+/// `target` (the input's topology) they are kept open, closed or joined so
+/// that the result has it, without it each is closed by a polygon.
 pub fn make_all_quads(
     positions: &mut Vec<[f64; 3]>,
     faces: &mut Vec<Vec<u32>>,
     barrier: &HashSet<Edge>,
     is_boundary: &HashSet<Edge>,
-    target_euler: Option<i64>,
+    target: Option<TargetTopology>,
     mut on_split: impl FnMut(u32, u32, u32),
 ) -> AllQuadRepair {
     let mut stats = AllQuadRepair { non_quads_before: faces.iter().filter(|f| f.len() != 4).count(), ..Default::default() };
@@ -124,7 +137,7 @@ pub fn make_all_quads(
     }
     place_two_gons(faces, &mut centre, &mut tips, &mut stats);
     (stats.unmanifold_faces, stats.pinches) = cut_out_non_manifold(faces, &mut centre);
-    let (holes, tubes, detached) = close_holes(positions, faces, is_boundary, target_euler);
+    let (holes, tubes, detached) = close_holes(positions, faces, is_boundary, target);
     (stats.holes, stats.tubes) = (holes, tubes);
     stats.fragments += detached;
     centre.resize(faces.len(), None);
@@ -438,10 +451,9 @@ fn boundary_loops(faces: &[Vec<u32>]) -> Vec<Vec<u32>> {
 }
 
 /// Step 3 of the module docs: the holes of `faces` (boundary loops fewer
-/// than half of whose edges are `is_boundary` edges) closed by a polygon
-/// each or joined in pairs by strips of quads, as many pairs as reaching
-/// `target_euler` needs (none without a target, or when no number of pairs
-/// reaches it). Pieces the cuts separated are joined first (the pairs of
+/// than half of whose edges are `is_boundary` edges) kept open, closed by a
+/// polygon each or joined in pairs by strips of quads, as [`hole_plan`]
+/// decides from `target` (each closed without one). Pieces the cuts separated are joined first (the pairs of
 /// holes in different pieces, nearest first, as in Kruskal's spanning
 /// tree); a piece that no tube can reach is dropped. Returns the holes
 /// closed, the tubes made and the faces dropped.
@@ -449,25 +461,22 @@ fn close_holes(
     positions: &[[f64; 3]],
     faces: &mut Vec<Vec<u32>>,
     is_boundary: &HashSet<Edge>,
-    target_euler: Option<i64>,
+    target: Option<TargetTopology>,
 ) -> (usize, usize, usize) {
     let mut dropped = 0;
     let (holes, tubes, mut piece) = loop {
-        let holes: Vec<Vec<u32>> = boundary_loops(faces)
+        let along_rim = |lap: &[u32]| (0..lap.len()).filter(|&k| is_boundary.contains(&key(lap[k], lap[(k + 1) % lap.len()]))).count();
+        let (mut holes, rims): (Vec<(usize, Vec<u32>)>, Vec<_>) = boundary_loops(faces)
             .into_iter()
-            .filter(|lap| {
-                let along = (0..lap.len()).filter(|&k| is_boundary.contains(&key(lap[k], lap[(k + 1) % lap.len()]))).count();
-                lap.len() >= 3 && 2 * along <= lap.len()
-            })
-            .collect();
-        // Closing a hole adds one to χ, a tube nothing.
-        let euler = euler_characteristic(faces);
-        let tubes = match target_euler.map(|target| target - euler) {
-            Some(closed) if (0..=holes.len() as i64).contains(&closed) && (holes.len() as i64 - closed) % 2 == 0 => {
-                (holes.len() - closed as usize) / 2
-            }
-            _ => 0,
-        };
+            .map(|lap| (along_rim(&lap), lap))
+            .partition(|(along, lap)| lap.len() >= 3 && 2 * along <= lap.len());
+        let (open, tubes) = target.map_or((0, 0), |t| hole_plan(t, euler_characteristic(faces), rims.len(), holes.len()));
+        // The holes most along the input's boundary stay open (the sort is
+        // stable: equal ones in the order the loops were found).
+        if open > 0 {
+            holes.sort_by_key(|(along, lap)| std::cmp::Reverse((*along, lap.len())));
+        }
+        let holes: Vec<Vec<u32>> = holes.into_iter().skip(open).map(|(_, lap)| lap).collect();
         let mut piece = vertex_pieces(faces);
         let mut sizes: HashMap<u32, usize> = HashMap::new();
         for f in faces.iter() {
@@ -520,6 +529,25 @@ fn close_holes(
         closed += 1;
     }
     (closed, made.len(), dropped)
+}
+
+/// How many of `holes` stay open and how many pairs become tubes, so that
+/// the surface reaches `target` from Euler characteristic `euler` with
+/// `rims` boundary loops that are not holes: closing a hole adds one to χ,
+/// a tube nothing, an open hole keeps a boundary loop. As many holes stay
+/// open as the target has loops beyond the rims, fewer when χ cannot be
+/// reached with them open; `(0, 0)` (close every hole) when no plan
+/// reaches χ.
+fn hole_plan(target: TargetTopology, euler: i64, rims: usize, holes: usize) -> (usize, usize) {
+    let closed = target.euler_characteristic - euler;
+    let wanted_open = target.boundary_loops.saturating_sub(rims).min(holes);
+    (0..=wanted_open)
+        .rev()
+        .find_map(|open| {
+            let rest = (holes - open) as i64;
+            ((0..=rest).contains(&closed) && (rest - closed) % 2 == 0).then(|| (open, ((rest - closed) / 2) as usize))
+        })
+        .unwrap_or((0, 0))
 }
 
 /// The mean position of `vertices`.
@@ -786,6 +814,30 @@ mod tests {
         assert_eq!((t.boundary_loops, t.euler_characteristic), (0, 2));
     }
 
+    /// An input disk with one small hole (χ = 0, two boundary loops) whose
+    /// grid crossed the hole: of the extraction's two holes (cells 33 and
+    /// 66 missing), the one with an edge along the input's small hole stays
+    /// open and the other is closed, so the result has both input loops.
+    /// Closing both would give a disk (χ = 1); without the input's loop
+    /// count no plan reaches χ = 0 with holes closed or joined.
+    #[test]
+    fn a_hole_along_an_input_loop_the_grid_crossed_stays_open() {
+        let (mut positions, mut faces) = grid(10);
+        let mut rim = boundary_edges(&faces);
+        let cell = |c: usize, faces: &[Vec<u32>]| faces[c].clone();
+        let (kept, closed) = (cell(33, &faces), cell(66, &faces));
+        faces.retain(|f| *f != kept && *f != closed);
+        rim.insert(key(kept[0], kept[1]));
+        let target = TargetTopology { euler_characteristic: 0, boundary_loops: 2 };
+        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &rim, Some(target), |_, _, _| {});
+        assert_eq!((stats.holes, stats.tubes), (1, 0));
+        let t = poly_topology(positions.len(), faces.iter().map(|f| &f[..]));
+        assert!(t.is_oriented_manifold(), "{t:?}");
+        assert_eq!((t.euler_characteristic, t.boundary_loops, t.genus), (0, 2, 0));
+        let has = |q: &[u32]| faces.iter().any(|f| f.len() == 4 && (0..4).any(|r| (0..4).all(|k| f[(k + r) % 4] == q[k])));
+        assert!(!has(&kept) && has(&closed), "the hole along the input's loop is the one left open");
+    }
+
     /// A 3×3 grid of unit quads in the plane with the centre quad split into
     /// two triangles: the repair must leave only quads, still a disk.
     #[test]
@@ -842,7 +894,7 @@ mod tests {
         assert_eq!((before.non_manifold_vertices, before.euler_characteristic), (1, 3));
         // The input was one sphere (χ = 2): the pinch's faces are cut out and
         // the two rims joined by a tube, not closed into two spheres.
-        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &HashSet::new(), Some(2), |_, _, _| {});
+        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &HashSet::new(), Some(TargetTopology { euler_characteristic: 2, boundary_loops: 0 }), |_, _, _| {});
         assert_eq!((stats.pinches, stats.tubes, stats.holes), (1, 1, 0));
         assert!(faces.iter().all(|f| f.len() == 4));
         let after = poly_topology(positions.len(), faces.iter().map(|f| &f[..]));
@@ -928,7 +980,7 @@ mod tests {
             poly_topology(positions.len(), faces.iter().map(|f| &f[..]))
         };
         assert_eq!(capped.genus, 0, "without a target both holes are capped");
-        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &HashSet::new(), Some(0), |_, _, _| {});
+        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &HashSet::new(), Some(TargetTopology { euler_characteristic: 0, boundary_loops: 0 }), |_, _, _| {});
         assert_eq!((stats.tubes, stats.holes), (1, 0));
         assert_closed_quad_torus(&positions, &faces);
     }
@@ -948,7 +1000,7 @@ mod tests {
                 f.insert(k + 1, m);
             }
         }
-        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &HashSet::new(), Some(0), |_, _, _| {});
+        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &HashSet::new(), Some(TargetTopology { euler_characteristic: 0, boundary_loops: 0 }), |_, _, _| {});
         assert_eq!(stats.tubes, 1);
         assert_closed_quad_torus(&positions, &faces);
     }
@@ -982,7 +1034,7 @@ mod tests {
         // Cells (1, 1) and (2, 2) missing: they touch at vertex (2, 2).
         faces.retain(|f| f[0] != v(1, 1) && f[0] != v(2, 2));
         let rim = boundary_edges(&grid(4).1);
-        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &rim, Some(1), |_, _, _| {});
+        let stats = make_all_quads(&mut positions, &mut faces, &HashSet::new(), &rim, Some(TargetTopology { euler_characteristic: 1, boundary_loops: 1 }), |_, _, _| {});
         assert_eq!(stats.pinches, 1);
         assert!(faces.iter().all(|f| f.len() == 4), "{faces:?}");
         let t = poly_topology(positions.len(), faces.iter().map(|f| &f[..]));

@@ -148,10 +148,10 @@ pub struct Extraction {
     pub along_input_edges: Vec<([u32; 2], EdgeId)>,
     /// What went wrong, if anything.
     pub defects: ExtractionDefects,
-    /// The Euler characteristic of the input mesh: what
-    /// [`Extraction::make_all_quads`] restores when it closes holes.
+    /// The topology of the input mesh (Euler characteristic and boundary
+    /// loops): what [`Extraction::make_all_quads`] restores when it closes holes.
     #[serde(skip)]
-    pub input_euler_characteristic: i64,
+    pub input_topology: super::TargetTopology,
 }
 
 impl Extraction {
@@ -229,7 +229,7 @@ impl Extraction {
         let (walls, rim) = (pairs(barrier), pairs(boundary));
         let mut faces: Vec<Vec<u32>> = self.mesh.faces().map(|f| f.to_vec()).collect();
         let mut split: Vec<(u32, u32, u32)> = Vec::new();
-        let target = Some(self.input_euler_characteristic);
+        let target = Some(self.input_topology);
         let repair = super::make_all_quads(&mut self.mesh.positions, &mut faces, &walls, &rim, target, |a, b, m| {
             split.push((a, b, m))
         });
@@ -1031,13 +1031,16 @@ impl<'a> Builder<'a> {
         }
         self.defects.non_quads = polygons.len();
         let m = self.map.mesh;
-        let input_euler_characteristic = m.vertex_count() as i64 - m.edge_count() as i64 + m.face_count() as i64;
+        let input_topology = super::TargetTopology {
+            euler_characteristic: m.vertex_count() as i64 - m.edge_count() as i64 + m.face_count() as i64,
+            boundary_loops: m.boundary_loops().len(),
+        };
         Extraction {
             mesh: QuadMesh { positions, quads, polygons },
             sources,
             along_input_edges,
             defects: self.defects,
-            input_euler_characteristic,
+            input_topology,
         }
     }
 
@@ -1162,7 +1165,7 @@ mod tests {
             sources: (0..25).map(|i| GridPointSource::Vertex { vertex: VertexId(i) }).collect(),
             along_input_edges,
             defects: ExtractionDefects::default(),
-            input_euler_characteristic: 1,
+            input_topology: crate::quad::TargetTopology { euler_characteristic: 1, boundary_loops: 1 },
         };
         extraction.relax_bad_quads(&input, &boundary, &[VertexId(v(0, 0))]);
         assert!(extraction.defects.relaxation.moves > 0, "{:?}", extraction.defects.relaxation);

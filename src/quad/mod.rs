@@ -72,7 +72,7 @@ mod spatial;
 mod topology;
 mod untangle;
 
-pub use all_quads::{make_all_quads, AllQuadRepair};
+pub use all_quads::{make_all_quads, AllQuadRepair, TargetTopology};
 pub use extract::{extract, Extraction, ExtractionDefects, GridPointSource, QuadError};
 pub use grid_map::{GridMap, Transition};
 pub use relax::{relax_bad_quads, Freedom, Relaxation};
