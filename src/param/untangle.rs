@@ -52,6 +52,8 @@ pub struct Untangler<'a> {
     cone_index: &'a VertexData<i32>,
     /// Per corner (halfedge): its cut-mesh vertex.
     corner_vertex: &'a HalfedgeData<u32>,
+    /// Per cut-mesh vertex: the input vertex it came from.
+    origin: &'a [VertexId],
 }
 
 impl<'a> Untangler<'a> {
@@ -90,7 +92,7 @@ impl<'a> Untangler<'a> {
                 })
                 .collect(),
         );
-        Untangler { mesh, terms, weights, expressions, local, reference, cone_index, corner_vertex: &cut.corner_vertex }
+        Untangler { mesh, terms, weights, expressions, local, reference, cone_index, corner_vertex: &cut.corner_vertex, origin: &cut.origin }
     }
 
     fn uv(&self, cv: u32, values: &[f64]) -> [f64; 2] {
@@ -98,19 +100,34 @@ impl<'a> Untangler<'a> {
         [self.expressions[r].eval(values), self.expressions[r + 1].eval(values)]
     }
 
+    /// The uv of cut vertex `cv` while `moving` is being moved: evaluated
+    /// for the corners of `moving`, read from `cache` (every cut vertex's uv
+    /// as last evaluated) for all others, which no move of `moving` changes
+    /// since the variables it moves are its own. An expression can hold
+    /// many terms (a cut vertex far along a chain of seams), so evaluating
+    /// each corner of every face anew on every sweep is what the cache saves.
+    fn corner_uv(&self, cv: u32, moving: VertexId, cache: &[[f64; 2]], values: &[f64]) -> [f64; 2] {
+        if self.origin[cv as usize] == moving {
+            self.uv(cv, values)
+        } else {
+            cache[cv as usize]
+        }
+    }
+
     /// Twice the signed uv area of `f`.
     pub fn signed_area(&self, f: FaceId, values: &[f64]) -> f64 {
-        let p = self.terms.corners[f].map(|cv| self.uv(cv, values));
+        self.signed_area_of(f, |cv| self.uv(cv, values))
+    }
+
+    /// Twice the signed area of `f` with its corners' uv from `uv`.
+    fn signed_area_of(&self, f: FaceId, uv: impl Fn(u32) -> [f64; 2]) -> f64 {
+        let p = self.terms.corners[f].map(uv);
         (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0])
     }
 
-    fn is_flipped(&self, f: FaceId, values: &[f64]) -> bool {
-        self.signed_area(f, values) <= 0.0
-    }
-
-    /// The Poisson energy of face `f` (as in [`super::poisson::assemble`]).
-    fn face_energy(&self, f: FaceId, values: &[f64]) -> f64 {
-        let p = self.terms.corners[f].map(|cv| self.uv(cv, values));
+    /// The Poisson energy of face `f` (as in [`super::poisson::assemble`]) with its corners' uv from `uv`.
+    fn face_energy(&self, f: FaceId, uv: impl Fn(u32) -> [f64; 2]) -> f64 {
+        let p = self.terms.corners[f].map(uv);
         let g = self.terms.gradients[f];
         let mut e = 0.0;
         for c in 0..2 {
@@ -125,8 +142,9 @@ impl<'a> Untangler<'a> {
         self.mesh.outgoing(w).filter_map(|h| self.mesh.face(h)).collect()
     }
 
-    /// Moves vertex `w` (see the module docs). Returns true when it moved.
-    fn relax(&self, w: VertexId, values: &mut [f64]) -> bool {
+    /// Moves vertex `w` (see the module docs), the uv of every other corner
+    /// read from `cache`. Returns true when it moved.
+    fn relax(&self, w: VertexId, values: &mut [f64], cache: &[[f64; 2]]) -> bool {
         let vars = &self.local[w];
         if vars.is_empty() || vars.len() > 2 {
             return false;
@@ -144,20 +162,20 @@ impl<'a> Untangler<'a> {
         for &f in &ring {
             let r = self.reference[f].max(1e-300);
             set(values, &z0);
-            let b = self.signed_area(f, values) / r;
+            let b = self.signed_area_of(f, |cv| self.corner_uv(cv, w, cache, values)) / r;
             let mut a = [0.0; 2];
             for k in 0..d {
                 let mut z = z0.clone();
                 z[k] += 1.0;
                 set(values, &z);
-                a[k] = self.signed_area(f, values) / r - b;
+                a[k] = self.signed_area_of(f, |cv| self.corner_uv(cv, w, cache, values)) / r - b;
             }
             lines.push((a, b));
         }
         // The local quadratic energy from values at z0 ± e_k and z0 + e_0 + e_1 (exact for quadratics).
         let energy = |values: &mut [f64], z: &[f64]| {
             set(values, z);
-            ring.iter().map(|&f| self.face_energy(f, values)).sum::<f64>()
+            ring.iter().map(|&f| self.face_energy(f, |cv| self.corner_uv(cv, w, cache, values))).sum::<f64>()
         };
         let e0 = energy(values, &z0);
         let mut grad = [0.0; 2];
@@ -241,8 +259,10 @@ impl<'a> Untangler<'a> {
                 list.push(v);
             }
         };
-        let flipped_faces = |values: &[f64]| -> Vec<FaceId> { self.mesh.faces().filter(|&f| self.is_flipped(f, values)).collect() };
-        let mut flipped = flipped_faces(values);
+        let mut cache: Vec<[f64; 2]> = (0..self.origin.len() as u32).map(|cv| self.uv(cv, values)).collect();
+        let flipped_faces =
+            |cache: &[[f64; 2]]| -> Vec<FaceId> { self.mesh.faces().filter(|&f| self.signed_area_of(f, |cv| cache[cv as usize]) <= 0.0).collect() };
+        let mut flipped = flipped_faces(&cache);
         for &f in &flipped {
             for v in self.mesh.face_vertices(f) {
                 activate(v, &mut active, &mut list);
@@ -253,11 +273,15 @@ impl<'a> Untangler<'a> {
         while stats.sweeps < max_sweeps && !list.is_empty() {
             stats.sweeps += 1;
             for &v in &list {
-                if self.relax(v, values) {
+                if self.relax(v, values, &cache) {
                     stats.moves += 1;
+                    for h in self.mesh.outgoing(v).filter(|&h| self.mesh.face(h).is_some()) {
+                        let cv = self.corner_vertex[h];
+                        cache[cv as usize] = self.uv(cv, values);
+                    }
                 }
             }
-            flipped = flipped_faces(values);
+            flipped = flipped_faces(&cache);
             if flipped.is_empty() {
                 // A few more sweeps let the unfolded region relax towards the energy minimum.
                 clean_sweeps += 1;
