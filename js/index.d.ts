@@ -241,10 +241,14 @@ export interface WeldReport {
   tolerance: number;
   /** Vertices used by a face that were merged into another one. */
   merged_vertices: number;
-  /** Faces the weld collapsed (two corners merged into one), removed. */
+  /** Faces with two corners on one vertex (merged by the weld, or named twice in the file), removed: they have no area and removing them opens no hole. */
   dropped_faces: number;
   /** Coincident vertices kept apart because merging them would pinch two fans of faces. */
   kept_apart: number;
+  /** Faces turned over after the weld so that every component is consistently oriented (towards the side most of its faces had); 0 with `repair: true`, whose report counts them. */
+  reoriented_faces: number;
+  /** Faces with three distinct but collinear corners (zero area) taken out by splitting the neighbour across their long edge at the middle corner; 0 with `repair: true`, which drops them. */
+  collinear_faces: number;
 }
 
 /** What `repair: true` changed; all zero when the input was already valid. */

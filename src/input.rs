@@ -11,13 +11,23 @@
 //! [`DEFAULT_WELD_TOLERANCE`] = 1e-9), whatever the format: CAD exports
 //! write the corners of adjacent facets with coordinates that differ by
 //! rounding noise (1e-16), which an exact weld leaves as cracks and pinched
-//! vertices. Faces the weld collapses are dropped and counted in the
-//! [`WeldReport`].
+//! vertices. Faces with two corners on one vertex (collapsed by the weld,
+//! or so in the file) are dropped and counted in the
+//! [`WeldReport`]. The welded surface is then oriented consistently,
+//! each component towards the side most of its faces had
+//! ([`crate::repair::orient_consistently`]): exporters and hand edits
+//! leave reversed faces, and turning them back loses nothing. Only a
+//! non-orientable surface (a Möbius strip) is `inconsistent_orientation`.
+//! Faces of zero area with three distinct corners (a mended T-junction, a
+//! thin facet float32 rounded flat) are taken out by splitting their
+//! neighbour at the middle corner ([`crate::repair::split_collinear_faces`]),
+//! which keeps the surface closed; a face that repeats a vertex stays
+//! `degenerate_face`.
 
 use crate::error::Error;
 use crate::io::{read_mesh, Format};
 use crate::mesh::{IndexedMesh, MeshError, SurfaceMesh};
-use crate::repair::{repair, weld_vertices, RepairOptions, RepairReport, WeldReport};
+use crate::repair::{is_edge_manifold, orient_consistently, repair, split_collinear_faces, weld_vertices, RepairOptions, RepairReport, WeldReport};
 
 pub use crate::repair::{weld_tolerance, DEFAULT_WELD_TOLERANCE};
 
@@ -148,7 +158,7 @@ pub fn load_mesh_with_options(bytes: &[u8], format: Option<Format>, options: &Lo
     let tolerance = weld_tolerance(options.weld_tolerance).map_err(|m| Error::invalid_option("weld_tolerance", m))?;
     let mut indexed = read_mesh(bytes, format)?;
     options.limits.check(&indexed)?;
-    let weld = weld_vertices(&mut indexed, tolerance);
+    let mut weld = weld_vertices(&mut indexed, tolerance);
     let repair = match &options.repair {
         Some(repair_options) => {
             let (repaired, report) = repair(&indexed, repair_options)?;
@@ -157,6 +167,13 @@ pub fn load_mesh_with_options(bytes: &[u8], format: Option<Format>, options: &Lo
         }
         None => {
             indexed.remove_unreferenced_vertices();
+            // Reversed faces are common in exports and lose nothing when
+            // turned back; on a mesh with worse defects (an edge of three
+            // faces, a repeated corner) the validation below names those.
+            if is_edge_manifold(&indexed.triangles) {
+                weld.reoriented_faces = orient_consistently(&mut indexed.triangles)?;
+                weld.collinear_faces = split_collinear_faces(&mut indexed);
+            }
             None
         }
     };

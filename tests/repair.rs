@@ -131,3 +131,69 @@ fn shared_meshes_need_no_repair_or_repair_to_their_documented_topology() {
         assert_eq!((t.genus, t.boundary_loops), (genus, loops), "{name}");
     }
 }
+
+/// Loads `mesh` written as OBJ text with the default options (no repair).
+fn load_obj(mesh: &IndexedMesh) -> Result<ricciquad::input::LoadedMesh, ricciquad::Error> {
+    let text = ricciquad::io::write_obj(&mesh.positions, &mesh.triangles);
+    ricciquad::input::load_mesh_with_options(text.as_bytes(), Some(ricciquad::io::Format::Obj), &LoadOptions::DEFAULT)
+}
+
+/// `mesh` with the faces `reversed(f)` selects turned over.
+fn with_reversed(mesh: &IndexedMesh, reversed: impl Fn(usize) -> bool) -> IndexedMesh {
+    let triangles = mesh.triangles.iter().enumerate().map(|(f, &[a, b, c])| if reversed(f) { [a, c, b] } else { [a, b, c] }).collect();
+    IndexedMesh { positions: mesh.positions.clone(), triangles }
+}
+
+/// Every load turns reversed faces back without `--repair`, towards the
+/// side most faces of the component had: a sphere with a third of its
+/// faces reversed loads as the sphere, and with all but five reversed as
+/// the sphere turned inside out (five faces turned). A Möbius strip has no
+/// consistent side and stays an error.
+#[test]
+fn reversed_faces_are_turned_back_on_every_load_towards_the_majority() {
+    let sphere = shapes::sphere(3);
+    let some = with_reversed(&sphere, |f| f % 3 == 1);
+    assert!(matches!(SurfaceMesh::new(&some), Err(MeshError::InconsistentOrientation { .. })));
+    let loaded = load_obj(&some).expect("a sphere with reversed faces loads");
+    assert_eq!(loaded.weld.reoriented_faces, (0..sphere.triangles.len()).filter(|f| f % 3 == 1).count());
+    assert_eq!(loaded.mesh.to_indexed().triangles, sphere.triangles, "the faces as the sphere has them");
+
+    let most = with_reversed(&sphere, |f| f >= 5);
+    let loaded = load_obj(&most).expect("a mostly reversed sphere loads");
+    assert_eq!(loaded.weld.reoriented_faces, 5);
+    assert_eq!(loaded.mesh.to_indexed().triangles, with_reversed(&sphere, |_| true).triangles, "inside out, as most faces were");
+
+    let clean = load_obj(&sphere).unwrap();
+    assert_eq!(clean.weld.reoriented_faces, 0);
+}
+
+/// Zero-area faces are taken out on every load without opening the
+/// surface: the flat face mending a T-junction (tests/data/t_junction.obj)
+/// by splitting its neighbour at the middle corner, an STL facet with two
+/// equal corners by dropping it. Both files were `degenerate_face` before.
+#[test]
+fn zero_area_faces_are_taken_out_on_load_without_opening_the_surface() {
+    let bytes = common::test_data("t_junction.obj");
+    let loaded = ricciquad::input::load_mesh_with_options(&bytes, None, &LoadOptions::DEFAULT).expect("the square loads");
+    assert_eq!(loaded.weld.collinear_faces, 1);
+    let t = topology(loaded.mesh.connectivity());
+    assert_eq!((loaded.mesh.vertex_count(), loaded.mesh.face_count(), t.boundary_loops, t.genus), (5, 3, 1, 0));
+
+    let cube = shapes::cube(2);
+    let facet = |t: [[f64; 3]; 3]| {
+        let corners: String = t.iter().map(|p| format!("      vertex {} {} {}\n", p[0], p[1], p[2])).collect();
+        format!("  facet normal 0 0 0\n    outer loop\n{corners}    endloop\n  endfacet\n")
+    };
+    let mut stl = String::from("solid cube\n");
+    for t in &cube.triangles {
+        stl += &facet(t.map(|i| cube.positions[i as usize]));
+    }
+    let [a, b, _] = cube.triangles[0].map(|i| cube.positions[i as usize]);
+    stl += &facet([a, a, b]);
+    stl += "endsolid cube\n";
+    let loaded = ricciquad::input::load_mesh_with_options(stl.as_bytes(), Some(ricciquad::io::Format::Stl), &LoadOptions::DEFAULT)
+        .expect("the cube with a facet of two equal corners loads");
+    assert_eq!(loaded.weld.dropped_faces, 1);
+    assert_eq!(loaded.mesh.face_count(), cube.triangles.len());
+    assert_eq!(topology(loaded.mesh.connectivity()).boundary_loops, 0);
+}

@@ -12,6 +12,16 @@ pub struct IndexedMesh {
     pub triangles: Vec<[u32; 3]>,
 }
 
+/// Corners of `t` collinear to rounding: twice its area at most 1e-14 of
+/// its longest edge squared (a few ulps: the cross product of two parallel
+/// edges rounds to that). The test every validation and repair uses for a
+/// face of zero area.
+pub fn is_collinear(positions: &[[f64; 3]], t: &[u32; 3]) -> bool {
+    let [a, b, c] = t.map(|i| nalgebra::Vector3::from(positions[i as usize]));
+    let longest = (b - a).norm_squared().max((c - b).norm_squared()).max((a - c).norm_squared());
+    (b - a).cross(&(c - a)).norm() <= 1e-14 * longest
+}
+
 impl IndexedMesh {
     /// Removes vertices no triangle uses and renumbers the triangles.
     /// Returns how many were removed.

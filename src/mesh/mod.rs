@@ -34,7 +34,7 @@ pub use error::MeshError;
 pub use geometry::*;
 pub use halfedge::{HalfedgeMesh, Outgoing};
 pub use ids::{ids, EdgeData, EdgeId, ElementData, ElementId, FaceData, FaceId, HalfedgeData, HalfedgeId, VertexData, VertexId};
-pub use indexed::IndexedMesh;
+pub use indexed::{is_collinear, IndexedMesh};
 pub use topology::{face_components, topology, Topology};
 
 /// A validated manifold, consistently oriented triangle mesh with vertex positions.
@@ -60,14 +60,8 @@ impl SurfaceMesh {
         }
         let connectivity = HalfedgeMesh::from_triangles(input.positions.len(), &input.triangles)?;
         let positions = VertexData::from_vec(input.positions.iter().map(|p| Vec3::new(p[0], p[1], p[2])).collect());
-        for (f, tri) in input.triangles.iter().enumerate() {
-            let [a, b, c] = tri.map(|i| positions.as_slice()[i as usize]);
-            let longest = (b - a).norm_squared().max((c - b).norm_squared()).max((a - c).norm_squared());
-            let doubled_area = (b - a).cross(&(c - a)).norm();
-            // Collinear to rounding: |cross| is then a few ulps of the longest edge squared.
-            if doubled_area <= 1e-14 * longest {
-                return Err(MeshError::DegenerateFace { face: f });
-            }
+        if let Some(f) = input.triangles.iter().position(|t| is_collinear(&input.positions, t)) {
+            return Err(MeshError::DegenerateFace { face: f });
         }
         Ok(SurfaceMesh { connectivity, positions })
     }

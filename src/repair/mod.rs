@@ -11,8 +11,9 @@
 //! 3. drop degenerate faces (a repeated vertex, or collinear corners);
 //! 4. drop duplicate faces (the same three vertices), keeping the first;
 //! 5. drop the faces beyond the second on every non-manifold edge;
-//! 6. orient every component consistently (breadth-first from its first
-//!    face); a non-orientable component (a Möbius strip) stays an error;
+//! 6. orient every component consistently ([`orient_consistently`], which
+//!    every load runs too); a non-orientable component (a Möbius strip)
+//!    stays an error;
 //! 7. split non-manifold vertices: each extra fan of faces gets its own copy;
 //! 8. remove vertices no face uses.
 //!
@@ -28,11 +29,13 @@
 //! assert_eq!((report.reoriented_faces, report.dropped_degenerate_faces), (1, 1));
 //! ```
 
+mod collinear;
 mod weld;
 
+pub use collinear::split_collinear_faces;
 pub use weld::{weld_tolerance, weld_vertices, WeldReport, DEFAULT_WELD_TOLERANCE};
 
-use crate::mesh::{IndexedMesh, MeshError};
+use crate::mesh::{is_collinear, IndexedMesh, MeshError};
 use serde::Serialize;
 use std::collections::HashMap;
 
@@ -119,7 +122,7 @@ pub fn repair(input: &IndexedMesh, options: &RepairOptions) -> Result<(IndexedMe
     report.dropped_duplicate_faces = before - triangles.len();
 
     report.dropped_non_manifold_faces = drop_non_manifold_edge_faces(&mut triangles);
-    report.reoriented_faces = orient(&mut triangles)?;
+    report.reoriented_faces = orient_consistently(&mut triangles)?;
 
     report.split_vertices = split_non_manifold_vertices(&mut positions, &mut triangles, |_| true, |_, _| None);
 
@@ -134,12 +137,7 @@ pub fn repair(input: &IndexedMesh, options: &RepairOptions) -> Result<(IndexedMe
 /// A repeated vertex, or corners collinear to rounding (the test of
 /// [`SurfaceMesh::new`](crate::mesh::SurfaceMesh::new)).
 fn is_degenerate(positions: &[[f64; 3]], t: &[u32; 3]) -> bool {
-    if t[0] == t[1] || t[1] == t[2] || t[2] == t[0] {
-        return true;
-    }
-    let [a, b, c] = t.map(|i| nalgebra::Vector3::from(positions[i as usize]));
-    let longest = (b - a).norm_squared().max((c - b).norm_squared()).max((a - c).norm_squared());
-    (b - a).cross(&(c - a)).norm() <= 1e-14 * longest
+    t[0] == t[1] || t[1] == t[2] || t[2] == t[0] || is_collinear(positions, t)
 }
 
 fn edge_key(a: u32, b: u32) -> (u32, u32) {
@@ -164,8 +162,15 @@ fn drop_non_manifold_edge_faces(triangles: &mut Vec<[u32; 3]>) -> usize {
 }
 
 /// Flips faces so that neighbours traverse shared edges in opposite
-/// directions; returns the number flipped.
-fn orient(triangles: &mut [[u32; 3]]) -> Result<usize, MeshError> {
+/// directions, each component towards the orientation most of its faces
+/// had (a file with a few reversed faces keeps the side its author chose);
+/// returns the number flipped. Faces are compared across edges of at most
+/// two faces each, as on a manifold.
+///
+/// # Errors
+/// [`MeshError::InconsistentOrientation`] for a non-orientable component
+/// (a Möbius strip), naming an edge where the two sides meet.
+pub fn orient_consistently(triangles: &mut [[u32; 3]]) -> Result<usize, MeshError> {
     let mut faces_of_edge: HashMap<(u32, u32), Vec<usize>> = HashMap::with_capacity(triangles.len() * 2);
     for (f, t) in triangles.iter().enumerate() {
         for i in 0..3 {
@@ -182,6 +187,8 @@ fn orient(triangles: &mut [[u32; 3]]) -> Result<usize, MeshError> {
         }
         visited[seed] = true;
         queue.push_back(seed);
+        // The component's faces, each with whether it was turned over.
+        let mut component: Vec<(usize, bool)> = vec![(seed, false)];
         while let Some(f) = queue.pop_front() {
             let t = triangles[f];
             for i in 0..3 {
@@ -199,16 +206,46 @@ fn orient(triangles: &mut [[u32; 3]]) -> Result<usize, MeshError> {
                     } else {
                         if !consistent {
                             triangles[g].swap(1, 2);
-                            flipped += 1;
                         }
+                        component.push((g, !consistent));
                         visited[g] = true;
                         queue.push_back(g);
                     }
                 }
             }
         }
+        let turned = component.iter().filter(|&&(_, turned)| turned).count();
+        if 2 * turned > component.len() {
+            // The seed was among the few: turn the whole component over, so
+            // that only the others changed.
+            for &(f, _) in &component {
+                triangles[f].swap(1, 2);
+            }
+            flipped += component.len() - turned;
+        } else {
+            flipped += turned;
+        }
     }
     Ok(flipped)
+}
+
+/// True when every edge of `triangles` has at most two faces and no face
+/// repeats a vertex: where [`orient_consistently`] can compare neighbours.
+pub fn is_edge_manifold(triangles: &[[u32; 3]]) -> bool {
+    let mut uses: HashMap<(u32, u32), u8> = HashMap::with_capacity(triangles.len() * 2);
+    for t in triangles {
+        if t[0] == t[1] || t[1] == t[2] || t[2] == t[0] {
+            return false;
+        }
+        for i in 0..3 {
+            let count = uses.entry(edge_key(t[i], t[(i + 1) % 3])).or_default();
+            *count += 1;
+            if *count > 2 {
+                return false;
+            }
+        }
+    }
+    true
 }
 
 /// Gives every fan of faces around a vertex `v` with `selected(v)` a vertex

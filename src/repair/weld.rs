@@ -39,13 +39,23 @@ pub struct WeldReport {
     /// Vertices used by a face that were merged into another one (the drop
     /// in the number of used vertices).
     pub merged_vertices: usize,
-    /// Faces that the weld collapsed (two corners merged into one vertex),
-    /// removed. Faces that already repeated a vertex are left for the mesh
-    /// validation to reject.
+    /// Faces with two corners on one vertex, removed: the weld merged them,
+    /// or the file named the vertex twice (an STL facet with two equal
+    /// corners). Such a face has no area, and its two other edges run
+    /// between the same two vertices both ways, so removing it leaves the
+    /// faces around it joined: it opens no hole.
     pub dropped_faces: usize,
     /// Vertex copies kept apart because merging them would have joined
     /// separate fans of faces at one point (a pinch, which no manifold has).
     pub kept_apart: usize,
+    /// Faces turned over after the weld so that every component is
+    /// consistently oriented, towards the side most of its faces had
+    /// ([`super::orient_consistently`]; left to `repair` when it runs).
+    pub reoriented_faces: usize,
+    /// Faces with three distinct but collinear corners (zero area) taken
+    /// out by splitting the neighbour across their long edge at the middle
+    /// corner ([`super::split_collinear_faces`]; `repair` drops them instead).
+    pub collinear_faces: usize,
 }
 
 /// Welds the vertices of `mesh` closer than `tolerance × diagonal` (through
@@ -68,7 +78,7 @@ pub fn weld_vertices(mesh: &mut IndexedMesh, tolerance: f64) -> WeldReport {
     let mut original = Vec::with_capacity(before);
     mesh.triangles.retain_mut(|t| {
         let welded = t.map(|i| representative[i as usize]);
-        let collapsed = has_repeated_vertex(&welded) && !has_repeated_vertex(t);
+        let collapsed = has_repeated_vertex(&welded);
         if !collapsed {
             original.push(*t);
         }
@@ -87,6 +97,8 @@ pub fn weld_vertices(mesh: &mut IndexedMesh, tolerance: f64) -> WeldReport {
         merged_vertices: used_before.saturating_sub(used_vertex_count(mesh)),
         dropped_faces,
         kept_apart,
+        reoriented_faces: 0,
+        collinear_faces: 0,
     }
 }
 
@@ -228,18 +240,19 @@ mod tests {
     }
 
     #[test]
-    fn a_face_collapsed_by_the_weld_is_dropped_and_counted() {
+    fn faces_on_two_equal_corners_are_dropped_and_counted() {
         let mut square = shapes::square_grid(2);
+        let original = square.triangles.clone();
         let n = square.positions.len() as u32;
         // A sliver on the edge 4–5 whose apex is vertex 4 again, 1e-13 away.
         square.positions.push([0.5 + 1e-13, 0.5, 0.0]);
         square.triangles.push([4, 5, n]);
-        // And a face that repeats a vertex in the file: not the weld's doing.
+        // And a face that repeats a vertex in the file (an STL facet with
+        // two equal corners): no area either, dropped the same way.
         square.triangles.push([0, 0, 1]);
         let report = weld_vertices(&mut square, DEFAULT_WELD_TOLERANCE);
-        assert_eq!((report.merged_vertices, report.dropped_faces), (1, 1));
-        assert!(square.triangles.contains(&[0, 0, 1]), "a face degenerate in the file is kept for validation to reject");
-        assert!(!square.triangles.contains(&[4, 5, 4]));
+        assert_eq!((report.merged_vertices, report.dropped_faces), (1, 2));
+        assert_eq!(square.triangles, original, "the grid's own faces, untouched");
     }
 
     #[test]

@@ -90,10 +90,14 @@ export interface WeldReport {
   tolerance: number;
   /** Used vertices merged into another one. */
   merged_vertices: number;
-  /** Faces the weld collapsed (two corners merged), removed. */
+  /** Faces with two corners on one vertex (merged by the weld, or named twice in the file), removed: they have no area and removing them opens no hole. */
   dropped_faces: number;
   /** Vertex copies kept apart because merging them would have pinched two fans of faces. */
   kept_apart: number;
+  /** Faces turned over after the weld so that every component is consistently oriented (towards the side most of its faces had); 0 with `repair: true`, whose report counts them. */
+  reoriented_faces: number;
+  /** Faces with three distinct but collinear corners (zero area) taken out by splitting the neighbour across their long edge at the middle corner; 0 with `repair: true`, which drops them. */
+  collinear_faces: number;
 }
 
 /** Summary of a mesh; identical to the JSON that `ricciquad info` prints. */
