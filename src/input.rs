@@ -21,8 +21,7 @@
 //! Faces of zero area with three distinct corners (a mended T-junction, a
 //! thin facet float32 rounded flat) are taken out by splitting their
 //! neighbour at the middle corner ([`crate::repair::split_collinear_faces`]),
-//! which keeps the surface closed; a face that repeats a vertex stays
-//! `degenerate_face`.
+//! which keeps the surface closed.
 
 use crate::error::Error;
 use crate::io::{read_mesh, Format};

@@ -1,6 +1,8 @@
 //! Explicit, reported input repair (`--repair` in the CLI, `repair: true` in
 //! JavaScript). Without it, every problem fixed here is a typed error from
-//! [`SurfaceMesh::new`](crate::mesh::SurfaceMesh::new).
+//! [`SurfaceMesh::new`](crate::mesh::SurfaceMesh::new), except those every
+//! load mends on its own ([`crate::input`]): faces with two corners on one
+//! vertex, reversed faces and faces of three collinear corners.
 //!
 //! The steps, in order, each counted in the [`RepairReport`]:
 //! 1. drop faces touching a vertex with a NaN or infinite coordinate;
