@@ -64,7 +64,7 @@ impl HalfedgeMesh {
                     return Err(MeshError::IndexOutOfRange { face: f, index: i as u64, vertex_count });
                 }
             }
-            if tri[0] == tri[1] || tri[1] == tri[2] || tri[2] == tri[0] {
+            if super::has_repeated_vertex(tri) {
                 return Err(MeshError::DegenerateFace { face: f });
             }
         }

@@ -12,6 +12,11 @@ pub struct IndexedMesh {
     pub triangles: Vec<[u32; 3]>,
 }
 
+/// A triangle that names one vertex twice: no area, whatever the positions.
+pub fn has_repeated_vertex(t: &[u32; 3]) -> bool {
+    t[0] == t[1] || t[1] == t[2] || t[2] == t[0]
+}
+
 /// Corners of `t` collinear to rounding: twice its area at most 1e-14 of
 /// its longest edge squared (a few ulps: the cross product of two parallel
 /// edges rounds to that). The test every validation and repair uses for a

@@ -34,7 +34,7 @@ pub use error::MeshError;
 pub use geometry::*;
 pub use halfedge::{HalfedgeMesh, Outgoing};
 pub use ids::{ids, EdgeData, EdgeId, ElementData, ElementId, FaceData, FaceId, HalfedgeData, HalfedgeId, VertexData, VertexId};
-pub use indexed::{is_collinear, IndexedMesh};
+pub use indexed::{has_repeated_vertex, is_collinear, IndexedMesh};
 pub use topology::{face_components, topology, Topology};
 
 /// A validated manifold, consistently oriented triangle mesh with vertex positions.

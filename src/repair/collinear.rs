@@ -12,7 +12,7 @@
 //! bounded number of times; what is left is the validation's
 //! `degenerate_face`.
 
-use crate::mesh::{is_collinear, IndexedMesh};
+use crate::mesh::{has_repeated_vertex, is_collinear, IndexedMesh};
 use std::collections::HashMap;
 
 /// Rounds of splits; a stack of flat faces deeper than this stays an error.
@@ -28,7 +28,7 @@ pub fn split_collinear_faces(mesh: &mut IndexedMesh) -> usize {
         let flat: Vec<usize> = (0..mesh.triangles.len())
             .filter(|&f| {
                 let t = mesh.triangles[f];
-                t[0] != t[1] && t[1] != t[2] && t[2] != t[0] && is_collinear(&mesh.positions, &t)
+                !has_repeated_vertex(&t) && is_collinear(&mesh.positions, &t)
             })
             .collect();
         if flat.is_empty() {

@@ -37,7 +37,7 @@ mod weld;
 pub use collinear::split_collinear_faces;
 pub use weld::{weld_tolerance, weld_vertices, WeldReport, DEFAULT_WELD_TOLERANCE};
 
-use crate::mesh::{is_collinear, IndexedMesh, MeshError};
+use crate::mesh::{has_repeated_vertex, is_collinear, IndexedMesh, MeshError};
 use serde::Serialize;
 use std::collections::HashMap;
 
@@ -139,7 +139,7 @@ pub fn repair(input: &IndexedMesh, options: &RepairOptions) -> Result<(IndexedMe
 /// A repeated vertex, or corners collinear to rounding (the test of
 /// [`SurfaceMesh::new`](crate::mesh::SurfaceMesh::new)).
 fn is_degenerate(positions: &[[f64; 3]], t: &[u32; 3]) -> bool {
-    t[0] == t[1] || t[1] == t[2] || t[2] == t[0] || is_collinear(positions, t)
+    has_repeated_vertex(t) || is_collinear(positions, t)
 }
 
 fn edge_key(a: u32, b: u32) -> (u32, u32) {
@@ -236,7 +236,7 @@ pub fn orient_consistently(triangles: &mut [[u32; 3]]) -> Result<usize, MeshErro
 pub fn is_edge_manifold(triangles: &[[u32; 3]]) -> bool {
     let mut uses: HashMap<(u32, u32), u8> = HashMap::with_capacity(triangles.len() * 2);
     for t in triangles {
-        if t[0] == t[1] || t[1] == t[2] || t[2] == t[0] {
+        if has_repeated_vertex(t) {
             return false;
         }
         for i in 0..3 {

@@ -13,7 +13,7 @@
 use serde::Serialize;
 use std::collections::HashMap;
 
-use crate::mesh::IndexedMesh;
+use crate::mesh::{has_repeated_vertex, IndexedMesh};
 
 /// The default weld tolerance, as a fraction of the bounding-box diagonal.
 pub const DEFAULT_WELD_TOLERANCE: f64 = 1e-9;
@@ -100,10 +100,6 @@ pub fn weld_vertices(mesh: &mut IndexedMesh, tolerance: f64) -> WeldReport {
         reoriented_faces: 0,
         collinear_faces: 0,
     }
-}
-
-fn has_repeated_vertex(t: &[u32; 3]) -> bool {
-    t[0] == t[1] || t[1] == t[2] || t[2] == t[0]
 }
 
 fn used_vertex_count(mesh: &IndexedMesh) -> usize {
