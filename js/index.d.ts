@@ -496,7 +496,7 @@ export interface HausdorffDistance {
   two_sided: number;
   /** `two_sided` / the input's bounding-box diagonal. */
   relative: number;
-  /** Mean of both sample sets' distances / the diagonal. */
+  /** Mean distance over every eighth point of both sample sets / the diagonal. */
   mean_relative: number;
 }
 

@@ -83,7 +83,7 @@ pub use report::{
     FEATURE_TOLERANCE,
 };
 pub use spatial::{ClosestPrimitive, PrimitiveGrid};
-pub(crate) use report::SurfaceSamples;
+pub(crate) use report::{directed_distance, face_neighbors, SurfaceSamples};
 pub(crate) use spatial::{closest_on_segment, closest_on_triangle};
 pub use topology::{poly_topology, PolyTopology};
 

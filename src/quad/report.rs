@@ -59,7 +59,8 @@ pub struct HausdorffDistance {
     pub two_sided: f64,
     /// `two_sided` divided by the input's bounding-box diagonal.
     pub relative: f64,
-    /// Mean of both sample sets' distances, relative to the diagonal.
+    /// Mean distance over every eighth point of both sample sets (vertices
+    /// first, then the samples), relative to the diagonal.
     pub mean_relative: f64,
 }
 
@@ -270,68 +271,132 @@ impl<'a> DistanceWalk<'a> {
 /// the two directed maxima, each over every vertex of one surface and its
 /// dense area-uniform samples ([`SurfaceSamples`]) against the other
 /// (Cignoni, Rocchini, Scopigno 1998, "Metro: measuring error on simplified
-/// surfaces": sampled one-sided distances, taken both ways).
+/// surfaces": sampled one-sided distances, taken both ways). The maxima are
+/// exact over every sample, found with an early break
+/// ([`directed_distance`]); the mean is over every [`MEAN_STRIDE`]-th point.
 pub fn hausdorff_distance(quad: &QuadMesh, input: &SurfaceMesh) -> HausdorffDistance {
     hausdorff_with(&input_grid(input), quad, input, input.bbox_diagonal())
 }
 
 fn hausdorff_with(input_grid: &PrimitiveGrid, quad: &QuadMesh, input: &SurfaceMesh, diagonal: f64) -> HausdorffDistance {
     let triangles = quad_triangles(quad);
-    let samples = SurfaceSamples::of(&triangles);
     let mut used = vec![false; quad.positions.len()];
     for &v in quad.faces().flatten() {
         used[v as usize] = true;
     }
     let vertices = quad.positions.iter().zip(&used).filter(|(_, &u)| u).map(|(&p, _)| to_vec3(p));
-    let (mut forward, mut forward_sum, mut forward_count) = (0.0f64, 0.0, 0usize);
-    let mut walk = DistanceWalk::over(input_grid);
-    for p in vertices.chain(samples.points.iter().copied()) {
-        let d = walk.distance(&p);
-        forward = forward.max(d);
-        forward_sum += d;
-        forward_count += 1;
-    }
-    let backward = input_side_distances(&PrimitiveGrid::triangles(triangles), input);
-    let backward_max = backward.per_face.iter().fold(0.0f64, |m, &d| m.max(d));
-    let two_sided = forward.max(backward_max);
-    let mean = (forward_sum + backward.sum) / (forward_count + backward.count).max(1) as f64;
+    let quad_samples = SurfaceSamples::of(&triangles);
+    let forward =
+        directed_distance(input_grid, &face_neighbors(input), vertices.chain(quad_samples.points.iter().copied()), MEAN_STRIDE);
+    let p = input.positions();
+    let input_triangles: Vec<[Vec3; 3]> = input.faces().map(|f| input.face_vertices(f).map(|v| p[v])).collect();
+    let input_samples = SurfaceSamples::of(&input_triangles);
+    let input_points = p.as_slice().iter().copied().chain(input_samples.points.iter().copied());
+    // The quad mesh's triangles come without adjacency: the hint alone.
+    let backward = directed_distance(&PrimitiveGrid::triangles(triangles), &[], input_points, MEAN_STRIDE);
+    let two_sided = forward.max.max(backward.max);
+    let mean = (forward.sum + backward.sum) / (forward.count + backward.count).max(1) as f64;
     HausdorffDistance {
-        quad_to_input: forward,
-        input_to_quad: backward_max,
+        quad_to_input: forward.max,
+        input_to_quad: backward.max,
         two_sided,
         relative: two_sided / diagonal,
         mean_relative: mean / diagonal,
     }
 }
 
-/// The input side of the Hausdorff distance: per input face the largest
-/// distance to the quad mesh of its corners and its dense samples, and the
-/// sum and count of all those distances (each vertex counted once).
-struct InputSideDistances {
-    per_face: Vec<f64>,
-    sum: f64,
-    count: usize,
+/// Every this many points of a directed distance is measured exactly for
+/// the mean ([`HausdorffDistance::mean_relative`]); the others only as far
+/// as the maximum needs. A regular subset of area-uniform samples is
+/// area-uniform too, so the mean is the same estimate at an eighth of the
+/// exact closest-point searches.
+const MEAN_STRIDE: usize = 8;
+
+/// A directed distance from a run of points to a surface: the largest one
+/// over all points (exact) and the sum over the points measured for the mean.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct DirectedDistance {
+    pub(crate) max: f64,
+    pub(crate) sum: f64,
+    pub(crate) count: usize,
 }
 
-fn input_side_distances(quad_grid: &PrimitiveGrid, input: &SurfaceMesh) -> InputSideDistances {
+/// The largest distance from `points` to the primitives of `grid`, with
+/// the early break of Taha & Hanbury 2015 ("An efficient algorithm for
+/// calculating the exact Hausdorff distance", §4.2): a point within the
+/// largest distance so far of the previous point's closest primitive, or of
+/// a primitive next to it (`neighbors`, the grid's faces' adjacency; empty
+/// for none), cannot raise the maximum, so most points cost one distance
+/// test instead of a grid search; the maximum is the same as without the
+/// break. Every `mean_stride`-th point (none for 0) is also measured
+/// exactly and summed. Points that follow each other on the surface (the
+/// samples of one triangle, in order) make the break fire most.
+pub(crate) fn directed_distance(
+    grid: &PrimitiveGrid,
+    neighbors: &[[u32; 3]],
+    points: impl IntoIterator<Item = Vec3>,
+    mean_stride: usize,
+) -> DirectedDistance {
+    let mut out = DirectedDistance::default();
+    let mut seed: Option<usize> = None;
+    for (i, p) in points.into_iter().enumerate() {
+        if mean_stride > 0 && i % mean_stride == 0 {
+            if let Some(hit) = grid.closest_near(&p, seed) {
+                out.max = out.max.max(hit.distance);
+                out.sum += hit.distance;
+                out.count += 1;
+                seed = Some(hit.index);
+            }
+            continue;
+        }
+        if let Some(k) = seed {
+            let near = |k: usize| grid.distance_to_primitive(k, &p) <= out.max;
+            if near(k) {
+                continue;
+            }
+            if let Some(&next) = neighbors.get(k).and_then(|n| n.iter().find(|&&g| near(g as usize))) {
+                seed = Some(next as usize);
+                continue;
+            }
+        }
+        if let Some(hit) = grid.closest_unless_within(&p, out.max) {
+            out.max = out.max.max(hit.distance);
+            seed = Some(hit.index);
+        }
+    }
+    out
+}
+
+/// The faces across the three edges of every face (itself across a boundary edge).
+pub(crate) fn face_neighbors(mesh: &SurfaceMesh) -> Vec<[u32; 3]> {
+    mesh.faces()
+        .map(|f| {
+            let mut out = [f.0; 3];
+            for (slot, h) in out.iter_mut().zip(mesh.face_halfedges(f)) {
+                if let Some(g) = mesh.face(mesh.twin(h)) {
+                    *slot = g.0;
+                }
+            }
+            out
+        })
+        .collect()
+}
+
+/// Per input face the largest distance to the quad mesh (`quad_grid`) of
+/// its corners and its dense samples.
+fn input_side_distances(quad_grid: &PrimitiveGrid, input: &SurfaceMesh) -> Vec<f64> {
     let p = input.positions();
     let mut walk = DistanceWalk::over(quad_grid);
     let at_vertices: Vec<f64> = p.as_slice().iter().map(|q| walk.distance(q)).collect();
     let triangles: Vec<[Vec3; 3]> = input.faces().map(|f| input.face_vertices(f).map(|v| p[v])).collect();
     let samples = SurfaceSamples::of(&triangles);
-    let mut sum: f64 = at_vertices.iter().sum();
-    let per_face = input
+    input
         .faces()
         .map(|f| {
             let corners = input.face_vertices(f).iter().fold(0.0f64, |m, v| m.max(at_vertices[v.idx()]));
-            samples.of_triangle(f.idx()).iter().fold(corners, |m, q| {
-                let d = walk.distance(q);
-                sum += d;
-                m.max(d)
-            })
+            samples.of_triangle(f.idx()).iter().fold(corners, |m, q| m.max(walk.distance(q)))
         })
-        .collect();
-    InputSideDistances { per_face, sum, count: at_vertices.len() + samples.points.len() }
+        .collect()
 }
 
 /// How far each input face lies from `quad`: the largest distance of its
@@ -339,7 +404,7 @@ fn input_side_distances(quad_grid: &PrimitiveGrid, input: &SurfaceMesh) -> Input
 /// per face; its maximum is `input_to_quad`), which says where
 /// [`crate::param::sizing`] should refine.
 pub fn input_face_distances(quad: &QuadMesh, input: &SurfaceMesh) -> FaceData<f64> {
-    FaceData::from_vec(input_side_distances(&PrimitiveGrid::triangles(quad_triangles(quad)), input).per_face)
+    FaceData::from_vec(input_side_distances(&PrimitiveGrid::triangles(quad_triangles(quad)), input))
 }
 
 /// The closest-point grid over the input's faces (indices are face ids).

@@ -11,7 +11,7 @@
 //! instead of a grid search.
 
 use crate::mesh::{SurfaceMesh, Vec3};
-use crate::quad::{PrimitiveGrid, SurfaceSamples};
+use crate::quad::{directed_distance, face_neighbors, PrimitiveGrid, SurfaceSamples};
 
 /// Two-sided Hausdorff distance between `output` and `input` (absolute),
 /// `input_grid` being the grid over the input's faces in face order.
@@ -28,48 +28,10 @@ fn triangles(mesh: &SurfaceMesh) -> Vec<[Vec3; 3]> {
     mesh.faces().map(|f| mesh.face_vertices(f).map(|v| p[v])).collect()
 }
 
-/// The faces across the three edges of every face (itself across a boundary edge).
-fn face_neighbors(mesh: &SurfaceMesh) -> Vec<[u32; 3]> {
-    mesh.faces()
-        .map(|f| {
-            let mut out = [f.0; 3];
-            for (slot, h) in out.iter_mut().zip(mesh.face_halfedges(f)) {
-                if let Some(g) = mesh.face(mesh.twin(h)) {
-                    *slot = g.0;
-                }
-            }
-            out
-        })
-        .collect()
-}
-
-/// The largest distance from `vertices` and the samples of `triangles` to
-/// the primitives of `grid` (faces, `neighbors` their adjacency), with the
-/// early break (see the module docs): a sample within the largest distance
-/// so far of the previous sample's closest face or of a face next to it
-/// needs no search.
+/// The largest distance from `vertices` and the quality report's dense
+/// samples of `triangles` (in their order, triangle by triangle, so that
+/// consecutive samples are near each other) to `grid`.
 fn directed(grid: &PrimitiveGrid, neighbors: &[[u32; 3]], vertices: &[Vec3], triangles: &[[Vec3; 3]]) -> f64 {
-    let mut largest = 0.0f64;
-    let mut seed: Option<usize> = None;
-    let mut visit = |p: &Vec3| {
-        if let Some(k) = seed {
-            let near = |k: usize| grid.distance_to_primitive(k, p) <= largest;
-            if near(k) {
-                return;
-            }
-            if let Some(&next) = neighbors[k].iter().find(|&&g| near(g as usize)) {
-                seed = Some(next as usize);
-                return;
-            }
-        }
-        if let Some(hit) = grid.closest_unless_within(p, largest) {
-            largest = largest.max(hit.distance);
-            seed = Some(hit.index);
-        }
-    };
-    vertices.iter().for_each(&mut visit);
-    // The quality report's dense samples, in their order (triangle by
-    // triangle, so that consecutive samples are near each other).
-    SurfaceSamples::of(triangles).points.iter().for_each(&mut visit);
-    largest
+    let samples = SurfaceSamples::of(triangles);
+    directed_distance(grid, neighbors, vertices.iter().chain(&samples.points).copied(), 0).max
 }
