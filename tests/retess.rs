@@ -79,6 +79,29 @@ fn a_fanned_cylinder_gets_well_shaped_triangles_on_the_same_surface() {
     assert!(degree(&r.mesh) <= 12, "the fans are gone: valence {}", degree(&r.mesh));
 }
 
+/// A coarsely faceted cylinder (16 sides, each rim turning by 22.5° at
+/// every vertex) at triangles a little shorter than its sides (0.3 against
+/// 0.39), so that splits leave its kinks off-centre: a rim vertex may
+/// slide along the rim or be collapsed only while the chords stay within
+/// the deviation budget, so every kink of the input rims stays on the
+/// re-tessellated rims (sliding them, as smoothing did, cut the corners of
+/// the polygon by 0.5% of the diagonal and the quads followed the cut).
+#[test]
+fn a_faceted_rim_keeps_its_kinks() {
+    let mesh = SurfaceMesh::new(&common::fanned_cylinder(16, 1)).unwrap();
+    let (features, r) = retessellated(&mesh, 0.3);
+    assert_keeps_the_input(&mesh, &features, &r);
+    let budget = RetessOptions::with_edge_length(0.3).max_deviation * mesh.bbox_diagonal();
+    let p = r.mesh.positions();
+    let rims = PrimitiveGrid::segments(r.features.edges.iter().map(|&e| r.mesh.edge_vertices(e).map(|v| p[v])).collect());
+    for &e in &features.edges {
+        for v in mesh.edge_vertices(e) {
+            let d = rims.closest(&mesh.positions()[v]).unwrap().distance;
+            assert!(d <= budget, "input rim vertex {v} is {d} off the re-tessellated rims (budget {budget})");
+        }
+    }
+}
+
 /// A cube (eight corners, twelve straight creases) made coarser and finer:
 /// the creases and corners stay, and the triangle count follows the
 /// requested length.

@@ -37,7 +37,7 @@ const WILD: &[(&str, i64, usize, bool)] = &[
 /// the others are the open part of issue 17 (docs/ARCHITECTURE.md,
 /// "Current limits").
 const ACCEPTABLE: &[&str] =
-    &["abc4.stl", "abc9.stl", "busted.STL", "groups.obj", "oblong.off", "plate_holes.STL", "u_arch.off"];
+    &["abc4.stl", "abc9.stl", "angle_block.STL", "busted.STL", "groups.obj", "oblong.off", "u_arch.off"];
 
 /// What one run gave.
 enum Outcome {

@@ -26,10 +26,13 @@
 //! Feature curves and boundaries are constrained polylines, as in CGAL's
 //! `isotropic_remeshing` with protected constraints: their edges are never
 //! flipped, a curve vertex is only collapsed along its curve and moves
-//! only along it (projected onto the input curve's segments), corners never
-//! move. Every other vertex stays on the input surface *within its patch*
-//! (the region between feature curves it started in: projecting onto the
-//! nearest input face could jump across a crease).
+//! only along it (projected onto the input curve's segments), and on a
+//! feature curve only while the input curve between its neighbours stays
+//! within the deviation budget of the new chords ([`InputCurve`]: the
+//! kinks of a coarsely faceted rim stay), corners never move. Every other
+//! vertex stays on the input surface *within its patch* (the region
+//! between feature curves it started in: projecting onto the nearest input
+//! face could jump across a crease).
 //!
 //! Guarantees of [`Retessellation`], checked in `tests/retess.rs`: the
 //! same topology (one component in, one out, the genus and boundary loops
@@ -150,9 +153,9 @@ pub fn retessellate(mesh: &SurfaceMesh, features: &Features, options: &RetessOpt
     let mut dynamic = surface.dynamic_mesh(mesh, &protected);
     for _ in 0..options.iterations {
         let splits = split_long_edges(&mut dynamic, &surface, deviation);
-        let collapses = collapse_short_edges(&mut dynamic, deviation);
+        let collapses = collapse_short_edges(&mut dynamic, &surface, deviation);
         let flips = equalize_valences(&mut dynamic, deviation);
-        let moves = smooth(&mut dynamic, &surface);
+        let moves = smooth(&mut dynamic, &surface, deviation);
         // A round that changed nothing leaves the next one nothing to do.
         if splits + collapses + flips + moves == 0 {
             break;
@@ -271,8 +274,10 @@ struct InputSurface<'a> {
     faces: PrimitiveGrid,
     face_patch: FaceData<u32>,
     segments: PrimitiveGrid,
-    segment_curve: Vec<u32>,
+    /// Per segment of `segments`: its curve and its index along that curve.
+    segment_of: Vec<(u32, u32)>,
     segment_ends: Vec<[VertexId; 2]>,
+    curves: Vec<InputCurve>,
     size: VertexData<f64>,
     /// A point this close to an input face of its patch is on it (rounding):
     /// its projection is the point itself, found without searching further.
@@ -287,17 +292,18 @@ impl<'a> InputSurface<'a> {
         let positions = mesh.positions();
         let faces = PrimitiveGrid::triangles(mesh.faces().map(|f| mesh.face_vertices(f).map(|v| positions[v])).collect());
         let face_patch = patches(mesh, &features.is_feature);
-        let mut segment_curve = Vec::new();
+        let curves: Vec<InputCurve> = features.curves.iter().map(|c| InputCurve::new(mesh, c)).collect();
+        let mut segment_of = Vec::new();
         let mut segment_ends = Vec::new();
         for (c, curve) in features.curves.iter().enumerate() {
-            for &e in &curve.edges {
-                segment_curve.push(c as u32);
+            for (i, &e) in curve.edges.iter().enumerate() {
+                segment_of.push((c as u32, i as u32));
                 segment_ends.push(mesh.edge_vertices(e));
             }
         }
         let segments = PrimitiveGrid::segments(segment_ends.iter().map(|&[a, b]| [positions[a], positions[b]]).collect());
         let on_surface = ON_SURFACE * mesh.bbox_diagonal();
-        InputSurface { mesh, faces, face_patch, segments, segment_curve, segment_ends, size, on_surface }
+        InputSurface { mesh, faces, face_patch, segments, segment_of, segment_ends, curves, size, on_surface }
     }
 
     /// The input as a [`DynamicMesh`] with every vertex's constraint.
@@ -336,15 +342,135 @@ impl<'a> InputSurface<'a> {
         (hit.point, (0..3).map(|i| w[i] * self.size[corners[i]]).sum())
     }
 
-    /// The closest point to `p` on the input segments of `curve`, and the size there.
-    fn onto_curve(&self, p: &Vec3, curve: u32) -> (Vec3, f64) {
-        let hit = self.segments.closest_where(p, |k| self.segment_curve[k] == curve);
-        let Some(hit) = hit else { return (*p, self.size.as_slice()[0]) };
+    /// The closest point to `p` on the input segments of `curve`.
+    fn onto_curve(&self, p: &Vec3, curve: u32) -> CurvePoint {
+        let hit = self.segments.closest_where(p, |k| self.segment_of[k].0 == curve);
+        let Some(hit) = hit else { return CurvePoint { point: *p, size: self.size.as_slice()[0], arc: 0.0 } };
         let [a, b] = self.segment_ends[hit.index];
         let positions = self.mesh.positions();
         let length = (positions[b] - positions[a]).norm();
         let t = if length > 0.0 { ((hit.point - positions[a]).norm() / length).clamp(0.0, 1.0) } else { 0.0 };
-        (hit.point, (1.0 - t) * self.size[a] + t * self.size[b])
+        let input = &self.curves[curve as usize];
+        let i = self.segment_of[hit.index].1 as usize;
+        let from_start = (hit.point - positions[input.vertices[i]]).norm().min(length);
+        CurvePoint { point: hit.point, size: (1.0 - t) * self.size[a] + t * self.size[b], arc: input.arc[i] + from_start }
+    }
+
+    /// Where `p` (a point of `curve`) lies along it, as [`Self::onto_curve`] finds it.
+    fn arc_of(&self, p: &Vec3, curve: u32) -> f64 {
+        self.onto_curve(p, curve).arc
+    }
+
+    /// How far the input `curve` strays from the chords that replace its
+    /// piece through `middle`: the chords `first`–`middle`–`last` when
+    /// `joined` is false (a vertex moved along the curve), the chord
+    /// `first`–`last` when it is true (`middle` collapsed). Each point is
+    /// on the curve, with its arc length. Infinite when `middle` does not
+    /// lie between the other two (an open curve).
+    fn chord_stray(&self, curve: u32, [first, middle, last]: [(Vec3, f64); 3], joined: bool) -> f64 {
+        let input = &self.curves[curve as usize];
+        if input.on_boundary {
+            // A boundary slides freely: only a removed vertex is held to the budget.
+            return if joined { (crate::quad::closest_on_segment(&middle.0, &first.0, &last.0) - middle.0).norm() } else { 0.0 };
+        }
+        let Some(forward) = input.runs_forward(first.1, middle.1, last.1) else { return f64::INFINITY };
+        let (start, end) = if forward { (first, last) } else { (last, first) };
+        if joined {
+            return input.stray(self.mesh, start, end);
+        }
+        input.stray(self.mesh, start, middle).max(input.stray(self.mesh, middle, end))
+    }
+}
+
+/// A point on an input curve: where it is, the sizing field there and its
+/// arc length from the curve's first vertex.
+#[derive(Clone, Copy, Debug)]
+struct CurvePoint {
+    point: Vec3,
+    size: f64,
+    arc: f64,
+}
+
+/// One constrained curve of the input as a polyline parameterized by arc
+/// length, so that how far a chord between two of its points strays from
+/// it can be measured: a curve vertex slides along its curve and may be
+/// collapsed only while the chords stay within the deviation budget, which
+/// keeps the kinks of a coarsely faceted curve (a 16-gon rim) in place.
+#[derive(Clone, Debug)]
+struct InputCurve {
+    /// The curve's vertices in order; a closed curve's first is repeated at the end.
+    vertices: Vec<VertexId>,
+    /// Arc length at each of `vertices`.
+    arc: Vec<f64>,
+    /// True when arc lengths wrap around: a closed curve, or one that
+    /// leaves a corner and comes back to it.
+    periodic: bool,
+    /// A boundary: it slides freely (see [`InputSurface::chord_stray`]).
+    on_boundary: bool,
+}
+
+impl InputCurve {
+    fn new(mesh: &SurfaceMesh, curve: &crate::features::FeatureCurve) -> Self {
+        let positions = mesh.positions();
+        let mut vertices = curve.vertices.clone();
+        if curve.closed {
+            vertices.extend(curve.vertices.first().copied());
+        }
+        let mut arc = Vec::with_capacity(vertices.len());
+        let mut length = 0.0;
+        for (i, &v) in vertices.iter().enumerate() {
+            if i > 0 {
+                length += (positions[v] - positions[vertices[i - 1]]).norm();
+            }
+            arc.push(length);
+        }
+        let periodic = vertices.len() > 2 && vertices.first() == vertices.last();
+        InputCurve { vertices, arc, periodic, on_boundary: curve.on_boundary }
+    }
+
+    fn length(&self) -> f64 {
+        self.arc.last().copied().unwrap_or(0.0)
+    }
+
+    /// Whether going forward from arc `a` reaches `v` before `b` (`Some(true)`),
+    /// going backward does (`Some(false)`), or neither (`None`, an open curve).
+    fn runs_forward(&self, a: f64, v: f64, b: f64) -> Option<bool> {
+        if self.periodic {
+            let length = self.length();
+            let ahead = |from: f64, to: f64| (to - from).rem_euclid(length);
+            return Some(ahead(a, v) <= ahead(a, b));
+        }
+        if a <= v && v <= b {
+            Some(true)
+        } else if b <= v && v <= a {
+            Some(false)
+        } else {
+            None
+        }
+    }
+
+    /// The largest distance of the curve's vertices strictly between the
+    /// two points (going forward from `start` to `end`, wrapping around a
+    /// periodic curve) from the chord joining them. The distance to a
+    /// segment is convex along each input segment, so the vertices bound it
+    /// everywhere.
+    fn stray(&self, mesh: &SurfaceMesh, (start, s0): (Vec3, f64), (end, s1): (Vec3, f64)) -> f64 {
+        let positions = mesh.positions();
+        let inside = |range: std::ops::Range<f64>| {
+            let first = self.arc.partition_point(|&s| s <= range.start);
+            let last = self.arc.partition_point(|&s| s < range.end);
+            self.vertices[first..last.max(first)]
+                .iter()
+                .map(|&v| (crate::quad::closest_on_segment(&positions[v], &start, &end) - positions[v]).norm())
+                .fold(0.0f64, f64::max)
+        };
+        if s0 <= s1 {
+            inside(s0..s1)
+        } else if self.periodic {
+            inside(s0..f64::INFINITY).max(inside(f64::NEG_INFINITY..s1))
+        } else {
+            f64::INFINITY
+        }
     }
 }
 
@@ -464,7 +590,10 @@ fn split_long_edges(mesh: &mut DynamicMesh, surface: &InputSurface, deviation: f
 fn split_at_middle(mesh: &mut DynamicMesh, surface: &InputSurface, a: u32, b: u32) -> u32 {
     let middle = 0.5 * (mesh.positions[a as usize] + mesh.positions[b as usize]);
     let (p, size) = match mesh.curve_edge(a, b) {
-        Some(curve) => surface.onto_curve(&middle, curve),
+        Some(curve) => {
+            let on = surface.onto_curve(&middle, curve);
+            (on.point, on.size)
+        }
         None => surface.onto_patch(&middle, mesh.patch[mesh.edge_faces(a, b)[0] as usize]),
     };
     mesh.split(a, b, p, size)
@@ -522,7 +651,7 @@ fn open_boundary_spikes(mesh: &mut DynamicMesh, surface: &InputSurface) -> usize
 /// where the constraints, the topology and the geometry allow
 /// ([`collapse_keeps_geometry`]): the freer end goes onto the other.
 /// Returns the number of collapses.
-fn collapse_short_edges(mesh: &mut DynamicMesh, deviation: f64) -> usize {
+fn collapse_short_edges(mesh: &mut DynamicMesh, surface: &InputSurface, deviation: f64) -> usize {
     let mut collapses = 0;
     // Only the short edges, shortest first (a collapse changes the lengths
     // around it, so each is tested again when its turn comes).
@@ -547,7 +676,7 @@ fn collapse_short_edges(mesh: &mut DynamicMesh, deviation: f64) -> usize {
         };
         let order = if freedom(a) <= freedom(b) { [(a, b), (b, a)] } else { [(b, a), (a, b)] };
         for (removed, kept) in order {
-            if mesh.can_collapse(removed, kept) && collapse_keeps_geometry(mesh, removed, kept, deviation) {
+            if mesh.can_collapse(removed, kept) && collapse_keeps_geometry(mesh, surface, removed, kept, deviation) {
                 mesh.collapse(removed, kept);
                 collapses += 1;
                 break;
@@ -560,8 +689,9 @@ fn collapse_short_edges(mesh: &mut DynamicMesh, deviation: f64) -> usize {
 /// Whether moving `removed` onto `kept` leaves every changed face turned by
 /// less than 45°, not degenerate and with no edge over the split length, and
 /// the removed vertex (a point of the input) within `deviation` of the new
-/// faces (and of the new curve segment, for a curve vertex).
-fn collapse_keeps_geometry(mesh: &DynamicMesh, removed: u32, kept: u32, deviation: f64) -> bool {
+/// faces, and for a curve vertex the input curve between its new
+/// neighbours within `deviation` of the segment that joins them.
+fn collapse_keeps_geometry(mesh: &DynamicMesh, surface: &InputSurface, removed: u32, kept: u32, deviation: f64) -> bool {
     let p = mesh.positions[kept as usize];
     let old = mesh.positions[removed as usize];
     let mut nearest = f64::INFINITY;
@@ -591,7 +721,8 @@ fn collapse_keeps_geometry(mesh: &DynamicMesh, removed: u32, kept: u32, deviatio
             .find(|&x| x != kept && mesh.curve_edge(removed, x) == Some(curve));
         if let Some(x) = other {
             let q = mesh.positions[x as usize];
-            if (crate::quad::closest_on_segment(&old, &p, &q) - old).norm() > deviation {
+            let ends = [(p, surface.arc_of(&p, curve)), (old, surface.arc_of(&old, curve)), (q, surface.arc_of(&q, curve))];
+            if surface.chord_stray(curve, ends, true) > deviation {
                 return false;
             }
         }
@@ -721,7 +852,7 @@ fn delaunay_flip(mesh: &mut DynamicMesh, a: u32, b: u32, deviation: f64) -> Opti
 /// is projected back onto the input (its patch or its curve); a move that
 /// would turn a face by 45° or more is not made, nor one shorter than
 /// [`SETTLED_MOVE`]. Returns the number of moves.
-fn smooth(mesh: &mut DynamicMesh, surface: &InputSurface) -> usize {
+fn smooth(mesh: &mut DynamicMesh, surface: &InputSurface, deviation: f64) -> usize {
     let mut moves = 0;
     for v in 0..mesh.positions.len() as u32 {
         if !mesh.vertex_alive[v as usize] || mesh.incident[v as usize].is_empty() {
@@ -758,11 +889,19 @@ fn smooth(mesh: &mut DynamicMesh, surface: &InputSurface) -> usize {
                     .filter(|&x| mesh.curve_edge(v, x) == Some(curve))
                     .collect();
                 let [a, b] = ends[..] else { continue };
-                let middle = 0.5 * (mesh.positions[a as usize] + mesh.positions[b as usize]);
+                let (pa, pb) = (mesh.positions[a as usize], mesh.positions[b as usize]);
+                let middle = 0.5 * (pa + pb);
                 if (middle - p).norm() < SETTLED_MOVE * mesh.size[v as usize] {
                     continue;
                 }
-                surface.onto_curve(&middle, curve)
+                let on = surface.onto_curve(&middle, curve);
+                // A vertex at a kink of a coarsely faceted curve stays there
+                // unless the chords to its neighbours keep within the budget.
+                let ends = [(pa, surface.arc_of(&pa, curve)), (on.point, on.arc), (pb, surface.arc_of(&pb, curve))];
+                if surface.chord_stray(curve, ends, false) > deviation {
+                    continue;
+                }
+                (on.point, on.size)
             }
         };
         let keeps = mesh.incident[v as usize].iter().all(|&t| {
