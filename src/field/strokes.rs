@@ -128,8 +128,7 @@ struct SurfaceGrid {
 impl SurfaceGrid {
     /// Triangle `k` of the grid is face `FaceId(k)`.
     fn new(mesh: &SurfaceMesh) -> Self {
-        let p = mesh.positions();
-        let grid = PrimitiveGrid::triangles(mesh.faces().map(|f| mesh.face_vertices(f).map(|v| p[v])).collect());
+        let grid = PrimitiveGrid::triangles(mesh.face_triangles());
         SurfaceGrid { grid, tolerance: OFF_SURFACE_FRACTION * mesh.bbox_diagonal() }
     }
 }

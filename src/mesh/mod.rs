@@ -83,6 +83,11 @@ impl SurfaceMesh {
     pub fn positions(&self) -> &VertexData<Vec3> {
         &self.positions
     }
+    /// The corner positions of every face, in face order (the triangle
+    /// list a closest-point grid or surface samples are built from).
+    pub fn face_triangles(&self) -> Vec<[Vec3; 3]> {
+        self.faces().map(|f| self.face_vertices(f).map(|v| self.positions[v])).collect()
+    }
     /// Edge lengths of the embedding.
     pub fn edge_lengths(&self) -> EdgeData<f64> {
         edge_lengths(&self.connectivity, &self.positions)

@@ -288,10 +288,8 @@ fn hausdorff_with(input_grid: &PrimitiveGrid, quad: &QuadMesh, input: &SurfaceMe
     let quad_samples = SurfaceSamples::of(&triangles);
     let forward =
         directed_distance(input_grid, &face_neighbors(input), vertices.chain(quad_samples.points.iter().copied()), MEAN_STRIDE);
-    let p = input.positions();
-    let input_triangles: Vec<[Vec3; 3]> = input.faces().map(|f| input.face_vertices(f).map(|v| p[v])).collect();
-    let input_samples = SurfaceSamples::of(&input_triangles);
-    let input_points = p.as_slice().iter().copied().chain(input_samples.points.iter().copied());
+    let input_samples = SurfaceSamples::of(&input.face_triangles());
+    let input_points = input.positions().as_slice().iter().copied().chain(input_samples.points.iter().copied());
     // The quad mesh's triangles come without adjacency: the hint alone.
     let backward = directed_distance(&PrimitiveGrid::triangles(triangles), &[], input_points, MEAN_STRIDE);
     let two_sided = forward.max.max(backward.max);
@@ -388,8 +386,7 @@ fn input_side_distances(quad_grid: &PrimitiveGrid, input: &SurfaceMesh) -> Vec<f
     let p = input.positions();
     let mut walk = DistanceWalk::over(quad_grid);
     let at_vertices: Vec<f64> = p.as_slice().iter().map(|q| walk.distance(q)).collect();
-    let triangles: Vec<[Vec3; 3]> = input.faces().map(|f| input.face_vertices(f).map(|v| p[v])).collect();
-    let samples = SurfaceSamples::of(&triangles);
+    let samples = SurfaceSamples::of(&input.face_triangles());
     input
         .faces()
         .map(|f| {
@@ -409,8 +406,7 @@ pub fn input_face_distances(quad: &QuadMesh, input: &SurfaceMesh) -> FaceData<f6
 
 /// The closest-point grid over the input's faces (indices are face ids).
 pub(super) fn input_grid(input: &SurfaceMesh) -> PrimitiveGrid {
-    let p = input.positions();
-    PrimitiveGrid::triangles(input.faces().map(|f| input.face_vertices(f).map(|v| p[v])).collect())
+    PrimitiveGrid::triangles(input.face_triangles())
 }
 
 /// Samples four points on each feature edge and counts those within

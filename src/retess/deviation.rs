@@ -16,16 +16,11 @@ use crate::quad::{directed_distance, face_neighbors, PrimitiveGrid, SurfaceSampl
 /// Two-sided Hausdorff distance between `output` and `input` (absolute),
 /// `input_grid` being the grid over the input's faces in face order.
 pub(super) fn hausdorff(output: &SurfaceMesh, input: &SurfaceMesh, input_grid: &PrimitiveGrid) -> f64 {
-    let output_triangles = triangles(output);
+    let output_triangles = output.face_triangles();
     let forward = directed(input_grid, &face_neighbors(input), output.positions().as_slice(), &output_triangles);
     let output_grid = PrimitiveGrid::triangles(output_triangles);
-    let backward = directed(&output_grid, &face_neighbors(output), input.positions().as_slice(), &triangles(input));
+    let backward = directed(&output_grid, &face_neighbors(output), input.positions().as_slice(), &input.face_triangles());
     forward.max(backward)
-}
-
-fn triangles(mesh: &SurfaceMesh) -> Vec<[Vec3; 3]> {
-    let p = mesh.positions();
-    mesh.faces().map(|f| mesh.face_vertices(f).map(|v| p[v])).collect()
 }
 
 /// The largest distance from `vertices` and the quality report's dense

@@ -290,7 +290,7 @@ const ON_SURFACE: f64 = 1e-12;
 impl<'a> InputSurface<'a> {
     fn new(mesh: &'a SurfaceMesh, features: &Features, size: VertexData<f64>) -> Self {
         let positions = mesh.positions();
-        let faces = PrimitiveGrid::triangles(mesh.faces().map(|f| mesh.face_vertices(f).map(|v| positions[v])).collect());
+        let faces = PrimitiveGrid::triangles(mesh.face_triangles());
         let face_patch = patches(mesh, &features.is_feature);
         let curves: Vec<InputCurve> = features.curves.iter().map(|c| InputCurve::new(mesh, c)).collect();
         let mut segment_of = Vec::new();
